@@ -1,0 +1,1 @@
+# analysis: library target added with its first sources.

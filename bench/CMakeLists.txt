@@ -1,0 +1,1 @@
+# bench/: benchmark programs; see RESULTS.md.

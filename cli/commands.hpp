@@ -1,0 +1,9 @@
+// Each command adds its sub-command to the app; its callback runs the work and throws on error.
+// main() turns exceptions into "cslens <command>: error: ..." and a non-zero exit code.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace cslens::cli {
+
+
+}  // namespace cslens::cli

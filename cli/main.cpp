@@ -1,0 +1,21 @@
+// cslens: train, analyse and visualise the CAE + MTRNN tool-use model.
+#include <cstdio>
+#include <exception>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cslens: CAE + MTRNN tool-use model, its world, and its latent space"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "cslens 0.1.0");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::string cmd = app.get_subcommands().empty() ? "" : " " + app.get_subcommands()[0]->get_name();
+    std::fprintf(stderr, "cslens%s: error: %s\n", cmd.c_str(), e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,1 @@
+# figures: library target added with its first sources.

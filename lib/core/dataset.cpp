@@ -1,0 +1,113 @@
+#include "core/dataset.hpp"
+
+#include <stdexcept>
+
+#include "core/atomic_file.hpp"
+#include "core/h5.hpp"
+
+namespace cslens {
+
+const std::vector<std::string>& Labels::column(const std::string& f) const {
+  if (f == "tool") return tool;
+  if (f == "object") return object;
+  if (f == "action") return action;
+  if (f == "effect") return effect;
+  if (f == "name") return name;
+  throw std::invalid_argument("unknown label column '" + f +
+                              "' (known: tool, object, action, effect, name)");
+}
+
+void Dataset::validate() const {
+  auto need = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("dataset: " + what);
+  };
+  need(N >= 0 && T > 0 && H > 0 && W > 0 && C > 0 && D > 0, "non-positive dimension");
+  need(images.size() == size_t(N) * T * H * W * C, "images size does not match [N, T, H, W, C]");
+  need(joints.size() == size_t(N) * T * D, "joints size does not match [N, T, D]");
+  need(object_pose.size() == size_t(N) * T * 7, "object_pose size does not match [N, T, 7]");
+  for (const char* f : {"tool", "object", "action", "effect", "name"})
+    need(labels.column(f).size() == size_t(N), std::string("labels/") + f + " count differs from N");
+  need(experiment_name.size() == experiment_sequence.size(), "experiments/name and sequence differ");
+  need(goal_images.size() == experiment_name.size() * frame_size(), "experiments/goal size");
+}
+
+void write_dataset(const std::string& path, const Dataset& d) {
+  d.validate();
+  AtomicFile af(path);
+  {
+    H5::H5File f = h5::create(af.temp_path());
+    h5::write_format(f, kDatasetFormat, kDatasetVersion);
+    h5::set_attr(f, "kind", d.kind);
+    h5::set_attr(f, "dt", d.dt);
+    h5::set_attr(f, "seed", static_cast<int64_t>(d.seed));
+    h5::set_attr(f, "config", d.config_json);
+    using S = h5::Shape;
+    const hsize_t N = d.N, T = d.T;
+    h5::write(f, "images", d.images.data(), S{N, T, hsize_t(d.H), hsize_t(d.W), hsize_t(d.C)}, 1);
+    h5::write(f, "joints", d.joints.data(), S{N, T, hsize_t(d.D)});
+    h5::write(f, "object_pose", d.object_pose.data(), S{N, T, 7});
+    for (const char* c : {"tool", "object", "action", "effect", "name"})
+      h5::write_strings(f, std::string("labels/") + c, d.labels.column(c));
+    if (!d.experiment_name.empty()) {
+      const hsize_t E = d.experiment_name.size();
+      h5::write_strings(f, "experiments/name", d.experiment_name);
+      h5::write(f, "experiments/sequence", d.experiment_sequence.data(), S{E});
+      h5::write(f, "experiments/goal", d.goal_images.data(), S{E, hsize_t(d.H), hsize_t(d.W), hsize_t(d.C)});
+      std::vector<std::string> cols[5];
+      for (auto& e : d.expected) {
+        cols[0].push_back(e.experiment); cols[1].push_back(e.tool); cols[2].push_back(e.object);
+        cols[3].push_back(e.action); cols[4].push_back(e.effect);
+      }
+      const char* names[5] = {"experiment", "tool", "object", "action", "effect"};
+      for (int i = 0; i < 5; ++i) h5::write_strings(f, std::string("experiments/expected/") + names[i], cols[i]);
+    }
+  }
+  af.commit();
+}
+
+Dataset read_dataset(const std::string& path) {
+  H5::H5File f = h5::open_read(path);
+  h5::check_format(f, path, kDatasetFormat, kDatasetVersion);
+  Dataset d;
+  try {
+    d.kind = h5::has_attr(f, "kind") ? h5::attr_string(f, "kind") : "training";
+    d.dt = h5::attr_double(f, "dt");
+    d.seed = static_cast<uint64_t>(h5::attr_int(f, "seed"));
+    d.config_json = h5::attr_string(f, "config");
+    h5::Shape s;
+    d.images = h5::read<uint8_t>(f, "images", &s);
+    if (s.size() != 5)
+      throw std::runtime_error("/images has shape " + h5::shape_str(s) + ", expected [N, T, H, W, C]");
+    d.N = int(s[0]); d.T = int(s[1]); d.H = int(s[2]); d.W = int(s[3]); d.C = int(s[4]);
+    d.joints = h5::read<float>(f, "joints", &s);
+    if (s.size() != 3 || int(s[0]) != d.N || int(s[1]) != d.T)
+      throw std::runtime_error("/joints has shape " + h5::shape_str(s) + ", expected [" +
+                               std::to_string(d.N) + ", " + std::to_string(d.T) + ", D]");
+    d.D = int(s[2]);
+    d.object_pose = h5::read<float>(f, "object_pose", &s);
+    if (s != h5::Shape{hsize_t(d.N), hsize_t(d.T), 7})
+      throw std::runtime_error("/object_pose has shape " + h5::shape_str(s) + ", expected [N, T, 7]");
+    d.labels.tool = h5::read_strings(f, "labels/tool");
+    d.labels.object = h5::read_strings(f, "labels/object");
+    d.labels.action = h5::read_strings(f, "labels/action");
+    d.labels.effect = h5::read_strings(f, "labels/effect");
+    d.labels.name = h5::read_strings(f, "labels/name");
+    if (h5::exists(f, "experiments/name")) {
+      d.experiment_name = h5::read_strings(f, "experiments/name");
+      d.experiment_sequence = h5::read<int32_t>(f, "experiments/sequence");
+      d.goal_images = h5::read<uint8_t>(f, "experiments/goal", &s);
+      auto ex = h5::read_strings(f, "experiments/expected/experiment");
+      auto tl = h5::read_strings(f, "experiments/expected/tool");
+      auto ob = h5::read_strings(f, "experiments/expected/object");
+      auto ac = h5::read_strings(f, "experiments/expected/action");
+      auto ef = h5::read_strings(f, "experiments/expected/effect");
+      for (size_t i = 0; i < ex.size(); ++i) d.expected.push_back({ex[i], tl.at(i), ob.at(i), ac.at(i), ef.at(i)});
+    }
+    d.validate();
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return d;
+}
+
+}  // namespace cslens

@@ -1,0 +1,230 @@
+#include "core/h5.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace cslens::h5 {
+
+void quiet() { H5::Exception::dontPrint(); }
+
+H5::H5File open_read(const std::string& path) {
+  quiet();
+  try {
+    return H5::H5File(path, H5F_ACC_RDONLY);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot open " + path + " as HDF5 (missing, truncated or not HDF5)");
+  }
+}
+
+H5::H5File create(const std::string& path) {
+  quiet();
+  try {
+    return H5::H5File(path, H5F_ACC_TRUNC);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot create HDF5 file " + path + ": " + e.getDetailMsg());
+  }
+}
+
+bool exists(const H5::Group& g, const std::string& path) {
+  // Walk the path so that a missing intermediate group is "false", not an error.
+  std::string prefix;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    prefix += (prefix.empty() ? "" : "/") + part;
+    if (H5Lexists(g.getId(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+  }
+  return true;
+}
+
+H5::Group require_group(H5::Group& g, const std::string& path) {
+  std::string prefix;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    prefix += (prefix.empty() ? "" : "/") + part;
+    if (H5Lexists(g.getId(), prefix.c_str(), H5P_DEFAULT) <= 0) g.createGroup(prefix);
+  }
+  return g.openGroup(path);
+}
+
+template <class T>
+void write(H5::Group& g, const std::string& name, const T* data, const Shape& shape,
+           hsize_t chunk_rows) {
+  H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
+  H5::DSetCreatPropList props;
+  if (chunk_rows > 0 && !shape.empty() && shape[0] > 0) {
+    Shape chunk = shape;
+    chunk[0] = std::min<hsize_t>(chunk_rows, shape[0]);
+    props.setChunk(static_cast<int>(chunk.size()), chunk.data());
+    props.setDeflate(4);
+  }
+  auto slash = name.rfind('/');
+  if (slash != std::string::npos && slash > 0) require_group(g, name.substr(0, slash));
+  H5::DataSet ds = g.createDataSet(name, native_type<T>(), space, props);
+  ds.write(data, native_type<T>());
+}
+
+Shape shape_of(const H5::Group& g, const std::string& name) {
+  if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+  H5::DataSet ds = g.openDataSet(name);
+  H5::DataSpace space = ds.getSpace();
+  Shape shape(space.getSimpleExtentNdims());
+  space.getSimpleExtentDims(shape.data());
+  return shape;
+}
+
+template <class T>
+std::vector<T> read(const H5::Group& g, const std::string& name, Shape* shape_out) {
+  if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+  H5::DataSet ds = g.openDataSet(name);
+  H5T_class_t cls = ds.getTypeClass();
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+    throw std::runtime_error("dataset " + name + " is not numeric");
+  Shape shape = shape_of(g, name);
+  size_t n = 1;
+  for (auto d : shape) n *= d;
+  std::vector<T> out(n);
+  try {
+    if (n > 0) ds.read(out.data(), native_type<T>());
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot read dataset " + name + " (truncated file?): " +
+                             e.getDetailMsg());
+  }
+  if (shape_out) *shape_out = shape;
+  return out;
+}
+
+#define CSLENS_H5_INSTANTIATE(T)                                                            \
+  template void write<T>(H5::Group&, const std::string&, const T*, const Shape&, hsize_t); \
+  template std::vector<T> read<T>(const H5::Group&, const std::string&, Shape*);
+CSLENS_H5_INSTANTIATE(float)
+CSLENS_H5_INSTANTIATE(double)
+CSLENS_H5_INSTANTIATE(uint8_t)
+CSLENS_H5_INSTANTIATE(int32_t)
+CSLENS_H5_INSTANTIATE(int64_t)
+#undef CSLENS_H5_INSTANTIATE
+
+static H5::StrType utf8_vlen() {
+  H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
+  t.setCset(H5T_CSET_UTF8);
+  return t;
+}
+
+void write_strings(H5::Group& g, const std::string& name, const std::vector<std::string>& s) {
+  std::vector<const char*> ptrs;
+  for (auto& x : s) ptrs.push_back(x.c_str());
+  hsize_t n = s.size();
+  H5::DataSpace space(1, &n);
+  auto slash = name.rfind('/');
+  if (slash != std::string::npos && slash > 0) require_group(g, name.substr(0, slash));
+  H5::DataSet ds = g.createDataSet(name, utf8_vlen(), space);
+  if (n > 0) ds.write(ptrs.data(), utf8_vlen());
+}
+
+std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {
+  if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+  H5::DataSet ds = g.openDataSet(name);
+  if (ds.getTypeClass() != H5T_STRING)
+    throw std::runtime_error("dataset " + name + " does not hold strings");
+  H5::DataSpace space = ds.getSpace();
+  hsize_t n = space.getSimpleExtentNpoints();
+  H5::StrType ft = ds.getStrType();
+  std::vector<std::string> out;
+  if (ft.isVariableStr()) {
+    std::vector<char*> ptrs(n, nullptr);
+    H5::StrType mt(H5::PredType::C_S1, H5T_VARIABLE);
+    mt.setCset(ft.getCset());
+    if (n > 0) ds.read(ptrs.data(), mt);
+    for (auto* p : ptrs) out.emplace_back(p ? p : "");
+    if (n > 0) H5Dvlen_reclaim(mt.getId(), space.getId(), H5P_DEFAULT, ptrs.data());
+  } else {
+    size_t len = ft.getSize();
+    std::vector<char> buf(n * len);
+    if (n > 0) ds.read(buf.data(), ft);
+    for (hsize_t i = 0; i < n; ++i) {
+      std::string s(buf.data() + i * len, len);
+      s.erase(s.find_last_not_of(std::string("\0 ", 2)) + 1);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+void set_attr(H5::H5Object& o, const std::string& name, const std::string& value) {
+  if (o.attrExists(name)) o.removeAttr(name);
+  H5::StrType t = utf8_vlen();
+  H5::Attribute a = o.createAttribute(name, t, H5::DataSpace(H5S_SCALAR));
+  const char* p = value.c_str();
+  a.write(t, &p);
+}
+
+void set_attr(H5::H5Object& o, const std::string& name, double value) {
+  if (o.attrExists(name)) o.removeAttr(name);
+  H5::Attribute a = o.createAttribute(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(H5S_SCALAR));
+  a.write(H5::PredType::NATIVE_DOUBLE, &value);
+}
+
+void set_attr(H5::H5Object& o, const std::string& name, int64_t value) {
+  if (o.attrExists(name)) o.removeAttr(name);
+  H5::Attribute a = o.createAttribute(name, H5::PredType::NATIVE_INT64, H5::DataSpace(H5S_SCALAR));
+  a.write(H5::PredType::NATIVE_INT64, &value);
+}
+
+bool has_attr(const H5::H5Object& o, const std::string& name) { return o.attrExists(name); }
+
+static H5::Attribute open_attr(const H5::H5Object& o, const std::string& name) {
+  if (!o.attrExists(name)) throw std::runtime_error("missing attribute " + name);
+  return o.openAttribute(name);
+}
+
+std::string attr_string(const H5::H5Object& o, const std::string& name) {
+  H5::Attribute a = open_attr(o, name);
+  if (a.getTypeClass() != H5T_STRING) throw std::runtime_error("attribute " + name + " is not a string");
+  H5::StrType t = a.getStrType();
+  std::string out;
+  a.read(t, out);
+  return out;
+}
+
+double attr_double(const H5::H5Object& o, const std::string& name) {
+  H5::Attribute a = open_attr(o, name);
+  double v = 0;
+  a.read(H5::PredType::NATIVE_DOUBLE, &v);
+  return v;
+}
+
+int64_t attr_int(const H5::H5Object& o, const std::string& name) {
+  H5::Attribute a = open_attr(o, name);
+  int64_t v = 0;
+  a.read(H5::PredType::NATIVE_INT64, &v);
+  return v;
+}
+
+void write_format(H5::H5File& f, const std::string& format, int version) {
+  set_attr(f, "format", format);
+  set_attr(f, "format_version", static_cast<int64_t>(version));
+}
+
+void check_format(const H5::H5File& f, const std::string& path, const std::string& format,
+                  int version) {
+  if (!has_attr(f, "format") || !has_attr(f, "format_version"))
+    throw std::runtime_error(path + ": not a cslens file (no format attribute); expected " +
+                             format + " version " + std::to_string(version));
+  std::string found = attr_string(f, "format");
+  int64_t v = attr_int(f, "format_version");
+  if (found != format || v != version)
+    throw std::runtime_error(path + ": expected format " + format + " version " +
+                             std::to_string(version) + ", found " + found + " version " +
+                             std::to_string(v));
+}
+
+std::string shape_str(const Shape& s) {
+  std::string out = "[";
+  for (size_t i = 0; i < s.size(); ++i) out += (i ? ", " : "") + std::to_string(s[i]);
+  return out + "]";
+}
+
+}  // namespace cslens::h5

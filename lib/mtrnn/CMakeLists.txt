@@ -1,0 +1,1 @@
+# lib/mtrnn: library target added with its first sources.

@@ -1,0 +1,1 @@
+# lib/nn: library target added with its first sources.

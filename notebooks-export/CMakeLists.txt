@@ -1,0 +1,1 @@
+# notebooks-export: library target added with its first sources.

@@ -1,0 +1,1 @@
+# render/: off-screen OpenGL (OSMesa) context, scene drawing, compositing.

@@ -1,0 +1,1 @@
+# world/: the simulated NEXTAGE tool-use world.
