@@ -1,0 +1,59 @@
+// Spectral clustering on a symmetric k-NN graph, as scikit-learn's
+// SpectralClustering(affinity="nearest_neighbors", assign_labels="kmeans").
+//
+// Dimension legend:  N = points, K = clusters (= eigenvectors used), k = neighbours (self included).
+//   W (N, N) sparse affinity (graph.hpp), L_sym = I - D^-1/2 W D^-1/2 (normalised Laplacian)
+//   U (N, K) eigenvectors of the K smallest eigenvalues of L_sym
+//   embedding (N, K) = D^-1/2 U, each column's entry of largest magnitude made positive
+//   labels = k-means (n_init, seed) on the embedding rows
+// Eigen-solvers (Spectra, restarted Lanczos):
+//   Lanczos      largest eigenvalues of A = D^-1/2 W D^-1/2 (1 - eigenvalue of L_sym), products
+//                with the sparse A only: O(nnz) memory and time per step
+//   ShiftInvert  eigenvalues of L_sym nearest a shift sigma < 0 through y = (L_sym - sigma I)^-1 x,
+//                the SPD matrix factorised once by CHOLMOD (supernodal LLT); few steps, but the
+//                factor fills in on graphs of high intrinsic dimension
+//   Auto         ShiftInvert up to 20,000 points, Lanczos beyond
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/graph.hpp"
+#include "analysis/types.hpp"
+
+namespace cslens::analysis {
+
+enum class EigenSolver { Auto, Lanczos, ShiftInvert };
+EigenSolver parse_eigen_solver(const std::string& s);  // "auto" | "lanczos" | "shift-invert"
+
+struct SpectralOptions {
+  int k = 8;
+  int n_neighbors = 10;
+  int n_init = 10;
+  uint64_t seed = 0;
+  EigenSolver solver = EigenSolver::Auto;
+  double shift = -1e-3;  // sigma for ShiftInvert
+  double tol = 1e-10;    // Spectra's relative tolerance on the Ritz values
+};
+
+struct SpectralEmbedding {
+  Points embedding;                 // (N, K)
+  Eigen::VectorXd eigenvalues;      // (K) of L_sym, ascending
+  EigenSolver solver_used = EigenSolver::Lanczos;
+  bool converged = false;
+  long matrix_ops = 0;              // products (Lanczos) or solves (ShiftInvert)
+};
+
+struct SpectralResult {
+  std::vector<int> labels;  // (N)
+  SpectralEmbedding spectral;
+  double kmeans_inertia = 0;
+  int graph_components = 0;  // connected components of the k-NN graph
+};
+
+// Spectral embedding of a given affinity (N, N); throws std::invalid_argument for K >= N.
+// Throws std::runtime_error when CHOLMOD cannot factorise or the eigen-solver does not converge.
+SpectralEmbedding spectral_embedding(const SparseMatrix& w, const SpectralOptions& opt);
+SpectralResult spectral_clustering(const Points& x, const SpectralOptions& opt);
+
+}  // namespace cslens::analysis
