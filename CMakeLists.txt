@@ -16,13 +16,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 find_package(OpenCVModules REQUIRED)  # OpenCV::core, OpenCV::imgproc, OpenCV::imgcodecs
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
-find_package(Bullet REQUIRED)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)  # PkgConfig::BULLET
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 find_package(CHOLMOD REQUIRED)  # SuiteSparse::CHOLMOD

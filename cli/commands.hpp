@@ -5,5 +5,7 @@
 
 namespace cslens::cli {
 
+void add_simulate(CLI::App& app);
+
 
 }  // namespace cslens::cli

@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   CLI::App app{"cslens: CAE + MTRNN tool-use model, its world, and its latent space"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cslens 0.1.0");
+  cslens::cli::add_simulate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

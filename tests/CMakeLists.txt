@@ -1,7 +1,13 @@
 # tests/: one GoogleTest executable per source folder concept; labels "fast" (default) or "slow".
 find_package(GTest REQUIRED)
 include(GoogleTest)
-find_package(Python3 COMPONENTS Interpreter)
+# The cross-checks use Debian's python3 with numpy, h5py and scikit-learn (scripts/install-deps):
+# prefer /usr/bin/python3 over any other python3 on PATH (pyenv, venvs) that lacks them.
+find_program(CSLENS_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT CSLENS_PYTHON3)
+  find_program(CSLENS_PYTHON3 NAMES python3)
+endif()
+set(Python3_EXECUTABLE ${CSLENS_PYTHON3})
 
 # cslens_test(<name> SOURCES ... LIBS ... [LABEL fast|slow])
 function(cslens_test name)
@@ -20,3 +26,4 @@ function(cslens_test name)
 endfunction()
 
 cslens_test(test_core SOURCES core_test.cpp LIBS cslens_core)
+cslens_test(test_mtrnn_gradient SOURCES mtrnn_gradient_test.cpp LIBS cslens_mtrnn)
