@@ -1,0 +1,222 @@
+// Forward (eq. (1)-(3)) and BPTT of the unrolled MTRNN; see bptt.hpp for the equations and shapes.
+#include "mtrnn/bptt.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+#include "mtrnn/kernels.hpp"
+
+namespace cslens::mtrnn {
+namespace {
+
+std::string dims(long r, long c) { return "(" + std::to_string(r) + ", " + std::to_string(c) + ")"; }
+
+template <class S>
+RowVec<S> decay_of(const Architecture& arch) {  // (N) 1 - 1/tau
+  RowVec<S> d(arch.N());
+  for (int i = 0; i < arch.N(); ++i) d[i] = S(1.0 - 1.0 / arch.tau[i]);
+  return d;
+}
+template <class S>
+RowVec<S> inv_tau_of(const Architecture& arch) {  // (N) 1/tau
+  RowVec<S> d(arch.N());
+  for (int i = 0; i < arch.N(); ++i) d[i] = S(1.0 / arch.tau[i]);
+  return d;
+}
+
+// W (masked when the architecture has a mask): the weights the network actually uses.
+template <class S>
+const MatR<S>& effective_weights(const Architecture& arch, const ParamsView<S>& p, MatR<S>& buf) {
+  buf = p.W;
+  if (arch.masked())
+    for (long k = 0; k < buf.size(); ++k)
+      if (!arch.mask[k]) buf.data()[k] = S(0);
+  return buf;
+}
+
+// dW (N, N) += dZ^T X over all steps and sequences: dZ, X are ((T-1)*B, N).
+template <class S>
+void weight_gradient_acc(const MatR<S>& dZ, const MatR<S>& X, S* dW) {
+  const long N = X.cols();
+  if constexpr (std::is_same_v<S, float>) {
+    kernel::gemm_tn_acc(int(N), int(N), int(X.rows()), dZ.data(), N, X.data(), N, dW, N);
+  } else {
+    Eigen::Map<MatR<S>>(dW, N, N).noalias() += dZ.transpose() * X;
+  }
+}
+
+}  // namespace
+
+template <class S>
+LossSpec<S> LossSpec<S>::training(const MatR<S>& teacher, int T, int n_io) {
+  LossSpec<S> s;
+  s.target = teacher;
+  s.weight = MatR<S>::Ones(T, n_io);
+  s.weight.row(0).setZero();
+  s.uniform = true;
+  return s;
+}
+
+template <class S>
+LossSpec<S> LossSpec<S>::recognition(const MatR<S>& target, int T, int n_io, int n_image) {
+  if (T < 2) throw std::invalid_argument("recognition needs T >= 2 frames");
+  LossSpec<S> s;
+  s.target = target;
+  s.weight = MatR<S>::Zero(T, n_io);
+  s.weight.row(1).setOnes();                      // all IO nodes at the first predicted frame
+  s.weight.row(T - 1).head(n_image).setOnes();    // image nodes only at the last frame
+  return s;
+}
+
+template <class S>
+void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<const MatR<S>>& cs0,
+             const Eigen::Ref<const MatR<S>>& teacher, double a, int T, Trajectory<S>& out) {
+  const long N = arch.N(), IO = arch.n_io, B = cs0.rows();
+  if (T < 2) throw std::invalid_argument("MTRNN forward needs T >= 2 frames, got " + std::to_string(T));
+  if (!(a >= 0.0 && a <= 1.0)) throw std::invalid_argument("input mixing a must lie in [0, 1]");
+  if (cs0.cols() != arch.n_cs)
+    throw std::invalid_argument("Cs(0) is " + dims(cs0.rows(), cs0.cols()) + ", expected (B, " +
+                                std::to_string(arch.n_cs) + ")");
+  const long need_rows = a > 0.0 ? long(T) * B : B;
+  if (teacher.cols() != IO || teacher.rows() < need_rows)
+    throw std::invalid_argument("MTRNN teacher is " + dims(teacher.rows(), teacher.cols()) + ", expected (" +
+                                std::to_string(need_rows) + ", " + std::to_string(IO) + ") = (T*B, IO)");
+  MatR<S> Wbuf;
+  const MatR<S>& W = effective_weights(arch, p, Wbuf);  // (N, N)
+  const RowVec<S> decay = decay_of<S>(arch), inv = inv_tau_of<S>(arch), b = p.b.transpose();
+  const S sa = S(a), sb = S(1.0 - a);
+  out.B = int(B);
+  out.T = T;
+  out.a = a;
+  out.X.resize((T - 1) * B, N);
+  out.Y.resize(T * B, N);
+  out.U.setZero(B, N);
+  out.U.rightCols(arch.n_cs) = cs0;             // u(0) = [0 | 0 | Cs(0)]
+  out.Y.topRows(B) = out.U.array().tanh();      // y(0) = tanh(u(0))
+  MatR<S> Z(B, N);                              // (B, N) W x(s) + b
+  const MatR<S> Wt = W.transpose();             // (N, N) W^T, rows contiguous for the float kernel
+  constexpr bool fast = std::is_same_v<S, float>;
+  for (int s = 1; s < T; ++s) {
+    auto xs = out.X.middleRows((s - 1) * B, B);        // (B, N) x(s)
+    auto yp = out.Y.middleRows(long(s - 1) * B, B);    // (B, N) y(s-1)
+    if (s == 1 || a == 1.0)
+      xs.leftCols(IO) = teacher.middleRows(a == 1.0 ? (s - 1) * B : 0, B);  // x_io = T(s-1)
+    else if (a == 0.0)
+      xs.leftCols(IO) = yp.leftCols(IO);                                   // x_io = y_io(s-1)
+    else  // x_io = a T(s-1) + (1 - a) y_io(s-1)
+      xs.leftCols(IO) = sa * teacher.middleRows((s - 1) * B, B) + sb * yp.leftCols(IO);
+    xs.rightCols(N - IO) = yp.rightCols(N - IO);       // x_ctx(s) = y_ctx(s-1)
+    if constexpr (fast) {                              // Z = b + x W^T
+      Z.rowwise() = b;
+      kernel::gemm_nn_acc(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, Z.data(), N);
+    } else {
+      Z.noalias() = xs * W.transpose();                // Z = x W^T
+      Z.rowwise() += b;                                //     + b
+    }
+    if constexpr (fast) {  // u(s) = (1 - 1/tau) u(s-1) + (1/tau) Z;  y(s) = tanh(u(s))
+      kernel::leaky_tanh_forward(int(B), int(N), decay.data(), inv.data(), Z.data(), out.U.data(),
+                                 out.Y.data() + long(s) * B * N);
+    } else {
+      out.U.array() = out.U.array().rowwise() * decay.array() + Z.array().rowwise() * inv.array();
+      out.Y.middleRows(long(s) * B, B) = out.U.array().tanh();
+    }
+  }
+}
+
+template <class S>
+double loss(const Trajectory<S>& tr, const LossSpec<S>& spec, int n_io, Vec<double>* per_sequence) {
+  const long B = tr.B;
+  if (spec.target.rows() < long(tr.T) * B || spec.target.cols() != n_io || spec.weight.rows() != tr.T)
+    throw std::invalid_argument("MTRNN loss: target " + dims(spec.target.rows(), spec.target.cols()) +
+                                " / weights " + dims(spec.weight.rows(), spec.weight.cols()) +
+                                " do not match the trajectory (T*B, IO) = " + dims(long(tr.T) * B, n_io));
+  if (per_sequence) per_sequence->setZero(B);
+  double E = 0;
+  for (int s = 1; s < tr.T; ++s) {
+    if (!spec.uniform && spec.weight.row(s).isZero()) continue;
+    auto diff = (tr.y(s).leftCols(n_io) - spec.target.middleRows(long(s) * B, B)).eval();  // (B, IO)
+    for (long n = 0; n < B; ++n) {
+      double e = 0;
+      for (int i = 0; i < n_io; ++i) e += double(spec.weight(s, i)) * double(diff(n, i)) * double(diff(n, i));
+      E += e;                                  // E += sum_i w(s,i) (y_io - R)^2
+      if (per_sequence) (*per_sequence)[n] += e;
+    }
+  }
+  return E;
+}
+
+template <class S>
+void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory<S>& tr,
+              const LossSpec<S>& spec, S* dparams, Eigen::Ref<MatR<S>> dcs0, BackwardWorkspace<S>& ws) {
+  const long N = arch.N(), IO = arch.n_io, B = tr.B;
+  const int T = tr.T;
+  if (dcs0.rows() != B || dcs0.cols() != arch.n_cs)
+    throw std::invalid_argument("dCs(0) is " + dims(dcs0.rows(), dcs0.cols()) + ", expected " + dims(B, arch.n_cs));
+  if (spec.target.rows() < long(T) * B || spec.target.cols() != IO || spec.weight.rows() != T)
+    throw std::invalid_argument("MTRNN backward: loss spec does not match the trajectory");
+  MatR<S> Wbuf;
+  const MatR<S>& W = effective_weights(arch, p, Wbuf);
+  const RowVec<S> decay = decay_of<S>(arch), inv = inv_tau_of<S>(arch);
+  const S feedback = S(1.0 - tr.a);
+  ws.dZ.resize((T - 1) * B, N);
+  ws.dU.setZero(B, N);  // dE/du(s+1), zero beyond the last frame
+  ws.dY.setZero(B, N);  // dE/dy(s) arriving through x(s+1)
+  ws.dX.resize(B, N);
+  for (int s = T - 1; s >= 1; --s) {
+    auto ys = tr.y(s);  // (B, N)
+    if (spec.uniform)   // dE/dy_io(s) += 2 (y_io(s) - R(s))
+      ws.dY.leftCols(IO) += S(2) * (ys.leftCols(IO) - spec.target.middleRows(long(s) * B, B));
+    else if (!spec.weight.row(s).isZero())  // dE/dy_io(s) += 2 w(s) (y_io(s) - R(s))
+      ws.dY.leftCols(IO).array() += S(2) * ((ys.leftCols(IO) - spec.target.middleRows(long(s) * B, B)).array()
+                                              .rowwise() * spec.weight.row(s).array());
+    // dE/du(s) = dE/dy(s) (1 - y(s)^2) + dE/du(s+1) (1 - 1/tau);  dE/dZ(s) = dE/du(s) / tau
+    auto dZs = ws.dZ.middleRows((s - 1) * B, B);
+    if constexpr (std::is_same_v<S, float>) {
+      kernel::leaky_tanh_backward(int(B), int(N), decay.data(), inv.data(), ys.data(), ws.dY.data(), ws.dU.data(),
+                                  dZs.data());
+    } else {
+      ws.dU.array() = ws.dY.array() * (S(1) - ys.array().square()) + ws.dU.array().rowwise() * decay.array();
+      dZs.array() = ws.dU.array().rowwise() * inv.array();
+    }
+    if constexpr (std::is_same_v<S, float>) {              // dE/dx(s) = dE/dZ(s) W
+      ws.dX.setZero();
+      kernel::gemm_nn_acc(int(B), int(N), int(N), dZs.data(), N, W.data(), N, ws.dX.data(), N);
+    } else {
+      ws.dX.noalias() = dZs * W;
+    }
+    ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);     // x_ctx(s) = y_ctx(s-1)
+    if (s >= 2 && feedback != S(0))
+      ws.dY.leftCols(IO) = feedback * ws.dX.leftCols(IO);  // x_io(s) = ... + (1 - a) y_io(s-1)
+    else
+      ws.dY.leftCols(IO).setZero();                        // x_io(1) = T(0) is given
+  }
+  // dE/du(0) = dE/dy(0) (1 - y(0)^2) + dE/du(1) (1 - 1/tau); Cs(0) = u_cs(0)
+  auto y0 = tr.y(0);
+  dcs0 += (ws.dY.rightCols(arch.n_cs).array() * (S(1) - y0.rightCols(arch.n_cs).array().square()) +
+           ws.dU.rightCols(arch.n_cs).array().rowwise() * decay.tail(arch.n_cs).array()).matrix();
+  if (!dparams) return;
+  GradView<S> g(dparams, int(N));
+  if (arch.masked()) {
+    MatR<S> dW = MatR<S>::Zero(N, N);      // dE/dW = sum_s dZ(s)^T x(s), then masked
+    weight_gradient_acc(ws.dZ, tr.X, dW.data());
+    for (long k = 0; k < dW.size(); ++k)
+      if (!arch.mask[k]) dW.data()[k] = S(0);
+    g.dW += dW;
+  } else {
+    weight_gradient_acc(ws.dZ, tr.X, g.dW.data());  // dE/dW += sum_s dZ(s)^T x(s)
+  }
+  g.db += ws.dZ.colwise().sum().transpose();     // dE/db = sum_s sum_n dZ(s)
+}
+
+#define CSLENS_MTRNN_INSTANTIATE(S)                                                                      \
+  template struct LossSpec<S>;                                                                           \
+  template void forward<S>(const Architecture&, const ParamsView<S>&, const Eigen::Ref<const MatR<S>>&,  \
+                           const Eigen::Ref<const MatR<S>>&, double, int, Trajectory<S>&);               \
+  template double loss<S>(const Trajectory<S>&, const LossSpec<S>&, int, Vec<double>*);                  \
+  template void backward<S>(const Architecture&, const ParamsView<S>&, const Trajectory<S>&,             \
+                            const LossSpec<S>&, S*, Eigen::Ref<MatR<S>>, BackwardWorkspace<S>&);
+CSLENS_MTRNN_INSTANTIATE(float)
+CSLENS_MTRNN_INSTANTIATE(double)
+
+}  // namespace cslens::mtrnn

@@ -1,0 +1,150 @@
+// See kernels.hpp. The fast kernels keep a tile of C (up to 6 rows x 32 columns) in vector registers
+// while running over k: each step loads two 16-float slices of a row of B and broadcasts one
+// entry of A per tile row. Column blocks are 16 wide; when n is not a multiple of 16 the last
+// block starts at n - 16 and overlaps the previous one (only its new columns are written), so no
+// load ever leaves a row of B or C. No Eigen and no standard-library templates here: this file
+// alone may carry -march=native.
+#include "mtrnn/kernels.hpp"
+
+namespace cslens::mtrnn::kernel {
+namespace {
+
+typedef float v16 __attribute__((vector_size(64)));  // 16 floats: one AVX-512 register
+
+inline v16 load16(const float* p) {
+  v16 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void add16(float* c, int j, int keep, v16 v) {  // C(j .. j+15) += v, columns < keep untouched
+  if (keep <= j) {
+    v16 x = load16(c + j) + v;
+    __builtin_memcpy(c + j, &x, sizeof x);
+  } else {
+    for (int l = keep - j; l < 16; ++l) c[j + l] += v[l];
+  }
+}
+
+// C(r, j0..j0+15) and C(r, j1..j1+15) += sum_p A(r, p) B(p, j..), r < R; A(r, p) = A[r*ar + p*ap].
+template <int R>
+void tile(int k, const float* A, long ar, long ap, const float* B, long ldb, int j0, int keep0, int j1, int keep1,
+          float* C, long ldc) {
+  v16 acc0[R], acc1[R];
+  for (int r = 0; r < R; ++r) acc0[r] = acc1[r] = v16{};
+  for (int p = 0; p < k; ++p) {
+    const float* b = B + long(p) * ldb;
+    const v16 b0 = load16(b + j0), b1 = load16(b + j1);
+    const float* a = A + long(p) * ap;
+    for (int r = 0; r < R; ++r) {
+      const float x = a[r * ar];
+      acc0[r] += x * b0;  // C(r, j0..) += A(r, p) B(p, j0..)
+      acc1[r] += x * b1;
+    }
+  }
+  for (int r = 0; r < R; ++r) {
+    add16(C + r * ldc, j0, keep0, acc0[r]);
+    add16(C + r * ldc, j1, keep1, acc1[r]);
+  }
+}
+
+template <int R>
+void row_block(int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc) {
+  // Column blocks 0, 16, 32, ... and a last one at n - 16 when n % 16 != 0, taken in pairs.
+  int starts[64], keeps[64], nb = 0;
+  for (int j = 0; j + 16 <= n && nb < 62; j += 16) { starts[nb] = j; keeps[nb] = j; ++nb; }
+  if (n % 16) { starts[nb] = n - 16; keeps[nb] = (n / 16) * 16; ++nb; }
+  int q = 0;
+  for (; q + 2 <= nb; q += 2) tile<R>(k, A, ar, ap, B, ldb, starts[q], keeps[q], starts[q + 1], keeps[q + 1], C, ldc);
+  if (q < nb)  // odd block count: the second slot repeats the block and writes nothing
+    tile<R>(k, A, ar, ap, B, ldb, starts[q], keeps[q], starts[q], starts[q] + 16, C, ldc);
+}
+
+// Rows of C six at a time; A(i, p) = A[i*ar + p*ap].
+void gemm(int m, int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc) {
+  int i = 0;
+  for (; i + 6 <= m; i += 6) row_block<6>(n, k, A + i * ar, ar, ap, B, ldb, C + long(i) * ldc, ldc);
+  const float* Ai = A + i * ar;
+  float* Ci = C + long(i) * ldc;
+  switch (m - i) {
+    case 5: row_block<5>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
+    case 4: row_block<4>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
+    case 3: row_block<3>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
+    case 2: row_block<2>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
+    case 1: row_block<1>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
+    default: break;
+  }
+}
+
+}  // namespace
+
+void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc) {
+  if (n < 16) return gemm_nn_acc_reference(m, n, k, A, lda, B, ldb, C, ldc);
+  gemm(m, n, k, A, lda, 1, B, ldb, C, ldc);  // A(i, p) = A[i*lda + p]
+}
+
+void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc) {
+  if (n < 16) return gemm_tn_acc_reference(m, n, k, A, lda, B, ldb, C, ldc);
+  gemm(m, n, k, A, 1, lda, B, ldb, C, ldc);  // (A^T)(i, p) = A[p*lda + i]
+}
+
+float tanh_approx(float a) {
+  const float x = a > 7.99881172180175781f ? 7.99881172180175781f : (a < -7.99881172180175781f ? -7.99881172180175781f : a);
+  const float x2 = x * x;
+  // odd numerator p(x) and even denominator q(x) of the rational approximation
+  float p = x2 * -2.76076847742355e-16f + 2.00018790482477e-13f;
+  p = x2 * p + -8.60467152213735e-11f;
+  p = x2 * p + 5.12229709037114e-08f;
+  p = x2 * p + 1.48572235717979e-05f;
+  p = x2 * p + 6.37261928875436e-04f;
+  p = x2 * p + 4.89352455891786e-03f;
+  p = x * p;
+  float q = x2 * 1.19825839466702e-06f + 1.18534705686654e-04f;
+  q = x2 * q + 2.26843463243900e-03f;
+  q = x2 * q + 4.89352518554385e-03f;
+  const float t = p / q;
+  return (a < 0.0004f && a > -0.0004f) ? a : t;  // tanh(x) = x to float precision near 0
+}
+
+void leaky_tanh_forward(int m, int n, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y) {
+  for (int i = 0; i < m; ++i) {
+    float* __restrict u = U + long(i) * n;
+    float* __restrict y = Y + long(i) * n;
+    const float* __restrict z = Z + long(i) * n;
+    for (int j = 0; j < n; ++j) {
+      const float v = decay[j] * u[j] + inv_tau[j] * z[j];  // u = (1 - 1/tau) u + (1/tau) z
+      u[j] = v;
+      y[j] = tanh_approx(v);                                // y = tanh(u)
+    }
+  }
+}
+
+void leaky_tanh_backward(int m, int n, const float* decay, const float* inv_tau, const float* Y, const float* dY,
+                         float* dU, float* dZ) {
+  for (int i = 0; i < m; ++i) {
+    const float* __restrict y = Y + long(i) * n;
+    const float* __restrict dy = dY + long(i) * n;
+    float* __restrict du = dU + long(i) * n;
+    float* __restrict dz = dZ + long(i) * n;
+    for (int j = 0; j < n; ++j) {
+      const float g = dy[j] * (1.0f - y[j] * y[j]) + decay[j] * du[j];  // dE/du(s)
+      du[j] = g;
+      dz[j] = inv_tau[j] * g;                                           // dE/dZ(s) = dE/du(s) / tau
+    }
+  }
+}
+
+void gemm_nn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
+                           long ldc) {
+  for (int i = 0; i < m; ++i)
+    for (int p = 0; p < k; ++p)
+      for (int j = 0; j < n; ++j) C[long(i) * ldc + j] += A[long(i) * lda + p] * B[long(p) * ldb + j];
+}
+
+void gemm_tn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
+                           long ldc) {
+  for (int p = 0; p < k; ++p)
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) C[long(i) * ldc + j] += A[long(p) * lda + i] * B[long(p) * ldb + j];
+}
+
+}  // namespace cslens::mtrnn::kernel

@@ -1,0 +1,32 @@
+// Small single-precision GEMM kernels for the MTRNN's per-step products (36 x 82 x 82) and the
+// weight gradient (82 x 5148 x 82). Plain loops over raw row-major pointers, so that this one file
+// can be compiled for the build machine's vector units without mixing two Eigen configurations in
+// one program. The naive reference of each kernel is kept beside it; tests compare the two.
+//
+// Dimension legend: C is (m, n) with leading dimension ldc, A is (m, k) or (k, m), B is (k, n).
+#pragma once
+
+namespace cslens::mtrnn::kernel {
+
+// C += A B          A (m, k) row-major, B (k, n) row-major
+void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
+// C += A^T B        A (k, m) row-major, B (k, n) row-major
+void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
+
+// One leaky-integrator step over a (m, n) block, rows contiguous (leading dimension n):
+//   U = decay * U + inv_tau * Z;  Y = tanh(U)      (decay = 1 - 1/tau, per column)
+// tanh is a rational approximation (max error a few float ulps; Eigen's float tanh uses the same
+// published coefficients), written so that the compiler vectorises it.
+void leaky_tanh_forward(int m, int n, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y);
+// Its backward:  dU = dY * (1 - Y^2) + decay * dU;  dZ = inv_tau * dU
+void leaky_tanh_backward(int m, int n, const float* decay, const float* inv_tau, const float* Y, const float* dY,
+                         float* dU, float* dZ);
+float tanh_approx(float x);
+
+// Naive references (triple loops) of the two kernels above.
+void gemm_nn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
+                           long ldc);
+void gemm_tn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
+                           long ldc);
+
+}  // namespace cslens::mtrnn::kernel

@@ -1,0 +1,174 @@
+// Finite-difference checks of the unrolled MTRNN's gradients (W, b, Cs(0)) in open loop, closed
+// loop, mixed input and the recognition error of eq. (7); the float kernel against the double one;
+// the connectivity mask. Odd, non-square group sizes and fixed seeds throughout.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/gradcheck.hpp"
+#include "mtrnn/bptt.hpp"
+#include "mtrnn/generation.hpp"
+
+using namespace cslens;
+using namespace cslens::mtrnn;
+
+namespace {
+
+struct Problem {
+  Architecture arch = Architecture::grouped(3, 4, 2, 1.0, 3.0, 7.0, 2);
+  int B = 2, T = 7;
+  MatR<double> teacher;  // (T*B, IO)
+  Eigen::VectorXd theta; // [W | b | Cs(0)]
+  explicit Problem(unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<double> n(0.0, 1.0);
+    teacher = MatR<double>(long(T) * B, arch.n_io);
+    for (long k = 0; k < teacher.size(); ++k) teacher.data()[k] = 0.7 * std::tanh(n(rng));
+    theta.resize(param_count(arch) + long(B) * arch.n_cs);
+    for (long k = 0; k < theta.size(); ++k) theta[k] = 0.6 * n(rng);
+  }
+  long P() const { return param_count(arch); }
+};
+
+// E(theta) and its analytic gradient for mixing a and the given loss spec.
+double run(const Problem& pr, const Eigen::VectorXd& theta, double a, const LossSpec<double>& spec,
+           Eigen::VectorXd* grad) {
+  ParamsView<double> p(theta.data(), pr.arch.N());
+  Eigen::Map<const MatR<double>> cs0(theta.data() + pr.P(), pr.B, pr.arch.n_cs);
+  Trajectory<double> tr;
+  forward<double>(pr.arch, p, cs0, pr.teacher, a, pr.T, tr);
+  const double E = loss<double>(tr, spec, pr.arch.n_io);
+  if (grad) {
+    grad->setZero(theta.size());
+    Eigen::Map<MatR<double>> dcs0(grad->data() + pr.P(), pr.B, pr.arch.n_cs);
+    BackwardWorkspace<double> ws;
+    backward<double>(pr.arch, p, tr, spec, grad->data(), dcs0, ws);
+  }
+  return E;
+}
+
+void expect_gradient_ok(const Problem& pr, double a, const LossSpec<double>& spec) {
+  Eigen::VectorXd g;
+  run(pr, pr.theta, a, spec, &g);
+  auto f = [&](const Eigen::VectorXd& x) { return run(pr, x, a, spec, nullptr); };
+  GradCheckResult r = check_gradient(f, pr.theta, g, 1e-6, 100000);
+  EXPECT_EQ(r.checked, pr.theta.size());
+  EXPECT_LT(r.max_rel_error, 1e-6) << "a = " << a << ", worst coordinate " << r.worst << " analytic "
+                                   << r.analytic << " numeric " << r.numeric;
+  // Cs(0) gradients on their own, so a tiny W error cannot hide a wrong dCs(0).
+  Eigen::VectorXd cs_only = pr.theta;
+  double worst = 0;
+  for (long k = pr.P(); k < pr.theta.size(); ++k) {
+    const double h = 1e-6, x = cs_only[k];
+    cs_only[k] = x + h;
+    const double fp = f(cs_only);
+    cs_only[k] = x - h;
+    const double fm = f(cs_only);
+    cs_only[k] = x;
+    worst = std::max(worst, std::abs((fp - fm) / (2 * h) - g[k]) / std::max(1.0, std::abs(g[k])));
+    EXPECT_NE(g[k], 0.0) << "Cs(0) gradient vanished at coordinate " << k;
+  }
+  EXPECT_LT(worst, 1e-6) << "Cs(0) gradient, a = " << a;
+}
+
+}  // namespace
+
+TEST(MtrnnGradient, OpenLoop) {
+  Problem pr(1);
+  expect_gradient_ok(pr, 1.0, LossSpec<double>::training(pr.teacher, pr.T, pr.arch.n_io));
+}
+
+TEST(MtrnnGradient, ClosedLoop) {
+  Problem pr(2);
+  expect_gradient_ok(pr, 0.0, LossSpec<double>::training(pr.teacher, pr.T, pr.arch.n_io));
+}
+
+TEST(MtrnnGradient, MixedInput) {
+  Problem pr(3);
+  expect_gradient_ok(pr, 0.37, LossSpec<double>::training(pr.teacher, pr.T, pr.arch.n_io));
+}
+
+TEST(MtrnnGradient, RecognitionErrorEq7) {
+  Problem pr(4);
+  LossSpec<double> spec = LossSpec<double>::recognition(pr.teacher, pr.T, pr.arch.n_io, pr.arch.n_image);
+  // Only frame 1 (all IO) and frame T-1 (image nodes) count.
+  EXPECT_EQ(spec.weight.sum(), pr.arch.n_io + pr.arch.n_image);
+  EXPECT_EQ(spec.weight(pr.T - 1, pr.arch.n_io - 1), 0.0);
+  expect_gradient_ok(pr, 0.0, spec);
+}
+
+TEST(MtrnnGradient, FeedbackPathMatters) {
+  // Closed-loop and open-loop gradients differ: the feedback path carries gradient.
+  Problem pr(5);
+  auto spec = LossSpec<double>::training(pr.teacher, pr.T, pr.arch.n_io);
+  Eigen::VectorXd g0, g1;
+  run(pr, pr.theta, 0.0, spec, &g0);
+  run(pr, pr.theta, 1.0, spec, &g1);
+  EXPECT_GT((g0 - g1).norm(), 1e-3 * g1.norm());
+}
+
+TEST(MtrnnGradient, MaskZeroesGradientAndWeights) {
+  Problem pr(6);
+  const int N = pr.arch.N();
+  pr.arch.mask.assign(size_t(N) * N, 1);
+  for (int i = 0; i < N; ++i) pr.arch.mask[size_t(i) * N + (i * 5 + 2) % N] = 0;  // cut one link per row
+  auto spec = LossSpec<double>::training(pr.teacher, pr.T, pr.arch.n_io);
+  expect_gradient_ok(pr, 0.5, spec);
+  Eigen::VectorXd g;
+  run(pr, pr.theta, 0.5, spec, &g);
+  for (int i = 0; i < N; ++i) EXPECT_EQ(g[long(i) * N + (i * 5 + 2) % N], 0.0);
+  // A masked weight has no effect on the forward pass.
+  Eigen::VectorXd t2 = pr.theta;
+  t2[2] += 10.0;  // (0, 2) is masked
+  EXPECT_EQ(run(pr, t2, 0.5, spec, nullptr), run(pr, pr.theta, 0.5, spec, nullptr));
+}
+
+TEST(MtrnnGradient, FloatKernelMatchesDouble) {
+  Problem pr(7);
+  auto spec_d = LossSpec<double>::training(pr.teacher, pr.T, pr.arch.n_io);
+  Eigen::VectorXd gd;
+  const double Ed = run(pr, pr.theta, 0.3, spec_d, &gd);
+  Vec<float> theta_f = pr.theta.cast<float>();
+  MatR<float> teacher_f = pr.teacher.cast<float>();
+  ParamsView<float> p(theta_f.data(), pr.arch.N());
+  Eigen::Map<const MatR<float>> cs0(theta_f.data() + pr.P(), pr.B, pr.arch.n_cs);
+  Trajectory<float> tr;
+  forward<float>(pr.arch, p, cs0, teacher_f, 0.3, pr.T, tr);
+  auto spec_f = LossSpec<float>::training(teacher_f, pr.T, pr.arch.n_io);
+  EXPECT_NEAR(loss<float>(tr, spec_f, pr.arch.n_io), Ed, 1e-4 * std::max(1.0, Ed));
+  Vec<float> gf = Vec<float>::Zero(theta_f.size());
+  Eigen::Map<MatR<float>> dcs0(gf.data() + pr.P(), pr.B, pr.arch.n_cs);
+  BackwardWorkspace<float> ws;
+  backward<float>(pr.arch, p, tr, spec_f, gf.data(), dcs0, ws);
+  EXPECT_LT((gf.cast<double>() - gd).norm(), 1e-4 * std::max(1.0, gd.norm()));
+}
+
+TEST(MtrnnGradient, GenerationIsClosedLoopForward) {
+  Problem pr(8);
+  ParamsView<double> p(pr.theta.data(), pr.arch.N());
+  Eigen::Map<const MatR<double>> cs0(pr.theta.data() + pr.P(), pr.B, pr.arch.n_cs);
+  MatR<double> io0 = pr.teacher.topRows(pr.B);
+  MatR<double> g = generate<double>(pr.arch, p, cs0, io0, pr.T);
+  ASSERT_EQ(g.rows(), long(pr.T) * pr.B);
+  EXPECT_EQ(g.topRows(pr.B), io0);
+  // The teacher beyond frame 0 must not matter in closed loop.
+  MatR<double> noisy = pr.teacher;
+  noisy.bottomRows(noisy.rows() - pr.B).setConstant(0.5);
+  Trajectory<double> t1, t2;
+  forward<double>(pr.arch, p, cs0, pr.teacher, 0.0, pr.T, t1);
+  forward<double>(pr.arch, p, cs0, noisy, 0.0, pr.T, t2);
+  EXPECT_EQ(t1.Y, t2.Y);
+  EXPECT_EQ(g.bottomRows(pr.B), t1.y(pr.T - 1).leftCols(pr.arch.n_io));
+}
+
+TEST(MtrnnGradient, BadShapesAreRefused) {
+  Problem pr(9);
+  ParamsView<double> p(pr.theta.data(), pr.arch.N());
+  MatR<double> cs0 = MatR<double>::Zero(pr.B, pr.arch.n_cs + 1);
+  Trajectory<double> tr;
+  EXPECT_THROW(forward<double>(pr.arch, p, cs0, pr.teacher, 1.0, pr.T, tr), std::invalid_argument);
+  MatR<double> cs_ok = MatR<double>::Zero(pr.B, pr.arch.n_cs);
+  EXPECT_THROW(forward<double>(pr.arch, p, cs_ok, pr.teacher, 1.5, pr.T, tr), std::invalid_argument);
+  EXPECT_THROW(forward<double>(pr.arch, p, cs_ok, pr.teacher.leftCols(2), 1.0, pr.T, tr), std::invalid_argument);
+  EXPECT_THROW(Architecture::grouped(3, 4, 2, 0.5, 3.0, 7.0, 2), std::invalid_argument);
+}
