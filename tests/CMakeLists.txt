@@ -27,3 +27,8 @@ endfunction()
 
 cslens_test(test_core SOURCES core_test.cpp LIBS cslens_core)
 cslens_test(test_mtrnn_gradient SOURCES mtrnn_gradient_test.cpp LIBS cslens_mtrnn)
+cslens_test(test_analysis SOURCES analysis_core_test.cpp analysis_place_test.cpp LIBS cslens_analysis)
+cslens_test(test_analysis_sklearn SOURCES analysis_sklearn_test.cpp LIBS cslens_analysis)
+cslens_test(test_world_robot SOURCES world_robot_test.cpp LIBS cslens_world cslens_render)
+cslens_test(test_world_sim SOURCES world_sim_test.cpp LIBS cslens_world cslens_render)
+cslens_test(test_world_determinism SOURCES world_determinism_test.cpp LIBS cslens_world cslens_render LABEL slow)

@@ -45,7 +45,15 @@ H5::Group require_group(H5::Group& g, const std::string& path) {
   while (std::getline(ss, part, '/')) {
     if (part.empty()) continue;
     prefix += (prefix.empty() ? "" : "/") + part;
-    if (H5Lexists(g.getId(), prefix.c_str(), H5P_DEFAULT) <= 0) g.createGroup(prefix);
+    if (H5Lexists(g.getId(), prefix.c_str(), H5P_DEFAULT) <= 0) {
+      // No modification times in object headers, so that equal content gives equal bytes.
+      hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+      H5Pset_obj_track_times(gcpl, 0);
+      hid_t id = H5Gcreate2(g.getId(), prefix.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+      H5Pclose(gcpl);
+      if (id < 0) throw std::runtime_error("cannot create group " + prefix);
+      H5Gclose(id);
+    }
   }
   return g.openGroup(path);
 }
@@ -55,6 +63,7 @@ void write(H5::Group& g, const std::string& name, const T* data, const Shape& sh
            hsize_t chunk_rows) {
   H5::DataSpace space(static_cast<int>(shape.size()), shape.data());
   H5::DSetCreatPropList props;
+  H5Pset_obj_track_times(props.getId(), 0);  // reproducible bytes: no timestamps
   if (chunk_rows > 0 && !shape.empty() && shape[0] > 0) {
     Shape chunk = shape;
     chunk[0] = std::min<hsize_t>(chunk_rows, shape[0]);
@@ -120,7 +129,9 @@ void write_strings(H5::Group& g, const std::string& name, const std::vector<std:
   H5::DataSpace space(1, &n);
   auto slash = name.rfind('/');
   if (slash != std::string::npos && slash > 0) require_group(g, name.substr(0, slash));
-  H5::DataSet ds = g.createDataSet(name, utf8_vlen(), space);
+  H5::DSetCreatPropList props;
+  H5Pset_obj_track_times(props.getId(), 0);
+  H5::DataSet ds = g.createDataSet(name, utf8_vlen(), space, props);
   if (n > 0) ds.write(ptrs.data(), utf8_vlen());
 }
 

@@ -1,0 +1,134 @@
+// Tests of the simulated world: the effects emerge from the physics as the paper's tasks need,
+// determinism, the dataset file, and the CLI's handling of bad input.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <set>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/dataset.hpp"
+#include "world/config.hpp"
+#include "world/simulate.hpp"
+#include "world/trajectory.hpp"
+
+using namespace cslens;
+using namespace cslens::world;
+namespace fs = std::filesystem;
+
+namespace {
+
+Recording run(const std::string& tool, const std::string& object, const std::string& action) {
+  const WorldConfig& c = default_config();
+  Robot robot = Robot::nextage();
+  render::Renderer cam(c.camera.width, c.camera.height, 1);
+  return record_task(c, robot, cam, {tool, object, action});
+}
+
+std::string tmpdir(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("cslens-world-test-" + std::to_string(::getpid())) / name;
+  fs::create_directories(d);
+  return d.string();
+}
+
+int run_cli(const std::string& args, std::string* err = nullptr) {
+  std::string errfile = tmpdir("cli") + "/stderr.txt";
+  int rc = std::system((std::string(CSLENS_CLI) + " " + args + " > /dev/null 2> " + errfile).c_str());
+  if (err) {
+    std::ifstream in(errfile);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    *err = ss.str();
+  }
+  return WEXITSTATUS(rc);
+}
+
+}  // namespace
+
+TEST(Effects, RakeLowPullDrawsTheShortBoxTowardTheRobot) {
+  Recording r = run("rake", "short box", "pull low");
+  EXPECT_LT(r.effect.dx, -0.05);
+  EXPECT_EQ(r.effect.effect, "slides toward");
+}
+
+TEST(Effects, StickLowPullPassesOverShortObjects) {
+  for (const char* obj : {"short box", "short cylinder", "ball"}) {
+    Recording r = run("stick", obj, "pull low");
+    EXPECT_LT(std::hypot(r.effect.dx, r.effect.dy), 0.01) << obj;
+    EXPECT_EQ(r.effect.effect, "does not move") << obj;
+  }
+}
+
+TEST(Effects, RakeHighPushTopplesTallObjectsAndLeavesShortOnes) {
+  for (const char* obj : {"tall box", "tall cylinder"}) {
+    Recording r = run("rake", obj, "push high");
+    EXPECT_GT(r.effect.tilt_deg, 45.0) << obj;
+    EXPECT_EQ(r.effect.effect, "falls over") << obj;
+  }
+  Recording s = run("rake", "short box", "push high");
+  EXPECT_EQ(s.effect.effect, "does not move");
+}
+
+TEST(Effects, RakeHighPullPassesOverShortObjects) {
+  Recording r = run("rake", "short cylinder", "pull high");
+  EXPECT_EQ(r.effect.effect, "does not move");
+}
+
+TEST(Effects, BallRolls) {
+  Recording r = run("rake", "ball", "push low");
+  EXPECT_EQ(r.effect.effect, "rolls");
+  EXPECT_GT(r.effect.dy, 0.1);
+}
+
+TEST(Trajectory, RespectsJointVelocityLimitsAndDuration) {
+  const WorldConfig& c = default_config();
+  Robot robot = Robot::nextage();
+  for (const auto& t : c.training_tasks()) {
+    JointTrajectory traj(robot, plan_waypoints(c, c.tool(t.tool), c.object(t.object), c.action(t.action)), "t");
+    EXPECT_LE(traj.max_joint_speed(), 0.5 * 1.03) << task_name(t);
+    EXPECT_GE(traj.duration(), 7.5) << task_name(t);
+    EXPECT_LE(traj.duration(), 14.4) << task_name(t);
+  }
+}
+
+TEST(Simulation, EvaluationSetHasTheExperiments) {
+  Dataset e = simulate_evaluation(default_config(), 2);
+  ASSERT_EQ(e.experiment_name.size(), 4u);
+  EXPECT_EQ(e.experiment_name[0], "A_X");
+  EXPECT_EQ(e.N, 8);
+  for (int i = 0; i < 2; ++i) {  // A: the recorded pull slides the box toward the robot
+    int s = e.experiment_sequence[i];
+    EXPECT_EQ(e.labels.action[s], "pull low");
+    EXPECT_EQ(e.labels.effect[s], "slides toward");
+    EXPECT_EQ(0, std::memcmp(e.goal_images.data() + i * e.frame_size(), e.frame(s, e.T - 1), e.frame_size()));
+  }
+  // B: same arm pose as A, but the object where it started: the goal differs from A's goal,
+  // and matches A's first frame where the tool is not.
+  EXPECT_NE(0, std::memcmp(e.goal_images.data() + 2 * e.frame_size(), e.goal_images.data(), e.frame_size()));
+  EXPECT_EQ(e.expected.size(), 3u);
+}
+
+TEST(Cli, MalformedConfigNamesTheFieldAndWritesNothing) {
+  std::string dir = tmpdir("badcfg");
+  std::string cfg = default_config().json;
+  cfg.replace(cfg.find("\"mass\": 0.1"), 11, "\"mass\": \"heavy\"");
+  std::ofstream(dir + "/cfg.json") << cfg;
+  std::string err;
+  EXPECT_NE(run_cli("simulate --quiet --config " + dir + "/cfg.json --out " + dir + "/out", &err), 0);
+  EXPECT_NE(err.find("objects[0].mass"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir + "/out/world.h5"));
+}
+
+TEST(Cli, UnreachableTargetNamesTheTaskAndTheWaypoint) {
+  std::string dir = tmpdir("far");
+  std::string cfg = default_config().json;
+  cfg.replace(cfg.find("\"object_position\": [0.66, -0.26]"), 32, "\"object_position\": [1.60, -0.26]");
+  std::ofstream(dir + "/cfg.json") << cfg;
+  std::string err;
+  EXPECT_NE(run_cli("simulate --quiet --config " + dir + "/cfg.json --out " + dir + "/out", &err), 0);
+  EXPECT_NE(err.find("stick/ball/pull low: waypoint 1 (above the object"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir + "/out/world.h5"));
+  for (auto& f : fs::directory_iterator(dir)) EXPECT_EQ(f.path().string().find(".tmp-"), std::string::npos);
+}
