@@ -40,6 +40,7 @@ HarmonicSystem harmonic_system(const Points& lab, const Labeling& y, const Point
     }
   SparseMatrix wd(n, n);
   wd.setFromTriplets(t.begin(), t.end(), [](double a, double) { return a; });  // an edge found twice: same w
+  wd.prune(0.0);  // weights that underflowed (d > ~26 sigma) are no edges
   // Components holding a labelled point.
   std::vector<int> comp = connected_components(wd);
   std::vector<char> comp_has_label(n, 0);

@@ -8,7 +8,8 @@
 //   Lap_uu is SPD when every unlabelled point is connected to some labelled one; it is factorised
 //   by CHOLMOD (sparse supernodal LLT). Each row of F_u sums to 1 (harmonic mean of neighbours).
 //   Unlabelled points in a graph component without any labelled point are "not reached": they are
-//   left out of the system and get the uniform distribution.
+//   left out of the system and get the uniform distribution. An edge whose weight underflows to 0
+//   (length above ~26 sigma) is no edge, so a point that far from all its neighbours is not reached.
 #pragma once
 #include <vector>
 
