@@ -4,6 +4,7 @@
 #include <GL/gl.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
 
@@ -78,6 +79,9 @@ Renderer::Renderer(int width, int height, int supersample)
     : impl_(std::make_unique<Impl>()), width_(width), height_(height), ss_(supersample) {
   if (width <= 0 || height <= 0 || supersample < 1)
     throw std::invalid_argument("Renderer: width, height and supersample must be positive");
+  // llvmpipe's own rasteriser threads cost more than they give on frames this small; cslens
+  // parallelises over tasks instead. A user's LP_NUM_THREADS is respected.
+  setenv("LP_NUM_THREADS", "0", 0);
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!impl_->ctx) throw std::runtime_error("OSMesa: cannot create an off-screen GL context");
   impl_->buffer.resize(size_t(width) * ss_ * height * ss_ * 4);
