@@ -8,6 +8,7 @@
 #include "core/gradcheck.hpp"
 #include "mtrnn/bptt.hpp"
 #include "mtrnn/generation.hpp"
+#include "mtrnn/kernels.hpp"
 
 using namespace cslens;
 using namespace cslens::mtrnn;
@@ -171,4 +172,30 @@ TEST(MtrnnGradient, BadShapesAreRefused) {
   EXPECT_THROW(forward<double>(pr.arch, p, cs_ok, pr.teacher, 1.5, pr.T, tr), std::invalid_argument);
   EXPECT_THROW(forward<double>(pr.arch, p, cs_ok, pr.teacher.leftCols(2), 1.0, pr.T, tr), std::invalid_argument);
   EXPECT_THROW(Architecture::grouped(3, 4, 2, 0.5, 3.0, 7.0, 2), std::invalid_argument);
+}
+
+TEST(MtrnnKernels, FastEqualsNaiveReference) {
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  const int shapes[][3] = {{36, 82, 82}, {7, 17, 13}, {1, 16, 5}, {13, 33, 40}, {5, 3, 9}, {6, 48, 100}};
+  for (const auto& sh : shapes) {
+    const int m = sh[0], n = sh[1], k = sh[2];
+    std::vector<float> A(size_t(m) * k), At(size_t(k) * m), B(size_t(k) * n);
+    for (auto& x : A) x = u(rng);
+    for (int i = 0; i < m; ++i)
+      for (int p = 0; p < k; ++p) At[size_t(p) * m + i] = A[size_t(i) * k + p];
+    for (auto& x : B) x = u(rng);
+    std::vector<float> C0(size_t(m) * n), C1, C2, C3;
+    for (auto& x : C0) x = u(rng);  // the kernels accumulate into C
+    C1 = C2 = C3 = C0;
+    kernel::gemm_nn_acc(m, n, k, A.data(), k, B.data(), n, C1.data(), n);
+    kernel::gemm_nn_acc_reference(m, n, k, A.data(), k, B.data(), n, C2.data(), n);
+    kernel::gemm_tn_acc(m, n, k, At.data(), m, B.data(), n, C3.data(), n);
+    for (size_t q = 0; q < C0.size(); ++q) {
+      ASSERT_NEAR(C1[q], C2[q], 1e-4f * k) << "nn " << m << "x" << n << "x" << k << " at " << q;
+      ASSERT_NEAR(C3[q], C2[q], 1e-4f * k) << "tn " << m << "x" << n << "x" << k << " at " << q;
+    }
+  }
+  for (float x : {-9.f, -3.f, -0.5f, -1e-5f, 0.f, 2e-4f, 0.1f, 1.f, 4.f, 20.f})
+    EXPECT_NEAR(kernel::tanh_approx(x), std::tanh(x), 2e-7f * std::max(1.f, std::abs(x))) << x;
 }

@@ -5,6 +5,9 @@ add_library(cslens_mtrnn
   kernels.cpp
   trainer.cpp
   recognition.cpp
+  training_data.cpp
+  checkpoint.cpp
+  session.cpp
 )
 target_include_directories(cslens_mtrnn PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(cslens_mtrnn PUBLIC cslens_core PRIVATE cslens_warnings)
