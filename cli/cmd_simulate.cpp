@@ -36,21 +36,29 @@ void print_table(const char* title, const std::vector<world::Recording>& recs) {
   }
 }
 
-void write_eipl(const std::string& dir, const Dataset& d) {
-  std::filesystem::create_directories(dir);
-  const size_t N = d.N, T = d.T;
-  npy::write_u8(dir + "/images.npy", d.images.data(), {N, T, size_t(d.H), size_t(d.W), size_t(d.C)});
-  npy::write_f32(dir + "/joints.npy", d.joints.data(), {N, T, size_t(d.D)});
-  std::vector<float> bounds(2 * d.D);  // (2, D): row 0 the minimum, row 1 the maximum over all steps
+// (2, D): row 0 the minimum, row 1 the maximum of each joint over all sequences and steps.
+std::vector<float> joint_bounds(const Dataset& d) {
+  std::vector<float> bounds(2 * d.D);
+  const size_t NT = size_t(d.N) * d.T;
   for (int j = 0; j < d.D; ++j) {
     float lo = 1e30f, hi = -1e30f;
-    for (size_t i = 0; i < N * T; ++i) {
+    for (size_t i = 0; i < NT; ++i) {
       lo = std::min(lo, d.joints[i * d.D + j]);
       hi = std::max(hi, d.joints[i * d.D + j]);
     }
     bounds[j] = lo;
     bounds[d.D + j] = hi;
   }
+  return bounds;
+}
+
+// EIPL's layout: images uint8 [N, T, H, W, C], joints float32 [N, T, D], joint_bounds float32
+// [2, D] (the training set's, in both folders, as EIPL normalises test data with them).
+void write_eipl(const std::string& dir, const Dataset& d, const std::vector<float>& bounds) {
+  std::filesystem::create_directories(dir);
+  const size_t N = d.N, T = d.T;
+  npy::write_u8(dir + "/images.npy", d.images.data(), {N, T, size_t(d.H), size_t(d.W), size_t(d.C)});
+  npy::write_f32(dir + "/joints.npy", d.joints.data(), {N, T, size_t(d.D)});
   npy::write_f32(dir + "/joint_bounds.npy", bounds.data(), {2, size_t(d.D)});
 }
 
@@ -87,8 +95,9 @@ void run(const SimulateOptions& o) {
     write_dataset(o.out + "/eval.h5", eval);
   }
   if (o.format == "eipl" || o.format == "both") {
-    write_eipl(o.out + "/eipl/train", train);
-    write_eipl(o.out + "/eipl/test", eval);
+    const std::vector<float> bounds = joint_bounds(train);
+    write_eipl(o.out + "/eipl/train", train, bounds);
+    write_eipl(o.out + "/eipl/test", eval, bounds);
   }
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet) {
