@@ -132,3 +132,21 @@ TEST(Cli, UnreachableTargetNamesTheTaskAndTheWaypoint) {
   EXPECT_FALSE(fs::exists(dir + "/out/world.h5"));
   for (auto& f : fs::directory_iterator(dir)) EXPECT_EQ(f.path().string().find(".tmp-"), std::string::npos);
 }
+
+TEST(Simulation, SeededJitterMovesTheObjectDeterministically) {
+  WorldConfig c = default_config();
+  TaskSpec t{"rake", "short box", "pull low"};
+  EXPECT_EQ(placement_offset(c, t), Eigen::Vector2d::Zero());  // the default: the same spot every time
+  c.object_jitter = 0.01;
+  c.seed = 3;
+  Eigen::Vector2d a = placement_offset(c, t), b = placement_offset(c, t);
+  EXPECT_EQ(a, b);
+  EXPECT_GT(a.norm(), 0.0);
+  EXPECT_LE(a.cwiseAbs().maxCoeff(), 0.01);
+  c.seed = 4;
+  EXPECT_NE(placement_offset(c, t), a);
+  Robot robot = Robot::nextage();
+  render::Renderer cam(c.camera.width, c.camera.height, 1);
+  Recording r = record_task(c, robot, cam, t);
+  EXPECT_NEAR(r.pose[0], c.object_position.x() + placement_offset(c, t).x(), 1e-3);
+}

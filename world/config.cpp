@@ -13,24 +13,28 @@ using nlohmann::json;
 
 namespace {
 
+std::string join(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::invalid_argument("config: " + path + ": " + what);
 }
 
 const json& field(const json& j, const std::string& key, const std::string& path) {
-  if (!j.is_object()) fail(path, "must be an object");
+  if (!j.is_object()) fail(path.empty() ? "(top level)" : path, "must be an object");
   auto it = j.find(key);
-  if (it == j.end()) fail(path + "." + key, "missing");
+  if (it == j.end()) fail(join(path, key), "missing");
   return *it;
 }
 
 double num(const json& j, const std::string& key, const std::string& path, double lo = -1e9,
            double hi = 1e9) {
   const json& v = field(j, key, path);
-  if (!v.is_number()) fail(path + "." + key, "must be a number");
+  if (!v.is_number()) fail(join(path, key), "must be a number");
   double x = v.get<double>();
   if (!(x >= lo && x <= hi))
-    fail(path + "." + key, "value " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " +
+    fail(join(path, key), "value " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " +
                                std::to_string(hi) + "]");
   return x;
 }
@@ -42,16 +46,16 @@ double num_or(const json& j, const std::string& key, const std::string& path, do
 
 std::string str(const json& j, const std::string& key, const std::string& path) {
   const json& v = field(j, key, path);
-  if (!v.is_string()) fail(path + "." + key, "must be a string");
+  if (!v.is_string()) fail(join(path, key), "must be a string");
   return v.get<std::string>();
 }
 
 Eigen::VectorXd vec(const json& j, const std::string& key, const std::string& path, int n) {
   const json& v = field(j, key, path);
-  if (!v.is_array() || int(v.size()) != n) fail(path + "." + key, "must be an array of " + std::to_string(n) + " numbers");
+  if (!v.is_array() || int(v.size()) != n) fail(join(path, key), "must be an array of " + std::to_string(n) + " numbers");
   Eigen::VectorXd out(n);
   for (int i = 0; i < n; ++i) {
-    if (!v[i].is_number()) fail(path + "." + key + "[" + std::to_string(i) + "]", "must be a number");
+    if (!v[i].is_number()) fail(join(path, key) + "[" + std::to_string(i) + "]", "must be a number");
     out[i] = v[i].get<double>();
   }
   return out;
@@ -66,7 +70,7 @@ Eigen::Vector3f rgb(const json& j, const std::string& path) {
 
 const json& array(const json& j, const std::string& key, const std::string& path) {
   const json& v = field(j, key, path);
-  if (!v.is_array()) fail(path + "." + key, "must be an array");
+  if (!v.is_array()) fail(join(path, key), "must be an array");
   return v;
 }
 
@@ -117,7 +121,7 @@ std::vector<std::string> strings(const json& j, const std::string& key, const st
   std::vector<std::string> out;
   const json& a = array(j, key, p);
   for (size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_string()) fail(p + "." + key + "[" + std::to_string(i) + "]", "must be a string");
+    if (!a[i].is_string()) fail(join(p, key) + "[" + std::to_string(i) + "]", "must be a string");
     out.push_back(a[i].get<std::string>());
   }
   return out;
@@ -167,6 +171,7 @@ WorldConfig parse_config(const std::string& text) {
   if ((c.camera.eye - c.camera.target).norm() < 1e-6) fail("camera.target", "must differ from camera.eye");
 
   c.object_position = vec(j, "object_position", "", 2);
+  c.object_jitter = num_or(j, "object_jitter", "", 0.0, 0.0, 0.05);
   c.hand_start = vec(j, "hand_start", "", 3);
   c.travel_height = num(j, "travel_height", "", 0.0, 2.0);
 

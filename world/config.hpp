@@ -63,6 +63,7 @@ struct WorldConfig {
   int steps = 144;
   CameraSpec camera;
   Eigen::Vector2d object_position;
+  double object_jitter = 0;    // m, seeded placement noise (0: the same spot every time)
   Eigen::Vector3d hand_start;  // x, y, z above the table
   double travel_height = 0.22;
   double pull_distance = 0.23, push_distance = 0.30, stroke_s = 5.0, tip_past_object = 0.03,

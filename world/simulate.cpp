@@ -2,6 +2,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <thread>
 
@@ -17,14 +18,27 @@ Eigen::Vector3d object_start(const WorldConfig& c, const ObjectSpec& obj) {
   return {c.object_position.x(), c.object_position.y(), c.table_height + obj.half_extents.z()};
 }
 
+Eigen::Vector2d placement_offset(const WorldConfig& c, const TaskSpec& task) {
+  if (c.object_jitter <= 0) return Eigen::Vector2d::Zero();
+  uint64_t h = 1469598103934665603ull;  // FNV-1a of the task's name, mixed with the seed
+  for (unsigned char ch : task_name(task)) h = (h ^ ch) * 1099511628211ull;
+  std::mt19937_64 rng(h ^ (c.seed * 0x9E3779B97F4A7C15ull));
+  std::uniform_real_distribution<double> u(-c.object_jitter, c.object_jitter);
+  double dx = u(rng);
+  return {dx, u(rng)};
+}
+
 Recording play(const WorldConfig& c, const Robot& robot, render::Renderer& camera, const ToolSpec& tool,
-               const ObjectSpec& obj, const std::function<Joints(double)>& q_of_t, bool render_frames) {
+               const ObjectSpec& obj, const std::function<Joints(double)>& q_of_t, bool render_frames,
+               const Eigen::Vector2d& object_offset) {
   const int T = c.steps, H = camera.height(), W = camera.width();
   Recording r;
   r.images.resize(render_frames ? size_t(T) * H * W * 3 : 0);
   r.joints.resize(size_t(T) * 6);
   r.pose.resize(size_t(T) * 7);
-  Physics physics(c, tool, obj, robot.grip_pose(q_of_t(0.0)), object_start(c, obj));
+  Eigen::Vector3d start = object_start(c, obj);
+  start.head<2>() += object_offset;
+  Physics physics(c, tool, obj, robot.grip_pose(q_of_t(0.0)), start);
   const render::Camera cam = head_camera(c);
   const int substeps = std::max(1, int(std::lround(c.dt * c.rate_hz)));
   const double h = c.dt / substeps;
@@ -59,7 +73,8 @@ Recording record_task(const WorldConfig& c, const Robot& robot, render::Renderer
   if (traj.duration() > limit)
     throw std::runtime_error(task_name(task) + ": the motion takes " + std::to_string(traj.duration()) +
                              " s, longer than the " + std::to_string(limit) + " s recorded");
-  Recording r = play(c, robot, camera, tool, obj, [&](double t) { return traj.at(t); });
+  Recording r = play(c, robot, camera, tool, obj, [&](double t) { return traj.at(t); }, true,
+                     placement_offset(c, task));
   r.task = task;
   r.motion_seconds = traj.duration();
   return r;
@@ -149,8 +164,10 @@ Dataset simulate_evaluation(const WorldConfig& c, int threads, std::vector<Recor
       Joints q;
       for (int j = 0; j < 6; ++j) q[j] = d.joint(idx, d.T - 1)[j];
       const ObjectSpec& obj = c.object(e.object);
+      const float* p0 = d.pose(idx, 0);  // the recorded start pose
       Eigen::Isometry3d P = Eigen::Isometry3d::Identity();
-      P.translation() = object_start(c, obj);
+      P.translation() = Eigen::Vector3d(p0[0], p0[1], p0[2]);
+      P.linear() = Eigen::Quaterniond(p0[6], p0[3], p0[4], p0[5]).normalized().toRotationMatrix();
       cam.render(task_scene(c, robot, q, c.eval_tool, obj, P), head_camera(c), goal.data());
     }
     d.goal_images.insert(d.goal_images.end(), goal.begin(), goal.end());

@@ -25,10 +25,14 @@ struct Recording {
 
 std::string task_name(const TaskSpec& t);  // "rake/short box/pull low"
 Eigen::Vector3d object_start(const WorldConfig& c, const ObjectSpec& obj);
+// Seeded placement noise of a task's object (uniform in +-object_jitter in x and y; zero by
+// default). Depends only on the seed and the task's name, not on the order tasks run in.
+Eigen::Vector2d placement_offset(const WorldConfig& c, const TaskSpec& task);
 
 // Plays q(t) in the world with a tool and an object; renders T frames at dt.
 Recording play(const WorldConfig& c, const Robot& robot, render::Renderer& camera, const ToolSpec& tool,
-               const ObjectSpec& obj, const std::function<Joints(double)>& q_of_t, bool render_frames = true);
+               const ObjectSpec& obj, const std::function<Joints(double)>& q_of_t, bool render_frames = true,
+               const Eigen::Vector2d& object_offset = Eigen::Vector2d::Zero());
 
 // Plans and records one task (throws naming the task and waypoint if unreachable).
 Recording record_task(const WorldConfig& c, const Robot& robot, render::Renderer& camera, const TaskSpec& task);
