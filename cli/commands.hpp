@@ -6,6 +6,9 @@
 namespace cslens::cli {
 
 void add_simulate(CLI::App& app);
+void add_train_mtrnn(CLI::App& app);
+void add_recognize(CLI::App& app);
+void add_generate(CLI::App& app);
 
 
 }  // namespace cslens::cli

@@ -9,6 +9,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "cslens 0.1.0");
   cslens::cli::add_simulate(app);
+  cslens::cli::add_train_mtrnn(app);
+  cslens::cli::add_recognize(app);
+  cslens::cli::add_generate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

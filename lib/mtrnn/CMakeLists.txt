@@ -8,6 +8,7 @@ add_library(cslens_mtrnn
   training_data.cpp
   checkpoint.cpp
   session.cpp
+  results_io.cpp
 )
 target_include_directories(cslens_mtrnn PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(cslens_mtrnn PUBLIC cslens_core PRIVATE cslens_warnings)

@@ -1,0 +1,120 @@
+// cslens generate: closed-loop generation from (IO(0), Cs(0)) with a trained MTRNN: of training
+// sequences from their learned Cs(0), or of recognised experiments. Writes joint angles in radians
+// and image features in raw CAE units, and frames decoded by the CAE when one is available.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "core/h5.hpp"
+#include "mtrnn/results_io.hpp"
+#ifdef CSLENS_HAVE_CAE
+#include "nn/codec.hpp"
+#endif
+
+namespace cslens::cli {
+namespace {
+
+struct GenerateOptions {
+  std::string model, out, recognized, cae, features;
+  std::vector<int> sequences;
+  int steps = 0;
+  bool json = false;
+};
+
+// Frames (B, T, H, W, 3) of the generated features through the CAE's decoder.
+void decode_frames(const std::string& cae, mtrnn::Generated& g) {
+#ifdef CSLENS_HAVE_CAE
+  const nn::CaeCodec codec = nn::CaeCodec::load(cae);
+  if (codec.features() != g.F)
+    throw std::runtime_error("CAE " + cae + " has " + std::to_string(codec.features()) + " features, the model " +
+                             std::to_string(g.F));
+  g.frames = codec.decode_u8(g.features.data(), long(g.B) * g.T);
+  g.H = codec.config().height;
+  g.W = codec.config().width;
+#else
+  throw std::runtime_error("this build has no CAE (lib/nn): cannot decode frames with " + cae + "; pass --cae none");
+#endif
+}
+
+void run(const GenerateOptions& o) {
+  const mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.model);
+  const int T = o.steps > 0 ? o.steps : ck.T;
+  mtrnn::MatR<double> cs0, io0;
+  std::vector<std::string> names;
+  if (!o.recognized.empty()) {
+    if (!o.sequences.empty()) throw std::invalid_argument("give either --sequence or --recognized, not both");
+    H5::H5File f = h5::open_read(o.recognized);
+    h5::check_format(f, o.recognized, mtrnn::kRecognitionFormat, 1);
+    h5::Shape s, s2;
+    auto c = h5::read<double>(f, "cs0", &s);
+    auto i = h5::read<double>(f, "io0", &s2);
+    if (s.size() != 2 || long(s[1]) != ck.arch.n_cs || s2.size() != 2 || s2[0] != s[0] || long(s2[1]) != ck.arch.n_io)
+      throw std::runtime_error(o.recognized + ": /cs0 " + h5::shape_str(s) + " and /io0 " + h5::shape_str(s2) +
+                               " do not fit the model (Cs " + std::to_string(ck.arch.n_cs) + ", IO " +
+                               std::to_string(ck.arch.n_io) + ")");
+    cs0 = Eigen::Map<mtrnn::MatR<double>>(c.data(), long(s[0]), long(s[1]));
+    io0 = Eigen::Map<mtrnn::MatR<double>>(i.data(), long(s2[0]), long(s2[1]));
+    names = h5::read_strings(f, "experiments/name");
+  } else {
+    std::vector<int> seq = o.sequences;
+    if (seq.empty())
+      for (int n = 0; n < ck.S; ++n) seq.push_back(n);
+    cs0.resize(long(seq.size()), ck.arch.n_cs);
+    io0.resize(long(seq.size()), ck.arch.n_io);
+    for (size_t k = 0; k < seq.size(); ++k) {
+      if (seq[k] < 0 || seq[k] >= ck.S)
+        throw std::invalid_argument("--sequence " + std::to_string(seq[k]) + " is not in [0, " +
+                                    std::to_string(ck.S) + ")");
+      cs0.row(long(k)) = ck.cs0().row(seq[k]).cast<double>();
+      io0.row(long(k)) = ck.io0.row(seq[k]);
+      names.push_back(ck.labels.name.empty() ? std::to_string(seq[k]) : ck.labels.name[seq[k]]);
+    }
+  }
+  mtrnn::Generated g = mtrnn::generate_unscaled(ck, cs0, io0, T, names);
+  std::string cae = o.cae.empty() ? ck.cae : o.cae;
+  if (cae == "none" || (o.cae.empty() && !std::filesystem::exists(cae))) cae.clear();
+  if (!cae.empty()) decode_frames(cae, g);
+  mtrnn::write_generated(o.out, g, o.model, cae);
+  nlohmann::json j = {{"out", o.out}, {"sequences", g.B}, {"steps", T}, {"frames", !g.frames.empty()}};
+  if (!o.features.empty()) {  // compare with the recorded sequences (training sequences only)
+    if (!o.recognized.empty()) throw std::invalid_argument("--features compares training sequences, not --recognized");
+    const mtrnn::TrainingData data = mtrnn::read_training_data(o.features, &ck.norm);
+    std::vector<double> rmse;
+    for (int k = 0; k < g.B; ++k) {
+      const int n = o.sequences.empty() ? k : o.sequences[k];
+      double e = 0;
+      for (int t = 1; t < std::min(T, data.T); ++t)
+        for (int d = 0; d < g.D; ++d)
+          e += std::pow(double(g.joints[(size_t(k) * T + t) * g.D + d]) - data.joints[(size_t(n) * data.T + t) * g.D + d], 2);
+      rmse.push_back(std::sqrt(e / (double(std::min(T, data.T) - 1) * g.D)));
+      if (!o.json) std::printf("%-32s joint RMSE %.4f rad\n", g.names[k].c_str(), rmse.back());
+    }
+    j["joint_rmse_rad"] = rmse;
+  }
+  if (o.json)
+    std::printf("%s\n", j.dump().c_str());
+  else
+    std::printf("generated %d sequences of %d steps%s; wrote %s\n", g.B, T, g.frames.empty() ? "" : " with frames",
+                o.out.c_str());
+}
+
+}  // namespace
+
+void add_generate(CLI::App& app) {
+  auto o = std::make_shared<GenerateOptions>();
+  CLI::App* c = app.add_subcommand("generate", "Closed-loop generation of images and motions from IO(0) and Cs(0)");
+  c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();
+  c->add_option("--out", o->out, "generated.h5 to write")->required();
+  c->add_option("--sequence", o->sequences, "training sequence index (repeatable; default: all)");
+  c->add_option("--recognized", o->recognized, "recognized.h5: generate each experiment from its recognised Cs(0)");
+  c->add_option("--steps", o->steps, "steps to generate (default: the training length)");
+  c->add_option("--cae", o->cae, "CAE checkpoint for decoding frames (default: the model's; 'none' to skip)");
+  c->add_option("--features", o->features, "features file of the training data: report joint RMSE per sequence");
+  c->add_flag("--json", o->json, "print the summary as one JSON object");
+  c->callback([o] { run(*o); });
+}
+
+}  // namespace cslens::cli

@@ -1,0 +1,122 @@
+// cslens recognize: find, for each experiment of an evaluation features file, the Cs(0) that makes
+// the trained MTRNN go from the experiment's initial state to its goal image (paper III-C, eq. (7)),
+// with several restarts batched in one pass; then generate from it.
+#include <chrono>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/h5.hpp"
+#include "core/progress.hpp"
+#include "mtrnn/recognition.hpp"
+#include "mtrnn/results_io.hpp"
+
+namespace cslens::cli {
+namespace {
+
+struct RecognizeOptions {
+  std::string model, eval, out;
+  mtrnn::RecognitionConfig cfg;
+  bool quiet = false, json = false;
+};
+
+void write_recognized(const RecognizeOptions& o, const mtrnn::TrainingData& ev, const mtrnn::RecognitionResult& r,
+                      const mtrnn::Generated& g, const mtrnn::MatR<float>& io0) {
+  ensure_parent_dir(o.out);
+  AtomicFile af(o.out);
+  {
+    H5::H5File f = h5::create(af.temp_path());
+    h5::write_format(f, mtrnn::kRecognitionFormat, 1);
+    const hsize_t E = r.cs0.rows(), Cs = r.cs0.cols(), R = r.restart_loss.cols();
+    h5::write<double>(f, "cs0", r.cs0.data(), {E, Cs});
+    h5::write<double>(f, "loss", r.loss.data(), {E});
+    h5::write_strings(f, "experiments/name", ev.experiment_name);
+    std::vector<int32_t> seq(ev.experiment_sequence.begin(), ev.experiment_sequence.end());
+    h5::write<int32_t>(f, "experiments/sequence", seq.data(), {E});
+    mtrnn::MatR<double> io0d = io0.cast<double>();
+    h5::write<double>(f, "io0", io0d.data(), {E, hsize_t(io0.cols())});
+    h5::write<double>(f, "restarts/loss", r.restart_loss.data(), {E, R});
+    h5::write<double>(f, "restarts/start", r.restart_cs0.data(), {E, R, Cs});
+    std::vector<int32_t> best(r.best_restart.begin(), r.best_restart.end());
+    h5::write<int32_t>(f, "restarts/best", best.data(), {E});
+    h5::write<double>(f, "generated/io", g.io.data(), {E, hsize_t(g.T), hsize_t(io0.cols())});
+    h5::write<float>(f, "generated/features", g.features.data(), {E, hsize_t(g.T), hsize_t(g.F)});
+    h5::write<float>(f, "generated/joints", g.joints.data(), {E, hsize_t(g.T), hsize_t(g.D)});
+    h5::set_attr(f, "model", o.model);
+    h5::set_attr(f, "eval", o.eval);
+    h5::set_attr(f, "iterations", int64_t(o.cfg.iterations));
+    h5::set_attr(f, "lr", o.cfg.lr);
+    h5::set_attr(f, "steps", int64_t(g.T));
+  }
+  af.commit();
+}
+
+void run(const RecognizeOptions& o) {
+  const mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.model);
+  // The evaluation set is scaled with the model's (training-set) bounds.
+  const mtrnn::TrainingData ev = mtrnn::read_training_data(o.eval, &ck.norm);
+  const long E = long(ev.experiment_name.size());
+  if (E == 0) throw std::runtime_error(o.eval + " has no /experiments: nothing to recognise");
+  if (ev.F + ev.D != ck.arch.n_io || ev.F != ck.arch.n_image)
+    throw std::runtime_error(o.eval + " has " + std::to_string(ev.F) + " features + " + std::to_string(ev.D) +
+                             " joints, the model " + o.model + " expects " + std::to_string(ck.arch.n_image) + " + " +
+                             std::to_string(ck.arch.n_io - ck.arch.n_image));
+  const mtrnn::MatR<float> frame0 = ev.io_frame(0);  // (N_eval, IO)
+  mtrnn::RecognitionTask task;
+  task.T = ck.T;
+  task.io0.resize(E, ck.arch.n_io);
+  for (long e = 0; e < E; ++e) task.io0.row(e) = frame0.row(ev.experiment_sequence[e]);
+  task.first = task.io0;  // the paper gives only the initial and the final state
+  task.goal = ev.goal_scaled();
+  Progress bar("recognize", o.cfg.iterations, !o.quiet);
+  char status[64];
+  auto t0 = std::chrono::steady_clock::now();
+  const mtrnn::RecognitionResult r =
+      mtrnn::recognize(ck.arch, ck.params(), task, mtrnn::MatR<float>(ck.cs0()), o.cfg, [&](int it, double mean) {
+        std::snprintf(status, sizeof status, "mean best error %.4g", mean);
+        bar.update(it, status);
+      });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  bar.finish();
+  const mtrnn::Generated g = mtrnn::generate_unscaled(ck, r.cs0, task.io0.cast<double>(), ck.T, ev.experiment_name);
+  write_recognized(o, ev, r, g, task.io0);
+  // Nearest trained Cs(0) for each recognised one: a first reading of what was detected.
+  const mtrnn::MatR<double> trained = ck.cs0().cast<double>();
+  nlohmann::json rows = nlohmann::json::array();
+  for (long e = 0; e < E; ++e) {
+    Eigen::Index k = 0;
+    const double d = (trained.rowwise() - r.cs0.row(e)).rowwise().norm().minCoeff(&k);
+    const std::string nearest = ck.labels.name.empty() ? std::to_string(k) : ck.labels.name[k];
+    rows.push_back({{"experiment", ev.experiment_name[e]}, {"loss", r.loss[e]}, {"best_restart", r.best_restart[e]},
+                    {"nearest_trained", nearest}, {"distance", d}});
+    if (!o.json)
+      std::printf("%-6s error %.5g (restart %d)  nearest trained Cs(0): %s (distance %.3f)\n",
+                  ev.experiment_name[e].c_str(), r.loss[e], r.best_restart[e], nearest.c_str(), d);
+  }
+  if (o.json)
+    std::printf("%s\n", nlohmann::json({{"out", o.out}, {"seconds", seconds}, {"experiments", rows}}).dump().c_str());
+  else
+    std::printf("recognised %ld experiments x %d restarts in %.1f s; wrote %s\n", E, o.cfg.restarts, seconds,
+                o.out.c_str());
+}
+
+}  // namespace
+
+void add_recognize(CLI::App& app) {
+  auto o = std::make_shared<RecognizeOptions>();
+  CLI::App* c = app.add_subcommand("recognize", "Recognise Cs(0) of unknown tasks from initial state and goal image");
+  c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();
+  c->add_option("--eval", o->eval, "evaluation features file with /experiments (cslens encode --bounds)")->required();
+  c->add_option("--out", o->out, "recognized.h5 to write")->required();
+  c->add_option("--iterations", o->cfg.iterations, "Adam steps on Cs(0) (paper: 150000)")->capture_default_str();
+  c->add_option("--lr", o->cfg.lr, "Adam step size on Cs(0)")->capture_default_str();
+  c->add_option("--restarts", o->cfg.restarts, "starts per experiment: zero + best-fitting trained Cs(0) values")
+      ->capture_default_str();
+  c->add_flag("--quiet", o->quiet, "no progress bar");
+  c->add_flag("--json", o->json, "print the results as one JSON object");
+  c->callback([o] { run(*o); });
+}
+
+}  // namespace cslens::cli

@@ -1,0 +1,129 @@
+// cslens train-mtrnn: learn the training sequences of a features file with the MTRNN (BPTT, Adam or
+// SGD, per-sequence Cs(0)); atomic periodic checkpoints, --resume, closed-loop quality at the end.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "core/progress.hpp"
+#include "mtrnn/session.hpp"
+
+namespace cslens::cli {
+namespace {
+
+struct TrainMtrnnOptions {
+  std::string features, out, optimizer = "adam", mask = "full";
+  long iterations = 30000, checkpoint_every = 1000, log_every = 50;
+  int cf = 50, cs = 6;
+  double tau_io = 1, tau_cf = 5, tau_cs = 40;
+  mtrnn::TrainConfig cfg;
+  bool resume = false, quiet = false, json = false;
+};
+
+void apply_mask(mtrnn::Architecture& a, const std::string& kind) {
+  if (kind == "full") return;
+  if (kind != "no-io-cs") throw std::invalid_argument("--mask must be 'full' or 'no-io-cs', got '" + kind + "'");
+  const int N = a.N();
+  a.mask.assign(size_t(N) * N, 1);  // cut IO <-> Cs links: slow context reaches IO only through Cf
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) {
+      const bool io_i = i < a.n_io, io_j = j < a.n_io, cs_i = i >= a.cs_begin(), cs_j = j >= a.cs_begin();
+      if ((io_i && cs_j) || (cs_i && io_j)) a.mask[size_t(i) * N + j] = 0;
+    }
+}
+
+void run(const TrainMtrnnOptions& o) {
+  mtrnn::TrainingData data = mtrnn::read_training_data(o.features);
+  mtrnn::Architecture arch =
+      mtrnn::Architecture::grouped(data.F + data.D, o.cf, o.cs, o.tau_io, o.tau_cf, o.tau_cs, data.F);
+  apply_mask(arch, o.mask);
+  mtrnn::TrainConfig cfg = o.cfg;
+  cfg.optimizer = mtrnn::optimizer_from_string(o.optimizer);
+  mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T);
+  std::vector<double> log;
+  if (o.resume && std::filesystem::exists(o.out)) {
+    mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.out);
+    mtrnn::restore(tr, ck);
+    log = ck.loss_log;
+    if (!o.quiet) std::fprintf(stderr, "resuming %s at iteration %ld\n", o.out.c_str(), ck.iteration);
+  }
+  if (!o.quiet)
+    std::fprintf(stderr, "MTRNN %s, %d sequences x %d steps, %s lr %g, a = %g, %ld iterations\n",
+                 arch.describe().c_str(), data.N, data.T, o.optimizer.c_str(), cfg.lr, cfg.mixing, o.iterations);
+  mtrnn::SessionOptions so;
+  so.iterations = o.iterations;
+  so.checkpoint_every = o.checkpoint_every;
+  so.log_every = o.log_every;
+  so.out = o.out;
+  const long start = tr.iteration();
+  Progress bar("train-mtrnn", o.iterations - start, !o.quiet);
+  const double per_value = double(data.N) * (data.T - 1) * (data.F + data.D);
+  char status[64];
+  auto t0 = std::chrono::steady_clock::now();
+  mtrnn::SessionResult r = mtrnn::run_session(tr, data, so, log, [&](long it, double loss) {
+    if ((it - start) % 20 == 0 || it == o.iterations) {
+      std::snprintf(status, sizeof status, "loss %.4g (mse %.3g)", loss, loss / per_value);
+      bar.update(it - start, status);
+    }
+  });
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (r.status == mtrnn::SessionStatus::Diverged)
+    throw std::runtime_error("training diverged (loss became NaN or infinite) at iteration " +
+                             std::to_string(r.iteration) + "; " +
+                             (r.saved_iteration >= 0 ? "the last good checkpoint (iteration " +
+                                                           std::to_string(r.saved_iteration) + ") is kept in " + o.out
+                                                     : std::string("no checkpoint was written")) +
+                             ". Lower --lr or set --clip.");
+  bar.finish("loss " + std::to_string(r.loss));
+  mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.out);
+  mtrnn::GenerationQuality q = mtrnn::generation_quality(ck, data);
+  if (o.json) {
+    nlohmann::json j = {{"model", o.out}, {"iterations", r.iteration}, {"loss", r.loss},
+                        {"mse", r.loss / per_value}, {"seconds", seconds},
+                        {"iterations_per_second", double(r.iteration - start) / std::max(seconds, 1e-9)},
+                        {"closed_loop_joint_rmse_rad", q.joint_rmse}, {"max_joint_rmse_rad", q.max_joint_rmse},
+                        {"mean_joint_rmse_rad", q.mean_joint_rmse}, {"closed_loop_feature_rmse", q.feature_rmse}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("trained %ld iterations in %.1f s: loss %.5g (mse %.4g); wrote %s\n", r.iteration, seconds, r.loss,
+                r.loss / per_value, o.out.c_str());
+    std::printf("closed-loop generation from each Cs(0): joint RMSE mean %.4f rad, max %.4f rad\n",
+                q.mean_joint_rmse, q.max_joint_rmse);
+  }
+}
+
+}  // namespace
+
+void add_train_mtrnn(CLI::App& app) {
+  auto o = std::make_shared<TrainMtrnnOptions>();
+  o->cfg.mixing = 0.5;
+  o->cfg.clip_norm = 100.0;
+  CLI::App* c = app.add_subcommand("train-mtrnn", "Train the MTRNN on a features file (BPTT, per-sequence Cs(0))");
+  c->add_option("--features", o->features, "features.h5 written by `cslens encode`")->required();
+  c->add_option("--out", o->out, "model.h5 to write (checkpointed atomically)")->required();
+  c->add_option("--iterations", o->iterations, "total training iterations (paper: 150000)")->capture_default_str();
+  c->add_option("--lr", o->cfg.lr, "learning rate (Adam step size, or alpha of SGD)")->capture_default_str();
+  c->add_option("--optimizer", o->optimizer, "adam | sgd (plain gradient descent, as the paper)")->capture_default_str();
+  c->add_option("--mixing", o->cfg.mixing, "input mixing a: x_io = a T + (1-a) y_io; 1 open loop, 0 closed loop")
+      ->capture_default_str();
+  c->add_option("--clip", o->cfg.clip_norm, "gradient L2-norm clip (0 = off)")->capture_default_str();
+  c->add_option("--seed", o->cfg.seed, "seed of the initial weights")->capture_default_str();
+  c->add_option("--init-scale", o->cfg.init_scale, "initial weights ~ N(0, s^2)")->capture_default_str();
+  c->add_option("--cf", o->cf, "fast context nodes")->capture_default_str();
+  c->add_option("--cs", o->cs, "slow context nodes")->capture_default_str();
+  c->add_option("--tau-io", o->tau_io, "IO time constant")->capture_default_str();
+  c->add_option("--tau-cf", o->tau_cf, "Cf time constant")->capture_default_str();
+  c->add_option("--tau-cs", o->tau_cs, "Cs time constant")->capture_default_str();
+  c->add_option("--mask", o->mask, "connectivity: full | no-io-cs (no direct IO <-> Cs links)")->capture_default_str();
+  c->add_option("--checkpoint-every", o->checkpoint_every, "iterations between checkpoints (0 = only at the end)")
+      ->capture_default_str();
+  c->add_option("--log-every", o->log_every, "iterations between loss-log entries")->capture_default_str();
+  c->add_flag("--resume", o->resume, "continue from --out if it exists (bit for bit)");
+  c->add_flag("--quiet", o->quiet, "no progress bar");
+  c->add_flag("--json", o->json, "print the summary as one JSON object");
+  c->callback([o] { run(*o); });
+}
+
+}  // namespace cslens::cli

@@ -1,0 +1,44 @@
+// Files the MTRNN commands write besides model.h5 (all atomic, HDF5, row-major as h5py sees them).
+//
+// recognized.h5, format "cslens-recognition" version 1 (E = experiments, R = restarts):
+//   /cs0 float64 [E, Cs]   recognised Cs(0);  /loss float64 [E]  its eq. (7) error
+//   /experiments/name strings [E], /experiments/sequence int32 [E] (sequence of the eval file
+//      giving IO(0)), /io0 float64 [E, IO] scaled IO(0) used
+//   /restarts/loss float64 [E, R] (best error of each restart), /restarts/start float64 [E, R, Cs],
+//   /restarts/best int32 [E]
+//   /generated/{io float64 [E, T, IO] scaled, features float32 [E, T, F] raw, joints float32 [E, T, D] rad}
+//   root attrs: model, eval, iterations, lr, steps
+// generated.h5, format "cslens-generation" version 1 (B = generated sequences):
+//   /names strings [B], /cs0 float64 [B, Cs], /io0 float64 [B, IO]
+//   /io float64 [B, T, IO] scaled node values; /features float32 [B, T, F] raw CAE code;
+//   /joints float32 [B, T, D] radians; /frames uint8 [B, T, H, W, 3] when decoded by the CAE
+//   root attrs: model, cae ("" when not decoded), steps
+#pragma once
+#include <string>
+#include <vector>
+
+#include "mtrnn/checkpoint.hpp"
+
+namespace cslens::mtrnn {
+
+inline constexpr const char* kRecognitionFormat = "cslens-recognition";
+inline constexpr const char* kGenerationFormat = "cslens-generation";
+
+struct Generated {
+  int B = 0, T = 0, F = 0, D = 0, H = 0, W = 0;
+  std::vector<std::string> names;  // (B)
+  MatR<double> cs0, io0;           // (B, Cs), (B, IO)
+  std::vector<double> io;          // (B, T, IO) scaled
+  std::vector<float> features;     // (B, T, F) raw
+  std::vector<float> joints;       // (B, T, D) radians
+  std::vector<uint8_t> frames;     // (B, T, H, W, 3) or empty
+};
+
+// Closed-loop generation of B sequences from (io0, cs0) with the checkpoint's weights (double),
+// unscaled with its bounds.
+Generated generate_unscaled(const Checkpoint& ck, const MatR<double>& cs0, const MatR<double>& io0, int T,
+                            std::vector<std::string> names);
+
+void write_generated(const std::string& path, const Generated& g, const std::string& model, const std::string& cae);
+
+}  // namespace cslens::mtrnn
