@@ -15,7 +15,7 @@ namespace {
 
 struct TrainMtrnnOptions {
   std::string features, out, optimizer = "adam", mask = "full";
-  long iterations = 30000, checkpoint_every = 1000, log_every = 50;
+  long iterations = 20000, checkpoint_every = 1000, log_every = 50;
   int cf = 50, cs = 6;
   double tau_io = 1, tau_cf = 5, tau_cs = 40;
   mtrnn::TrainConfig cfg;
@@ -98,7 +98,7 @@ void run(const TrainMtrnnOptions& o) {
 
 void add_train_mtrnn(CLI::App& app) {
   auto o = std::make_shared<TrainMtrnnOptions>();
-  o->cfg.mixing = 0.5;
+  o->cfg.mixing = 0.1;  // mostly closed loop: what generation and recognition run
   o->cfg.clip_norm = 100.0;
   CLI::App* c = app.add_subcommand("train-mtrnn", "Train the MTRNN on a features file (BPTT, per-sequence Cs(0))");
   c->add_option("--features", o->features, "features.h5 written by `cslens encode`")->required();
