@@ -1,1 +1,32 @@
-# lib/nn: library target added with its first sources.
+# lib/nn: the CAE. Layers (conv, deconv, linear, activations), loss, the model over one flat
+# parameter vector, the threaded runner, training, checkpoint, the codec API and the features file.
+#
+# The GEMMs dominate; Debian's default x86-64 target has only SSE2, which halves Eigen's speed. With
+# CSLENS_NN_NATIVE (default ON) gemm.cpp alone is compiled for the building machine's CPU. Its header
+# includes no Eigen and it instantiates Eigen's GEMM with its own index type (see gemm.hpp), so the
+# program never merges two Eigen configurations of one template.
+option(CSLENS_NN_NATIVE "Compile the CAE's GEMM (lib/nn/gemm.cpp) for the build machine's CPU" ON)
+
+add_library(cslens_nn
+  activation.cpp
+  cae.cpp
+  checkpoint.cpp
+  codec.cpp
+  conv2d.cpp
+  deconv2d.cpp
+  features.cpp
+  gemm.cpp
+  layer.cpp
+  linear.cpp
+  patches.cpp
+  quality.cpp
+  runner.cpp
+  trainer.cpp
+)
+target_link_libraries(cslens_nn PUBLIC cslens_core Threads::Threads PRIVATE cslens_warnings)
+if(CSLENS_NN_NATIVE)
+  # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsic headers.
+  set_source_files_properties(gemm.cpp PROPERTIES
+    COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized"
+    COMPILE_DEFINITIONS CSLENS_NN_NATIVE_GEMM)
+endif()

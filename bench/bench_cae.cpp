@@ -1,0 +1,72 @@
+// CAE training and encoding throughput, the counterpart of ../shared/bench/torch_cae.py:
+// the same architecture, image count, minibatch and thread count; uniform random images in [0, 1];
+// Adam at lr 1e-3; one warm-up of 4 minibatches, then one timed epoch. Prints one JSON object last.
+//
+//   bench_cae --threads 2 --images 5184 --batch 64
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+
+#include "core/optim.hpp"
+#include "nn/cae.hpp"
+#include "nn/runner.hpp"
+
+using namespace cslens;
+using namespace cslens::nn;
+
+int main(int argc, char** argv) {
+  int threads = 2, images = 5184, batch = 64;
+  bool json_only = false;
+  for (int i = 1; i < argc; ++i) {
+    auto next = [&]() { return i + 1 < argc ? std::atoi(argv[++i]) : 0; };
+    if (!std::strcmp(argv[i], "--threads")) threads = next();
+    else if (!std::strcmp(argv[i], "--images")) images = next();
+    else if (!std::strcmp(argv[i], "--batch")) batch = next();
+    else if (!std::strcmp(argv[i], "--json-only")) json_only = true;
+    else {
+      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only]\n");
+      return 2;
+    }
+  }
+  if (threads < 1 || images < 1 || batch < 1) {
+    std::fprintf(stderr, "bench_cae: --threads, --images and --batch must be positive\n");
+    return 2;
+  }
+  Cae<float> model(CaeConfig{});
+  CaeRunner<float> runner(model, threads);
+  const std::vector<float> p0 = model.init_params(0);
+  Eigen::VectorXf p = Eigen::Map<const Eigen::VectorXf>(p0.data(), long(p0.size()));
+  std::vector<float> grad;
+  const long fs = model.frame_size();
+  std::vector<float> X(size_t(images) * fs);  // (images, H, W, C)
+  std::mt19937 rng(0);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (auto& v : X) v = u(rng);
+  Adam<float> adam;
+  auto epoch = [&](long n) {
+    for (long i = 0; i < n; i += batch) {
+      const int B = int(std::min<long>(batch, n - i));
+      runner.loss_grad(p.data(), X.data() + i * fs, B, grad);
+      adam.step(p, Eigen::Map<const Eigen::VectorXf>(grad.data(), p.size()));
+    }
+  };
+  using clock = std::chrono::steady_clock;
+  epoch(std::min<long>(images, 4L * batch));  // warm-up
+  auto t0 = clock::now();
+  epoch(images);
+  const double dt = std::chrono::duration<double>(clock::now() - t0).count();
+  std::vector<float> f(size_t(images) * model.config().features);
+  t0 = clock::now();
+  runner.encode(p.data(), X.data(), images, f.data());
+  const double de = std::chrono::duration<double>(clock::now() - t0).count();
+  if (!json_only)
+    std::printf("cslens, %d thread(s): %.2f s/epoch, %.0f images/s training, %.0f images/s encoding\n", threads, dt,
+                images / dt, images / de);
+  std::printf("{\"impl\": \"cslens\", \"threads\": %d, \"images\": %d, \"batch\": %d, \"parameters\": %ld, "
+              "\"seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, \"encode_images_per_second\": %.2f}\n",
+              threads, images, batch, model.num_params(), dt, images / dt, images / de);
+  return 0;
+}

@@ -1,0 +1,150 @@
+// cslens train-cae: train the convolutional auto-encoder on a dataset's frames (shuffled
+// minibatches, Adam, a held-out split), writing the checkpoint atomically after every epoch;
+// --resume continues a checkpoint bit for bit (same thread count); a NaN loss stops training and
+// keeps the last good checkpoint.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "core/dataset.hpp"
+#include "core/progress.hpp"
+#include "nn/codec.hpp"
+#include "nn/trainer.hpp"
+
+namespace cslens::cli {
+namespace {
+
+struct TrainCaeOptions {
+  std::string data, out, conv_channels = "32,64,128";
+  int epochs = 30, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
+      hidden = 254, features = 20;
+  double lr = 1e-3, holdout = 0.05;
+  uint64_t seed = 1;
+  bool resume = false, quiet = false, json = false;
+};
+
+double psnr(double mse) { return mse > 0 ? 10 * std::log10(1 / mse) : INFINITY; }
+
+// With --resume, options that define the run must agree with the checkpoint unless left unset.
+void check_same(const CLI::App& app, const char* opt, const std::string& given, const std::string& stored,
+                const std::string& path) {
+  if (app.count(opt) && given != stored)
+    throw std::invalid_argument(std::string(opt) + " " + given + " differs from the checkpoint's " + stored + " (" +
+                                path + "); a resumed run keeps its seed, batch, split and architecture");
+}
+
+void run(const CLI::App& app, const TrainCaeOptions& o) {
+  Dataset d = read_dataset(o.data);
+  nn::CaeCheckpoint ck;
+  const bool resuming = o.resume && std::filesystem::exists(o.out);
+  if (resuming) {
+    ck = nn::load_checkpoint(o.out);
+    const nn::CaeConfig& c = ck.config;
+    check_same(app, "--seed", std::to_string(o.seed), std::to_string(ck.seed), o.out);
+    check_same(app, "--batch", std::to_string(o.batch), std::to_string(ck.batch), o.out);
+    check_same(app, "--holdout", std::to_string(o.holdout), std::to_string(ck.holdout), o.out);
+    check_same(app, "--conv-channels", o.conv_channels, c.conv_channels_str(), o.out);
+    for (auto [opt, v, s] : {std::tuple{"--height", o.height, c.height}, {"--width", o.width, c.width},
+                             {"--kernel", o.kernel, c.kernel}, {"--stride", o.stride, c.stride},
+                             {"--padding", o.padding, c.padding}, {"--hidden", o.hidden, c.hidden},
+                             {"--features", o.features, c.features}})
+      check_same(app, opt, std::to_string(v), std::to_string(s), o.out);
+    if (app.count("--lr")) ck.lr = o.lr;  // a new learning rate is allowed
+  } else {
+    nn::CaeConfig& c = ck.config;
+    c.height = o.height;
+    c.width = o.width;
+    c.conv_channels = nn::CaeConfig::parse_channels(o.conv_channels);
+    c.kernel = o.kernel;
+    c.stride = o.stride;
+    c.padding = o.padding;
+    c.hidden = o.hidden;
+    c.features = o.features;
+    nn::Cae<float> model(c);  // validates the architecture
+    ck.params = model.init_params(o.seed);
+    ck.lr = o.lr;
+    ck.batch = o.batch;
+    ck.seed = o.seed;
+    ck.holdout = o.holdout;
+  }
+  ck.dataset = o.data;
+  const nn::CaeConfig& c = ck.config;
+  try {
+    nn::check_frame_shape(c, d.H, d.W, d.C, o.data);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + "; set --height/--width for another frame size");
+  }
+  const long M = long(d.N) * d.T;
+  if (!o.quiet)
+    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d), batch %d, lr %g, seed %llu, %d thread(s)%s\n",
+                 resuming ? "resuming" : "training", M, o.data.c_str(), c.height, c.width, c.channels, ck.batch,
+                 ck.lr, (unsigned long long)ck.seed, o.threads,
+                 resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
+  std::unique_ptr<Progress> bar;
+  nn::TrainHooks hooks;
+  hooks.on_batch = [&](int epoch, long done, long total, double loss) {
+    if (o.quiet) return;
+    if (done == 1) bar = std::make_unique<Progress>("epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), total);
+    char s[64];
+    std::snprintf(s, sizeof s, "loss %.5f", loss);
+    bar->update(done, s);
+  };
+  hooks.on_epoch = [&](const nn::CaeCheckpoint& now) {
+    nn::save_checkpoint(o.out, now);  // atomic: the previous checkpoint survives a crash here
+    if (o.quiet || !bar) return;
+    const nn::EpochRecord& r = now.history.back();
+    char s[160];
+    std::snprintf(s, sizeof s, "train %.5f (%.1f dB), held-out %.5f (%.1f dB), %.1f s", r.train_loss,
+                  psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
+    bar->finish(s);
+  };
+  nn::TrainResult res = nn::train_cae(ck, d.images.data(), M, o.epochs, o.threads, hooks);
+  if (res.status == nn::TrainStatus::NonFiniteLoss)
+    throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
+                             std::to_string(ck.epochs_done()) + ")");
+  if (ck.history.empty()) throw std::invalid_argument("--epochs " + std::to_string(o.epochs) + " trains nothing");
+  const nn::EpochRecord& last = ck.history.back();
+  if (o.json) {
+    nlohmann::json j = {{"out", o.out}, {"epochs", ck.epochs_done()}, {"train_loss", last.train_loss},
+                        {"holdout_loss", last.holdout_loss}, {"train_psnr", psnr(last.train_loss)},
+                        {"holdout_psnr", psnr(last.holdout_loss)}, {"parameters", ck.params.size()}};
+    std::printf("%s\n", j.dump().c_str());
+  } else if (!o.quiet) {
+    std::fprintf(stderr, "wrote %s after epoch %d: train MSE %.5f, held-out MSE %.5f\n", o.out.c_str(),
+                 ck.epochs_done(), last.train_loss, last.holdout_loss);
+  }
+}
+
+}  // namespace
+
+void add_train_cae(CLI::App& app) {
+  auto o = std::make_shared<TrainCaeOptions>();
+  CLI::App* c = app.add_subcommand("train-cae", "Train the convolutional auto-encoder on a dataset's frames");
+  c->add_option("--data", o->data, "dataset (cslens-dataset HDF5), e.g. world.h5")->required();
+  c->add_option("--out", o->out, "checkpoint to write after every epoch, e.g. cae.h5")->required();
+  c->add_option("--epochs", o->epochs, "total epochs (a resumed run continues up to this count)")->capture_default_str();
+  c->add_option("--batch", o->batch, "minibatch size")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--lr", o->lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--seed", o->seed, "seed of the initial weights, the split and the shuffles")->capture_default_str();
+  c->add_option("--threads", o->threads, "threads (results depend on seed and thread count)")
+      ->capture_default_str()->check(CLI::Range(1, 256));
+  c->add_option("--holdout", o->holdout, "fraction of frames held out to report each epoch")
+      ->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  c->add_option("--height", o->height, "frame height the CAE expects")->capture_default_str();
+  c->add_option("--width", o->width, "frame width the CAE expects")->capture_default_str();
+  c->add_option("--conv-channels", o->conv_channels, "encoder convolution channels")->capture_default_str();
+  c->add_option("--kernel", o->kernel, "convolution kernel size")->capture_default_str();
+  c->add_option("--stride", o->stride, "convolution stride")->capture_default_str();
+  c->add_option("--padding", o->padding, "convolution zero padding")->capture_default_str();
+  c->add_option("--hidden", o->hidden, "fully connected layer beside the code")->capture_default_str();
+  c->add_option("--features", o->features, "image features (the code)")->capture_default_str();
+  c->add_flag("--resume", o->resume, "continue the checkpoint at --out if it exists");
+  c->add_flag("--quiet", o->quiet, "no progress output");
+  c->add_flag("--json", o->json, "print a JSON summary on stdout");
+  c->callback([c, o]() { run(*c, *o); });
+}
+
+}  // namespace cslens::cli

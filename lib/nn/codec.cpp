@@ -1,0 +1,54 @@
+#include "nn/codec.hpp"
+
+#include <cmath>
+
+#include "nn/runner.hpp"
+#include "nn/trainer.hpp"
+
+namespace cslens::nn {
+
+void check_frame_shape(const CaeConfig& c, int H, int W, int C, const std::string& source) {
+  if (H == c.height && W == c.width && C == c.channels) return;
+  throw std::invalid_argument(source + ": frames are " + std::to_string(H) + "x" + std::to_string(W) + "x" +
+                              std::to_string(C) + " (H x W x C), the CAE expects " + std::to_string(c.height) + "x" +
+                              std::to_string(c.width) + "x" + std::to_string(c.channels));
+}
+
+CaeCodec CaeCodec::load(const std::string& path) { return CaeCodec(load_checkpoint(path)); }
+
+CaeCodec::CaeCodec(CaeCheckpoint ck) : ck_(std::move(ck)), model_(ck_.config) {
+  if (long(ck_.params.size()) != model_.num_params())
+    throw std::invalid_argument("CaeCodec: checkpoint has " + std::to_string(ck_.params.size()) +
+                                " parameters, its architecture needs " + std::to_string(model_.num_params()));
+}
+
+std::vector<float> CaeCodec::encode(const uint8_t* frames, long n, int threads) const {
+  const long fs = frame_size(), chunk = 1024;
+  std::vector<float> out(size_t(n) * features());
+  std::vector<float> x;  // (chunk, H, W, C)
+  CaeRunner<float> runner(model_, threads);
+  for (long i = 0; i < n; i += chunk) {  // convert in chunks to bound memory
+    const long b = std::min(chunk, n - i);
+    x.resize(size_t(b) * fs);
+    frames_to_float(frames + i * fs, b * fs, x.data());
+    runner.encode(ck_.params.data(), x.data(), b, out.data() + i * features());
+  }
+  return out;
+}
+
+std::vector<float> CaeCodec::decode(const float* features, long n, int threads) const {
+  std::vector<float> out(size_t(n) * frame_size());
+  CaeRunner<float> runner(model_, threads);
+  runner.decode(ck_.params.data(), features, n, out.data());
+  return out;
+}
+
+std::vector<uint8_t> CaeCodec::decode_u8(const float* features, long n, int threads) const {
+  std::vector<float> y = decode(features, n, threads);
+  std::vector<uint8_t> out(y.size());
+  for (size_t i = 0; i < y.size(); ++i)
+    out[i] = uint8_t(std::lround(std::clamp(y[i], 0.0f, 1.0f) * 255.0f));  // round(255 y)
+  return out;
+}
+
+}  // namespace cslens::nn

@@ -1,0 +1,82 @@
+#include "nn/conv2d.hpp"
+
+#include <stdexcept>
+
+#include "nn/gemm.hpp"
+
+namespace cslens::nn {
+
+template <class Scalar>
+using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+template <class Scalar>
+using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+template <class Scalar>
+Conv2d<Scalar>::Conv2d(const PatchGeometry& g, int out_channels) : g_(g), cout_(out_channels) {
+  g_.validate("Conv2d");
+  if (out_channels <= 0) throw std::invalid_argument("Conv2d: out_channels must be positive");
+}
+
+template <class Scalar>
+std::vector<ParamView> Conv2d<Scalar>::params() const {
+  const long K = g_.patch_size();
+  return {{"weight", 0, {cout_, g_.kernel, g_.kernel, g_.channels}}, {"bias", K * cout_, {cout_}}};
+}
+
+template <class Scalar>
+void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache) const {
+  const long K = g_.patch_size(), N = B * g_.patches();
+  const Scalar* Wt = p;                                       // [K, Cout]
+  Eigen::Map<const Vec<Scalar>> bias(p + K * cout_, cout_);   // [Cout]
+  cache.cols.resize(size_t(K * N));                           // [K, B*P]
+  im2col(g_, B, x, cache.cols.data());
+  gemm(Op::T, Op::N, cout_, N, K, Wt, K, cache.cols.data(), K, y, cout_, false);  // y = W cols
+  Eigen::Map<Mat<Scalar>> Y(y, cout_, N);                     // [Cout, B*P]
+  Y.colwise() += bias;                                        // y += b
+}
+
+template <class Scalar>
+void Conv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
+                              const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp) const {
+  const long K = g_.patch_size(), N = B * g_.patches();
+  const Scalar* Wt = p;                                     // [K, Cout]
+  const Scalar* cols = cache.cols.data();                   // [K, B*P]
+  Eigen::Map<const Mat<Scalar>> dY(dy, cout_, N);           // [Cout, B*P]
+  Eigen::Map<Vec<Scalar>> dbias(dp + K * cout_, cout_);     // [Cout]
+  gemm(Op::N, Op::T, K, cout_, N, cols, K, dy, cout_, dp, K, true);  // dL/dW' += cols dy'
+  dbias += dY.rowwise().sum();                                       // dL/db += sum over pixels of dy
+  if (!dx) return;
+  std::vector<Scalar> dcols(size_t(K * N));                          // [K, B*P]
+  gemm(Op::N, Op::N, K, N, cout_, Wt, K, dy, cout_, dcols.data(), K, false);  // dL/dcols = W' dy
+  std::fill(dx, dx + B * g_.image_size(), Scalar(0));
+  col2im(g_, B, dcols.data(), dx);  // dL/dx = col2im(dL/dcols)
+}
+
+template <class Scalar>
+void conv2d_naive(const PatchGeometry& g, int cout, int B, const Scalar* x, const Scalar* weight,
+                  const Scalar* bias, Scalar* y) {
+  const int H = g.height, W = g.width, C = g.channels, k = g.kernel;
+  const int Ho = g.out_height(), Wo = g.out_width();
+  for (int b = 0; b < B; ++b)
+    for (int oh = 0; oh < Ho; ++oh)
+      for (int ow = 0; ow < Wo; ++ow)
+        for (int o = 0; o < cout; ++o) {
+          Scalar acc = bias[o];
+          for (int i = 0; i < k; ++i)
+            for (int j = 0; j < k; ++j) {
+              const int ih = oh * g.stride - g.padding + i, iw = ow * g.stride - g.padding + j;
+              if (ih < 0 || ih >= H || iw < 0 || iw >= W) continue;
+              for (int c = 0; c < C; ++c)
+                acc += weight[((long(o) * k + i) * k + j) * C + c] * x[((long(b) * H + ih) * W + iw) * C + c];
+            }
+          y[((long(b) * Ho + oh) * Wo + ow) * cout + o] = acc;
+        }
+}
+
+template class Conv2d<float>;
+template class Conv2d<double>;
+template void conv2d_naive<float>(const PatchGeometry&, int, int, const float*, const float*, const float*, float*);
+template void conv2d_naive<double>(const PatchGeometry&, int, int, const double*, const double*, const double*,
+                                   double*);
+
+}  // namespace cslens::nn

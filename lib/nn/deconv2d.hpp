@@ -1,0 +1,41 @@
+// 2-D transposed convolution (PyTorch's ConvTranspose2d without output padding), channels last.
+//
+// Dimension legend: B = batch, (H, W, Cin) in, (Ho, Wo, Cout) out, k = kernel, s = stride,
+//                   p = padding, Ho = (H - 1)*s - 2p + k, K = k*k*Cout, P = H*W.
+//   y[b, h*s - p + i, w*s - p + j, o] += weight[c, i, j, o] * x[b, h, w, c]   (then + bias[o]),
+// summed over every input pixel (h, w), channel c and kernel offset (i, j) that lands inside y.
+// It is the adjoint of Conv2d's linear part over the output's geometry, so it is computed as
+// cols [K, B*P] = Wm x, then col2im into y (the image being the OUTPUT, its patch grid the input).
+// Parameters (flat, row-major): weight [Cin, k, k, Cout], then bias [Cout]; as a column-major Eigen
+// view the weight is Wm [K, Cin].
+#pragma once
+#include "nn/layer.hpp"
+#include "nn/patches.hpp"
+
+namespace cslens::nn {
+
+template <class Scalar>
+class Deconv2d final : public Layer<Scalar> {
+ public:
+  // in = (H, W, Cin); throws std::invalid_argument on bad sizes
+  Deconv2d(Shape3 in, int out_channels, int kernel, int stride, int padding);
+  std::string kind() const override { return "deconv"; }
+  Shape3 in_shape() const override { return in_; }
+  Shape3 out_shape() const override { return {g_.height, g_.width, g_.channels}; }
+  std::vector<ParamView> params() const override;
+  long fan_in() const override { return g_.patch_size(); }  // k*k*Cout, as PyTorch computes it
+  void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache) const override;
+  void backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B, const LayerCache<Scalar>& cache,
+                Scalar* dx, Scalar* dp) const override;
+
+ private:
+  Shape3 in_;
+  PatchGeometry g_;  // geometry of the OUTPUT image; its patch grid is the input (H, W)
+};
+
+// Reference: the scatter formula above as plain loops. weight row-major [Cin, k, k, Cout].
+template <class Scalar>
+void deconv2d_naive(Shape3 in, int out_channels, int kernel, int stride, int padding, int B, const Scalar* x,
+                    const Scalar* weight, const Scalar* bias, Scalar* y);
+
+}  // namespace cslens::nn

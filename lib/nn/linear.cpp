@@ -1,0 +1,50 @@
+#include "nn/linear.hpp"
+
+#include <stdexcept>
+
+#include "nn/gemm.hpp"
+
+namespace cslens::nn {
+
+template <class Scalar>
+using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+template <class Scalar>
+using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+
+template <class Scalar>
+Linear<Scalar>::Linear(Shape3 in, int out) : in_(in), m_(out) {
+  if (in.size() <= 0 || out <= 0) throw std::invalid_argument("Linear: input and output sizes must be positive");
+}
+
+template <class Scalar>
+std::vector<ParamView> Linear<Scalar>::params() const {
+  return {{"weight", 0, {m_, in_.size()}}, {"bias", in_.size() * m_, {m_}}};
+}
+
+template <class Scalar>
+void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>&) const {
+  const long n = in_.size();
+  const Scalar* Wt = p;                                 // [n, m]
+  Eigen::Map<const Vec<Scalar>> bias(p + n * m_, m_);   // [m]
+  gemm(Op::T, Op::N, m_, B, n, Wt, n, x, n, y, m_, false);  // y = W x
+  Eigen::Map<Mat<Scalar>> Y(y, m_, B);                  // [m, B]
+  Y.colwise() += bias;                                  // y += b
+}
+
+template <class Scalar>
+void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
+                              const LayerCache<Scalar>&, Scalar* dx, Scalar* dp) const {
+  const long n = in_.size();
+  const Scalar* Wt = p;                           // [n, m]
+  Eigen::Map<const Mat<Scalar>> dY(dy, m_, B);    // [m, B]
+  Eigen::Map<Vec<Scalar>> dbias(dp + n * m_, m_); // [m]
+  gemm(Op::N, Op::T, n, m_, B, x, n, dy, m_, dp, n, true);  // dL/dW' += x dy'
+  dbias += dY.rowwise().sum();                               // dL/db += sum_b dy
+  if (!dx) return;
+  gemm(Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);  // dL/dx = W' dy
+}
+
+template class Linear<float>;
+template class Linear<double>;
+
+}  // namespace cslens::nn

@@ -1,0 +1,35 @@
+// Reconstruction quality: PSNR, and whether the object survives compression (its pixel centroid,
+// found by colour, in the original and in the reconstruction).
+//
+// Dimension legend: n = frames, (H, W, 3) = frame, RGB uint8.
+//   MSE  = mean over all values of ((a - b) / 255)^2        PSNR = 10 log10(1 / MSE) dB
+//   a pixel "has colour c" when max over channels |pixel - c| <= tolerance
+//   centroid = mean (x, y) of those pixels (x = column, y = row, pixel centres at integers)
+// Rendered objects are shaded, so the scene's objects are found by chromaticity instead:
+//   chroma(p) = p / (r + g + b); a pixel belongs to palette entry k when chroma(p) is nearer to
+//   chroma(palette[k]) than to any other entry (max-norm), within `chroma_tolerance`, and its
+//   brightness r + g + b is at least `min_brightness` times that of palette[k].
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace cslens::nn {
+
+double mse_u8(const uint8_t* a, const uint8_t* b, long count);  // frames scaled to [0, 1]
+double psnr_from_mse(double mse);                               // +inf when mse == 0
+
+struct Centroid {
+  long pixels = 0;   // matching pixels
+  double x = 0, y = 0;
+};
+
+using Rgb = std::array<uint8_t, 3>;
+Centroid colour_centroid(const uint8_t* frame, int H, int W, Rgb colour, int tolerance);
+Centroid palette_centroid(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette, int target,
+                          double chroma_tolerance = 0.05, double min_brightness = 0.3);
+
+// Median of v (copied); NaN for an empty vector.
+double median(std::vector<double> v);
+
+}  // namespace cslens::nn

@@ -1,0 +1,123 @@
+#include "nn/trainer.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "core/optim.hpp"
+#include "nn/runner.hpp"
+
+namespace cslens::nn {
+
+namespace {
+
+void shuffle(std::vector<long>& v, uint64_t seed) {  // Fisher-Yates, platform independent
+  std::mt19937_64 rng(seed);
+  for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
+}
+
+}  // namespace
+
+void frames_to_float(const uint8_t* in, long count, float* out) {
+  for (long i = 0; i < count; ++i) out[i] = float(in[i]) / 255.0f;
+}
+
+void split_frames(long M, double holdout, uint64_t seed, std::vector<long>& train, std::vector<long>& held) {
+  if (!(holdout >= 0 && holdout < 1)) throw std::invalid_argument("holdout fraction must be in [0, 1)");
+  std::vector<long> all(M);
+  for (long i = 0; i < M; ++i) all[i] = i;
+  shuffle(all, seed);
+  const long nh = std::lround(holdout * double(M));
+  train.assign(all.begin(), all.end() - nh);
+  held.assign(all.end() - nh, all.end());
+}
+
+TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epochs, int threads,
+                      const TrainHooks& hooks) {
+  Cae<float> model(ck.config);
+  const long fs = model.frame_size();
+  if (long(ck.params.size()) != model.num_params())
+    throw std::invalid_argument("train_cae: params has " + std::to_string(ck.params.size()) + " values, need " +
+                                std::to_string(model.num_params()));
+  if (ck.batch < 1) throw std::invalid_argument("batch must be at least 1");
+  if (ck.frames != 0 && ck.frames != M)
+    throw std::invalid_argument("the checkpoint was trained on " + std::to_string(ck.frames) +
+                                " frames, this dataset has " + std::to_string(M));
+  ck.frames = M;
+  std::vector<long> train, held;
+  split_frames(M, ck.holdout, ck.seed, train, held);
+  if (train.empty()) throw std::invalid_argument("no training frames left after the held-out split");
+
+  CaeRunner<float> runner(model, threads);
+  Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp)
+  adam.lr = ck.lr;
+  const long P = model.num_params();
+  if (!ck.adam_m.empty()) {
+    if (long(ck.adam_m.size()) != P || long(ck.adam_v.size()) != P)
+      throw std::invalid_argument("train_cae: Adam state size differs from the parameter count");
+    adam.state.m = Eigen::Map<const Eigen::VectorXf>(ck.adam_m.data(), P);
+    adam.state.v = Eigen::Map<const Eigen::VectorXf>(ck.adam_v.data(), P);
+    adam.state.t = ck.adam_step;
+  }
+  std::vector<float> grad(static_cast<size_t>(P));                           // (P)
+  std::vector<float> x(size_t(ck.batch) * fs);                    // (B, H, W, C)
+  std::vector<float> xh;                                          // (held, H, W, C)
+  xh.resize(held.size() * fs);
+  for (size_t i = 0; i < held.size(); ++i) frames_to_float(frames + held[i] * fs, fs, xh.data() + i * fs);
+
+  TrainResult result;
+  const long nb = (long(train.size()) + ck.batch - 1) / ck.batch;
+  for (int e = ck.epochs_done(); e < epochs; ++e) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<long> order = train;
+    shuffle(order, ck.seed + 1000003ull * uint64_t(e + 1));
+    std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state
+    Eigen::Map<Eigen::VectorXf> p(params.data(), P);
+    Eigen::Map<const Eigen::VectorXf> g(grad.data(), P);
+    double sse = 0;
+    long seen = 0;
+    for (long bi = 0; bi < nb; ++bi) {
+      const long b0 = bi * ck.batch, B = std::min<long>(ck.batch, long(order.size()) - b0);
+      for (long i = 0; i < B; ++i) frames_to_float(frames + order[b0 + i] * fs, fs, x.data() + i * fs);
+      const double s = runner.loss_grad(params.data(), x.data(), int(B), grad);
+      if (!std::isfinite(s) || !g.allFinite()) {
+        result.status = TrainStatus::NonFiniteLoss;
+        result.epoch = e + 1;
+        result.batch = bi + 1;
+        result.message = "the loss became " + std::string(std::isnan(s) ? "NaN" : "infinite or its gradient not finite") +
+                         " at epoch " + std::to_string(e + 1) + ", minibatch " + std::to_string(bi + 1) +
+                         "; training stopped at the last finished epoch (" + std::to_string(ck.epochs_done()) +
+                         "); a lower learning rate may help";
+        return result;
+      }
+      adam.step(p, g);
+      sse += s;
+      seen += B;
+      if (hooks.on_batch) hooks.on_batch(e + 1, bi + 1, nb, sse / double(seen * fs));
+    }
+    EpochRecord rec;
+    rec.train_loss = sse / double(seen * fs);
+    rec.holdout_loss = held.empty() ? std::nan("")
+                                    : runner.squared_error(params.data(), xh.data(), long(held.size())) /
+                                          double(held.size() * fs);
+    rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!std::isfinite(rec.train_loss)) {
+      result.status = TrainStatus::NonFiniteLoss;
+      result.epoch = e + 1;
+      result.message = "the epoch's loss is not finite; stopped at epoch " + std::to_string(ck.epochs_done());
+      return result;
+    }
+    ck.params = params;
+    ck.adam_m.assign(adam.state.m.data(), adam.state.m.data() + P);
+    ck.adam_v.assign(adam.state.v.data(), adam.state.v.data() + P);
+    ck.adam_step = adam.state.t;
+    ck.history.push_back(rec);
+    if (hooks.on_epoch) hooks.on_epoch(ck);
+  }
+  result.epoch = ck.epochs_done();
+  result.message = "trained " + std::to_string(ck.epochs_done()) + " epochs";
+  return result;
+}
+
+}  // namespace cslens::nn

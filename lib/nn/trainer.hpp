@@ -1,0 +1,48 @@
+// Training the CAE: shuffled minibatches, Adam, a held-out split, one checkpoint per epoch.
+//
+// Dimension legend: M = frames in the dataset, (H, W, C) = frame, B = minibatch.
+// The split and every epoch's order come from the seed alone (mt19937_64), so a run resumed
+// after epoch e continues exactly as the uninterrupted run would, for the same thread count:
+//   split    : frames shuffled with seed; the last round(holdout * M) are held out
+//   epoch e  : the training frames shuffled with seed + 1000003 (e + 1); minibatches of B in
+//              that order, the last one smaller when B does not divide the count
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "nn/checkpoint.hpp"
+
+namespace cslens::nn {
+
+enum class TrainStatus { Completed, NonFiniteLoss };
+
+struct TrainResult {
+  TrainStatus status = TrainStatus::Completed;
+  int epoch = 0;       // the epoch that was running when training stopped (1-based)
+  long batch = 0;      // the minibatch of that epoch (1-based), NonFiniteLoss only
+  std::string message; // what happened, for the user
+};
+
+struct TrainHooks {
+  // After every minibatch: done and total minibatches of this epoch, running mean loss.
+  std::function<void(int epoch, long done, long total, double loss)> on_batch;
+  // After every finished epoch, with the state to store (the CLI writes the checkpoint here).
+  std::function<void(const CaeCheckpoint&)> on_epoch;
+};
+
+// The split of frame indices [0, M) into training and held-out frames (see above).
+void split_frames(long M, double holdout, uint64_t seed, std::vector<long>& train, std::vector<long>& held);
+
+// Continues `ck` (fresh: empty history and params from init_params) on frames (M, H, W, C) uint8 up
+// to `epochs` epochs in total. Throws std::invalid_argument for caller mistakes (frame count that
+// differs from ck.frames, bad batch or threads); a NaN or infinite loss returns NonFiniteLoss with
+// `ck` left at the last finished epoch.
+TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epochs, int threads,
+                      const TrainHooks& hooks = {});
+
+// Frames uint8 (n, H, W, C) -> float in [0, 1]: x = float(v) / 255 (a division, as numpy does it).
+void frames_to_float(const uint8_t* in, long count, float* out);
+
+}  // namespace cslens::nn

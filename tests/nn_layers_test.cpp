@@ -1,0 +1,229 @@
+// Tests of lib/nn's kernels and layers: im2col / col2im and GEMM against their naive references,
+// convolution and transposed convolution against the formula loops, and finite-difference
+// gradient checks (core check_gradient, in double) of every layer, activation and the loss, with
+// odd shapes and strides / paddings that do not divide the image evenly.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/gradcheck.hpp"
+#include "nn/activation.hpp"
+#include "nn/conv2d.hpp"
+#include "nn/deconv2d.hpp"
+#include "nn/gemm.hpp"
+#include "nn/linear.hpp"
+#include "nn/loss.hpp"
+#include "nn/patches.hpp"
+
+using namespace cslens;
+using namespace cslens::nn;
+
+namespace {
+
+template <class S>
+std::vector<S> random_vec(size_t n, unsigned seed, double lo = -1, double hi = 1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<S> v(n);
+  for (auto& x : v) x = S(u(rng));
+  return v;
+}
+
+double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double m = 0;
+  for (size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+// (H, W, C, k, s, p): odd sizes, strides that do not divide, padding 0..k-1
+const PatchGeometry kGeometries[] = {
+    {7, 5, 3, 3, 2, 1}, {6, 9, 2, 4, 3, 2}, {5, 5, 1, 2, 1, 0}, {8, 6, 4, 4, 2, 1}, {9, 7, 3, 5, 2, 4},
+};
+
+}  // namespace
+
+TEST(Patches, Im2colMatchesNaiveLoop) {
+  for (const auto& g : kGeometries) {
+    const int B = 3;
+    auto x = random_vec<double>(size_t(B * g.image_size()), 1);
+    std::vector<double> fast(size_t(g.patch_size() * B * g.patches()), -7), ref(fast.size(), 5);
+    im2col(g, B, x.data(), fast.data());
+    im2col_naive(g, B, x.data(), ref.data());
+    EXPECT_EQ(fast, ref) << "geometry " << g.height << "x" << g.width << " k" << g.kernel << " s" << g.stride;
+  }
+}
+
+TEST(Patches, Col2imMatchesNaiveAndIsTheAdjoint) {
+  for (const auto& g : kGeometries) {
+    const int B = 2;
+    auto cols = random_vec<double>(size_t(g.patch_size() * B * g.patches()), 2);
+    auto x = random_vec<double>(size_t(B * g.image_size()), 3);
+    std::vector<double> fast(x.size(), 0.5), ref(x.size(), 0.5);  // col2im accumulates
+    col2im(g, B, cols.data(), fast.data());
+    col2im_naive(g, B, cols.data(), ref.data());
+    EXPECT_LT(max_abs_diff(fast, ref), 1e-12);
+    // <im2col(x), cols> == <x, col2im(cols)>
+    std::vector<double> px(cols.size()), back(x.size(), 0.0);
+    im2col(g, B, x.data(), px.data());
+    col2im(g, B, cols.data(), back.data());
+    double lhs = 0, rhs = 0;
+    for (size_t i = 0; i < cols.size(); ++i) lhs += px[i] * cols[i];
+    for (size_t i = 0; i < x.size(); ++i) rhs += x[i] * back[i];
+    EXPECT_NEAR(lhs, rhs, 1e-9 * std::max(1.0, std::abs(lhs)));
+  }
+}
+
+TEST(Patches, RefusesKernelsThatDoNotFit) {
+  EXPECT_THROW((PatchGeometry{2, 2, 1, 5, 1, 1}.validate("t")), std::invalid_argument);
+  EXPECT_THROW((PatchGeometry{4, 4, 1, 3, 0, 1}.validate("t")), std::invalid_argument);
+  EXPECT_THROW((PatchGeometry{4, 4, 1, 3, 1, 3}.validate("t")), std::invalid_argument);
+}
+
+template <class S>
+void check_gemm(double tol) {
+  const long M = 37, N = 29, K = 53;
+  for (Op oa : {Op::N, Op::T})
+    for (Op ob : {Op::N, Op::T})
+      for (bool acc : {false, true}) {
+        const long lda = (oa == Op::N ? M : K) + 3, ldb = (ob == Op::N ? K : N) + 2, ldc = M + 1;
+        auto A = random_vec<S>(size_t(lda * (oa == Op::N ? K : M)), 4);
+        auto B = random_vec<S>(size_t(ldb * (ob == Op::N ? N : K)), 5);
+        auto C = random_vec<S>(size_t(ldc * N), 6), R = C;
+        gemm(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, C.data(), ldc, acc);
+        gemm_naive(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, R.data(), ldc, acc);
+        double err = 0;
+        for (long j = 0; j < N; ++j)
+          for (long i = 0; i < M; ++i) err = std::max(err, double(std::abs(C[i + j * ldc] - R[i + j * ldc])));
+        EXPECT_LT(err, tol) << "op " << int(oa) << int(ob) << " accumulate " << acc;
+      }
+}
+
+TEST(Gemm, FloatMatchesNaiveLoop) { check_gemm<float>(2e-4); }
+TEST(Gemm, DoubleMatchesNaiveLoop) { check_gemm<double>(1e-12); }
+
+TEST(Conv2d, ForwardMatchesFormulaLoops) {
+  for (const auto& g : kGeometries) {
+    const int B = 2, cout = 5;
+    Conv2d<double> conv(g, cout);
+    auto p = random_vec<double>(size_t(conv.num_params()), 7);
+    auto x = random_vec<double>(size_t(B * g.image_size()), 8);
+    std::vector<double> y(size_t(B * conv.out_shape().size())), ref(y.size());
+    LayerCache<double> cache;
+    conv.forward(p.data(), x.data(), B, y.data(), cache);
+    const long wsize = cout * g.patch_size();
+    conv2d_naive(g, cout, B, x.data(), p.data(), p.data() + wsize, ref.data());
+    EXPECT_LT(max_abs_diff(y, ref), 1e-12);
+  }
+}
+
+TEST(Deconv2d, ForwardMatchesScatterLoops) {
+  for (Shape3 in : {Shape3{3, 4, 2}, Shape3{5, 3, 3}, Shape3{6, 8, 4}})
+    for (auto [k, s, p] : {std::tuple{4, 2, 1}, {3, 2, 0}, {3, 3, 2}, {2, 1, 1}}) {
+      const int B = 2, cout = 3;
+      Deconv2d<double> dc(in, cout, k, s, p);
+      auto w = random_vec<double>(size_t(dc.num_params()), 9);
+      auto x = random_vec<double>(size_t(B * in.size()), 10);
+      std::vector<double> y(size_t(B * dc.out_shape().size())), ref(y.size());
+      LayerCache<double> cache;
+      dc.forward(w.data(), x.data(), B, y.data(), cache);
+      deconv2d_naive(in, cout, k, s, p, B, x.data(), w.data(), w.data() + long(in.c) * k * k * cout, ref.data());
+      EXPECT_LT(max_abs_diff(y, ref), 1e-12) << "in " << in.str() << " k" << k << " s" << s << " p" << p;
+    }
+}
+
+// Loss L = sum_e r_e y_e with fixed random r, so dL/dy = r; checks dL/dp and dL/dx of a layer.
+void gradcheck_layer(const Layer<double>& l, int B, unsigned seed) {
+  const long P = l.num_params(), nin = B * l.in_shape().size(), nout = B * l.out_shape().size();
+  auto p0 = random_vec<double>(size_t(P), seed);
+  auto x0 = random_vec<double>(size_t(nin), seed + 1);
+  auto r = random_vec<double>(size_t(nout), seed + 2);
+  auto loss = [&](const double* p, const double* x) {
+    std::vector<double> y(static_cast<size_t>(nout));
+    LayerCache<double> c;
+    l.forward(p, x, B, y.data(), c);
+    double s = 0;
+    for (long i = 0; i < nout; ++i) s += r[i] * y[i];
+    return s;
+  };
+  std::vector<double> y(static_cast<size_t>(nout)), dp(static_cast<size_t>(P), 0.25), dx(static_cast<size_t>(nin));
+  LayerCache<double> cache;
+  l.forward(p0.data(), x0.data(), B, y.data(), cache);
+  l.backward(p0.data(), x0.data(), r.data(), B, cache, dx.data(), dp.data());
+  for (auto& v : dp) v -= 0.25;  // backward accumulates onto what was there
+  Eigen::VectorXd pv = Eigen::Map<Eigen::VectorXd>(p0.data(), P), xv = Eigen::Map<Eigen::VectorXd>(x0.data(), nin);
+  auto rp = check_gradient([&](const Eigen::VectorXd& q) { return loss(q.data(), x0.data()); }, pv,
+                           Eigen::Map<Eigen::VectorXd>(dp.data(), P), 1e-6, 300);
+  EXPECT_LT(rp.max_rel_error, 1e-7) << l.kind() << " dL/dp at " << rp.worst << ": " << rp.analytic << " vs "
+                                    << rp.numeric;
+  auto rx = check_gradient([&](const Eigen::VectorXd& q) { return loss(p0.data(), q.data()); }, xv,
+                           Eigen::Map<Eigen::VectorXd>(dx.data(), nin), 1e-6, 300);
+  EXPECT_LT(rx.max_rel_error, 1e-7) << l.kind() << " dL/dx at " << rx.worst;
+}
+
+TEST(GradCheck, Conv2dOddShapes) {
+  unsigned seed = 20;
+  for (const auto& g : kGeometries) gradcheck_layer(Conv2d<double>(g, 3), 2, seed += 3);
+}
+
+TEST(GradCheck, Deconv2dOddShapes) {
+  gradcheck_layer(Deconv2d<double>({3, 4, 2}, 3, 4, 2, 1), 2, 40);
+  gradcheck_layer(Deconv2d<double>({5, 3, 3}, 2, 3, 3, 2), 2, 43);
+  gradcheck_layer(Deconv2d<double>({4, 5, 1}, 4, 3, 2, 0), 3, 46);
+}
+
+TEST(GradCheck, Linear) {
+  gradcheck_layer(Linear<double>({3, 2, 5}, 7), 3, 50);
+  gradcheck_layer(Linear<double>({1, 1, 11}, 4), 1, 53);
+}
+
+TEST(GradCheck, Activations) {
+  for (Activation a : {Activation::Identity, Activation::Relu, Activation::Tanh, Activation::Sigmoid}) {
+    const long n = 37;
+    auto z0 = random_vec<double>(size_t(n), 60, -2, 2);
+    for (auto& z : z0)
+      if (std::abs(z) < 1e-3) z = 0.5;  // keep ReLU away from its kink
+    auto r = random_vec<double>(size_t(n), 61);
+    auto loss = [&](const Eigen::VectorXd& z) {
+      std::vector<double> y(z.data(), z.data() + n);
+      activation_forward(a, y.data(), n);
+      double s = 0;
+      for (long i = 0; i < n; ++i) s += r[i] * y[i];
+      return s;
+    };
+    std::vector<double> y = z0, dz(static_cast<size_t>(n));
+    activation_forward(a, y.data(), n);
+    activation_backward(a, y.data(), r.data(), dz.data(), n);
+    auto res = check_gradient(loss, Eigen::Map<Eigen::VectorXd>(z0.data(), n), Eigen::Map<Eigen::VectorXd>(dz.data(), n));
+    EXPECT_LT(res.max_rel_error, 1e-8) << activation_name(a);
+  }
+  EXPECT_EQ(activation_from_name("tanh"), Activation::Tanh);
+  EXPECT_THROW(activation_from_name("gelu"), std::invalid_argument);
+}
+
+TEST(GradCheck, MeanSquaredError) {
+  const long n = 23, N = 46;  // N: the whole batch the mean is over
+  auto y0 = random_vec<double>(size_t(n), 70), t = random_vec<double>(size_t(n), 71);
+  std::vector<double> dy(static_cast<size_t>(n));
+  const double sse = mse_backward(y0.data(), t.data(), n, N, dy.data());
+  EXPECT_NEAR(sse, squared_error_of(y0.data(), t.data(), n), 1e-12);
+  auto loss = [&](const Eigen::VectorXd& y) { return squared_error_of(y.data(), t.data(), n) / double(N); };
+  auto res = check_gradient(loss, Eigen::Map<Eigen::VectorXd>(y0.data(), n), Eigen::Map<Eigen::VectorXd>(dy.data(), n));
+  EXPECT_LT(res.max_rel_error, 1e-8);
+}
+
+TEST(Layers, FloatMatchesDouble) {
+  // The float instantiation (used for training) agrees with the double one to float precision.
+  const PatchGeometry g{9, 7, 3, 4, 2, 1};
+  Conv2d<float> cf(g, 6);
+  Conv2d<double> cd(g, 6);
+  auto pd = random_vec<double>(size_t(cd.num_params()), 80), xd = random_vec<double>(size_t(2 * g.image_size()), 81);
+  std::vector<float> pf(pd.begin(), pd.end()), xf(xd.begin(), xd.end());
+  std::vector<float> yf(size_t(2 * cf.out_shape().size()));
+  std::vector<double> yd(yf.size());
+  LayerCache<float> c1;
+  LayerCache<double> c2;
+  cf.forward(pf.data(), xf.data(), 2, yf.data(), c1);
+  cd.forward(pd.data(), xd.data(), 2, yd.data(), c2);
+  for (size_t i = 0; i < yf.size(); ++i) EXPECT_NEAR(yf[i], yd[i], 1e-5);
+}
