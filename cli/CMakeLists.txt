@@ -2,10 +2,25 @@
 add_executable(cslens
   main.cpp
   cmd_simulate.cpp
+  cmd_execute.cpp
   cmd_train_mtrnn.cpp
   cmd_recognize.cpp
   cmd_generate.cpp
+  points_input.cpp
+  cluster_run.cpp
+  cmd_pca.cpp
+  cmd_cluster.cpp
+  cmd_score.cpp
+  cmd_place.cpp
+  cmd_report.cpp
+  cmd_train_cae.cpp
+  cmd_encode.cpp
+  cmd_decode.cpp
+  cmd_figures.cpp
+  cmd_frames.cpp
 )
-target_link_libraries(cslens PRIVATE cslens_core cslens_world cslens_render CLI11::CLI11 cslens_warnings)
+target_link_libraries(cslens PRIVATE cslens_core cslens_analysis cslens_world cslens_render CLI11::CLI11 cslens_warnings)
 target_link_libraries(cslens PRIVATE cslens_mtrnn)
+target_link_libraries(cslens PRIVATE cslens_nn OpenCV::imgcodecs OpenCV::imgproc)
+target_link_libraries(cslens PRIVATE cslens_figures)
 install(TARGETS cslens RUNTIME DESTINATION bin)

@@ -6,9 +6,20 @@
 namespace cslens::cli {
 
 void add_simulate(CLI::App& app);
+void add_execute(CLI::App& app);   // world: cmd_execute.cpp
 void add_train_mtrnn(CLI::App& app);
 void add_recognize(CLI::App& app);
 void add_generate(CLI::App& app);
+void add_pca(CLI::App& app);      // analysis: cmd_pca.cpp
+void add_cluster(CLI::App& app);  // analysis: cmd_cluster.cpp
+void add_score(CLI::App& app);    // analysis: cmd_score.cpp
+void add_place(CLI::App& app);    // analysis: cmd_place.cpp
+void add_report(CLI::App& app);   // analysis: cmd_report.cpp
+void add_train_cae(CLI::App& app);  // CAE: cmd_train_cae.cpp
+void add_encode(CLI::App& app);     // CAE: cmd_encode.cpp
+void add_decode(CLI::App& app);     // CAE: cmd_decode.cpp
+void add_figures(CLI::App& app);    // figures: cmd_figures.cpp
+void add_frames(CLI::App& app);     // figures: cmd_frames.cpp
 
 
 }  // namespace cslens::cli

@@ -9,9 +9,20 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "cslens 0.1.0");
   cslens::cli::add_simulate(app);
+  cslens::cli::add_execute(app);
   cslens::cli::add_train_mtrnn(app);
   cslens::cli::add_recognize(app);
   cslens::cli::add_generate(app);
+  cslens::cli::add_pca(app);
+  cslens::cli::add_cluster(app);
+  cslens::cli::add_score(app);
+  cslens::cli::add_place(app);
+  cslens::cli::add_report(app);
+  cslens::cli::add_train_cae(app);
+  cslens::cli::add_encode(app);
+  cslens::cli::add_decode(app);
+  cslens::cli::add_figures(app);
+  cslens::cli::add_frames(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

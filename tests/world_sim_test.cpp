@@ -9,7 +9,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "core/dataset.hpp"
+#include "core/h5.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
 #include "world/trajectory.hpp"
@@ -33,15 +36,18 @@ std::string tmpdir(const std::string& name) {
   return d.string();
 }
 
-int run_cli(const std::string& args, std::string* err = nullptr) {
-  std::string errfile = tmpdir("cli") + "/stderr.txt";
-  int rc = std::system((std::string(CSLENS_CLI) + " " + args + " > /dev/null 2> " + errfile).c_str());
-  if (err) {
-    std::ifstream in(errfile);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    *err = ss.str();
-  }
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int run_cli(const std::string& args, std::string* err = nullptr, std::string* out = nullptr) {
+  std::string errfile = tmpdir("cli") + "/stderr.txt", outfile = tmpdir("cli") + "/stdout.txt";
+  int rc = std::system((std::string(CSLENS_CLI) + " " + args + " > " + outfile + " 2> " + errfile).c_str());
+  if (err) *err = slurp(errfile);
+  if (out) *out = slurp(outfile);
   return WEXITSTATUS(rc);
 }
 
@@ -149,4 +155,44 @@ TEST(Simulation, SeededJitterMovesTheObjectDeterministically) {
   render::Renderer cam(c.camera.width, c.camera.height, 1);
   Recording r = record_task(c, robot, cam, t);
   EXPECT_NEAR(r.pose[0], c.object_position.x() + placement_offset(c, t).x(), 1e-3);
+}
+
+// `cslens execute` plays joint angles from a generated.h5 (here: the recorded pull of box X,
+// written in the generation layout) and reports the effect the physics gives.
+TEST(Cli, ExecutePlaysJointAnglesAndMeasuresTheEffect) {
+  const WorldConfig& c = default_config();
+  Robot robot = Robot::nextage();
+  render::Renderer cam(c.camera.width, c.camera.height, 1);
+  Recording r = record_task(c, robot, cam, {"unknown rake", "box X", "pull low"});
+  std::string dir = tmpdir("execute");
+  {
+    H5::H5File f = h5::create(dir + "/generated.h5");
+    h5::write_format(f, "cslens-generation", 1);
+    h5::write_strings(f, "names", {"A_X"});
+    h5::write<float>(f, "joints", r.joints.data(), {1, hsize_t(c.steps), 6});
+  }
+  std::string out;
+  ASSERT_EQ(run_cli("execute --json --generated " + dir + "/generated.h5 --out " + dir + "/executed.h5", nullptr, &out), 0);
+  auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["executed"][0]["effect"], "slides toward");
+  EXPECT_EQ(j["executed"][0]["object"], "box X");
+  EXPECT_LT(j["executed"][0]["dx_m"].get<double>(), -0.03);
+  Dataset d = read_dataset(dir + "/executed.h5");
+  EXPECT_EQ(d.kind, "execution");
+  EXPECT_EQ(d.N, 1);
+  EXPECT_EQ(d.labels.effect[0], "slides toward");
+  // The same motion with the stick passes over the box.
+  ASSERT_EQ(run_cli("execute --json --tool stick --generated " + dir + "/generated.h5", nullptr, &out), 0);
+  EXPECT_EQ(nlohmann::json::parse(out)["executed"][0]["effect"], "does not move");
+  // Bad input: a wrong shape and an unknown name are refused with messages.
+  {
+    H5::H5File f = h5::create(dir + "/bad.h5");
+    std::vector<float> z(10 * 5, 0.f);
+    h5::write<float>(f, "joints", z.data(), {1, 10, 5});
+  }
+  std::string err;
+  EXPECT_NE(run_cli("execute --generated " + dir + "/bad.h5 --tool rake --object ball", &err), 0);
+  EXPECT_NE(err.find("expected [B, T, 6]"), std::string::npos) << err;
+  EXPECT_NE(run_cli("execute --generated " + dir + "/generated.h5 --name A_Z", &err), 0);
+  EXPECT_NE(err.find("A_Z is not in"), std::string::npos) << err;
 }

@@ -1,0 +1,133 @@
+// cslens execute: play generated joint angles in the world with a tool and an object, and report
+// the effect the physics produces (as the paper ran its generated motions on the robot).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "core/dataset.hpp"
+#include "core/h5.hpp"
+#include "world/config.hpp"
+#include "world/simulate.hpp"
+
+namespace cslens::cli {
+
+namespace {
+
+struct ExecuteOptions {
+  std::string generated, out, config, tool, object;
+  std::vector<std::string> names;
+  bool json = false;
+};
+
+struct Motions {
+  std::vector<std::string> names;        // (B)
+  std::vector<float> joints;             // (B, T, 6) radians
+  int B = 0, T = 0;
+};
+
+// Reads joint angles from generated.h5 (/joints, /names) or recognized.h5 (/generated/joints,
+// /experiments/name).
+Motions read_motions(const std::string& path) {
+  H5::H5File f = h5::open_read(path);
+  Motions m;
+  std::string jpath = h5::exists(f, "joints") ? "joints" : "generated/joints";
+  std::string npath = h5::exists(f, "names") ? "names" : "experiments/name";
+  if (!h5::exists(f, jpath))
+    throw std::runtime_error(path + ": no /joints or /generated/joints (make it with cslens generate or cslens recognize)");
+  h5::Shape s;
+  m.joints = h5::read<float>(f, jpath, &s);
+  if (s.size() != 3 || s[2] != 6)
+    throw std::runtime_error(path + ": /" + jpath + " has shape " + h5::shape_str(s) + ", expected [B, T, 6]");
+  m.B = int(s[0]);
+  m.T = int(s[1]);
+  m.names = h5::exists(f, npath) ? h5::read_strings(f, npath) : std::vector<std::string>{};
+  if (int(m.names.size()) != m.B) {
+    m.names.clear();
+    for (int b = 0; b < m.B; ++b) m.names.push_back("sequence " + std::to_string(b));
+  }
+  for (float v : m.joints)
+    if (!std::isfinite(v)) throw std::runtime_error(path + ": /" + jpath + " holds NaN or infinite joint angles");
+  return m;
+}
+
+void run(const ExecuteOptions& o) {
+  world::WorldConfig c = world::load_config(o.config);
+  Motions m = read_motions(o.generated);
+  std::vector<int> pick;
+  if (o.names.empty()) {
+    for (int b = 0; b < m.B; ++b) pick.push_back(b);
+  } else {
+    for (auto& n : o.names) {
+      auto it = std::find(m.names.begin(), m.names.end(), n);
+      if (it == m.names.end()) {
+        std::string known;
+        for (auto& k : m.names) known += (known.empty() ? "" : ", ") + k;
+        throw std::invalid_argument("--name " + n + " is not in " + o.generated + " (it holds: " + known + ")");
+      }
+      pick.push_back(int(it - m.names.begin()));
+    }
+  }
+  Dataset d;
+  d.kind = "execution";
+  d.T = m.T;
+  d.H = c.camera.height;
+  d.W = c.camera.width;
+  d.dt = c.dt;
+  d.seed = c.seed;
+  d.config_json = c.json;
+  nlohmann::json results = nlohmann::json::array();
+  c.steps = m.T;
+  for (int b : pick) {
+    // The tool and object: given, or those of the evaluation experiment of that name.
+    std::string tool = o.tool, object = o.object;
+    for (auto& e : c.experiments)
+      if (e.name == m.names[b]) {
+        if (tool.empty()) tool = c.eval_tool.name;
+        if (object.empty()) object = e.object;
+      }
+    if (tool.empty() || object.empty())
+      throw std::invalid_argument("sequence '" + m.names[b] + "' is not an experiment of the world config: give --tool and --object");
+    std::vector<world::Joints> frames(m.T);
+    for (int t = 0; t < m.T; ++t)
+      for (int j = 0; j < 6; ++j) frames[t][j] = m.joints[(size_t(b) * m.T + t) * 6 + j];
+    world::Recording r = world::execute_frames(c, tool, object, frames);
+    d.images.insert(d.images.end(), r.images.begin(), r.images.end());
+    d.joints.insert(d.joints.end(), r.joints.begin(), r.joints.end());
+    d.object_pose.insert(d.object_pose.end(), r.pose.begin(), r.pose.end());
+    d.labels.tool.push_back(tool);
+    d.labels.object.push_back(object);
+    d.labels.action.push_back("executed");
+    d.labels.effect.push_back(r.effect.effect);
+    d.labels.name.push_back(m.names[b]);
+    ++d.N;
+    results.push_back({{"name", m.names[b]}, {"tool", tool}, {"object", object}, {"effect", r.effect.effect},
+                       {"dx_m", r.effect.dx}, {"dy_m", r.effect.dy}, {"tilt_deg", r.effect.tilt_deg}});
+    if (!o.json)
+      std::printf("%-10s %-14s %-10s -> %-16s dx %6.1f cm  dy %6.1f cm  tilt %3.0f deg\n", m.names[b].c_str(),
+                  tool.c_str(), object.c_str(), r.effect.effect.c_str(), r.effect.dx * 100, r.effect.dy * 100,
+                  r.effect.tilt_deg);
+  }
+  if (!o.out.empty()) write_dataset(o.out, d);
+  if (o.json) std::printf("%s\n", nlohmann::json{{"executed", results}, {"out", o.out}}.dump().c_str());
+  else if (!o.out.empty()) std::printf("wrote %s\n", o.out.c_str());
+}
+
+}  // namespace
+
+void add_execute(CLI::App& app) {
+  auto o = std::make_shared<ExecuteOptions>();
+  auto* c = app.add_subcommand("execute", "Play generated joint angles in the world and measure the effect");
+  c->add_option("--generated", o->generated, "generated.h5 (cslens generate) or recognized.h5 (cslens recognize)")
+      ->required()->check(CLI::ExistingFile);
+  c->add_option("--name", o->names, "sequence to play (repeatable; default: all)");
+  c->add_option("--tool", o->tool, "tool to hold (default: the evaluation tool for an experiment)");
+  c->add_option("--object", o->object, "object on the table (default: the experiment's object)");
+  c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
+  c->add_option("--out", o->out, "executed.h5: the recording, in the dataset layout (kind 'execution')");
+  c->add_flag("--json", o->json, "Print one JSON object");
+  c->callback([o] { run(*o); });
+}
+
+}  // namespace cslens::cli
