@@ -8,12 +8,20 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <ctime>
 
 #include "mtrnn/recognition.hpp"
 #include "mtrnn/trainer.hpp"
 
 using namespace cslens::mtrnn;
 using Clock = std::chrono::steady_clock;
+
+// CPU time of this process: robust to other processes sharing the cores, unlike wall time.
+static double cpu_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 int main(int argc, char** argv) {
   long iterations = 1000, warmup = 20, rec_iterations = 300;
@@ -37,13 +45,16 @@ int main(int argc, char** argv) {
   Trainer tr(arch, cfg, teacher, B, T);
   for (long i = 0; i < warmup; ++i) tr.step();
   const auto t0 = Clock::now();
+  const double c0 = cpu_seconds();
   double last = 0;
   for (long i = 0; i < iterations; ++i) last = tr.step().loss;
   const double dt = std::chrono::duration<double>(Clock::now() - t0).count() / double(iterations);
+  const double dc = (cpu_seconds() - c0) / double(iterations);
   std::printf("{\"impl\": \"cslens\", \"what\": \"train\", \"scalar\": \"float32\", \"threads\": 1, \"sequences\": %d, "
               "\"steps\": %d, \"iterations\": %ld, \"seconds_per_iteration\": %.6g, \"iterations_per_second\": %.6g, "
-              "\"minutes_for_150000\": %.4g, \"final_loss\": %.6g}\n",
-              B, T, iterations, dt, 1.0 / dt, dt * 150000 / 60, last);
+              "\"minutes_for_150000\": %.4g, \"cpu_seconds_per_iteration\": %.6g, \"cpu_minutes_for_150000\": %.4g, "
+              "\"final_loss\": %.6g}\n",
+              B, T, iterations, dt, 1.0 / dt, dt * 150000 / 60, dc, dc * 150000 / 60, last);
 
   // Recognition: E tasks x R restarts batched, weights frozen, Cs(0) only.
   RecognitionTask task;
@@ -56,10 +67,12 @@ int main(int argc, char** argv) {
   rc.restarts = R;
   MatR<float> cand = tr.cs0();
   const auto t1 = Clock::now();
+  const double c1 = cpu_seconds();
   recognize(arch, tr.params(), task, cand, rc);
   const double dr = std::chrono::duration<double>(Clock::now() - t1).count() / double(rec_iterations);
+  const double dcr = (cpu_seconds() - c1) / double(rec_iterations);
   std::printf("{\"impl\": \"cslens\", \"what\": \"recognition\", \"tasks\": %d, \"restarts\": %d, \"iterations\": %ld, "
-              "\"seconds_per_iteration\": %.6g, \"iterations_per_second\": %.6g}\n",
-              E, R, rec_iterations, dr, 1.0 / dr);
+              "\"seconds_per_iteration\": %.6g, \"iterations_per_second\": %.6g, \"cpu_seconds_per_iteration\": %.6g}\n",
+              E, R, rec_iterations, dr, 1.0 / dr, dcr);
   return 0;
 }

@@ -180,8 +180,10 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
       dZs.array() = ws.dU.array().rowwise() * inv.array();
     }
     if constexpr (std::is_same_v<S, float>) {              // dE/dx(s) = dE/dZ(s) W
+      // Only the inputs that are fed back need their gradient: the IO columns only when a < 1.
+      const long first = (s >= 2 && feedback != S(0)) ? 0 : IO;
       ws.dX.setZero();
-      kernel::gemm_nn_acc(int(B), int(N), int(N), dZs.data(), N, W.data(), N, ws.dX.data(), N);
+      kernel::gemm_nn_acc(int(B), int(N - first), int(N), dZs.data(), N, W.data() + first, N, ws.dX.data() + first, N);
     } else {
       ws.dX.noalias() = dZs * W;
     }
