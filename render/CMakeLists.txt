@@ -3,7 +3,12 @@ add_library(cslens_render
   composite.cpp
   renderer.cpp
   scene.cpp
+  palette.cpp
+  plot.cpp
+  text.cpp
+  overlay.cpp
+  frame_grid.cpp
 )
 target_include_directories(cslens_render PUBLIC ${PROJECT_SOURCE_DIR})
 # Link OSMesa alone for GL: linking -lGL first gives blank images.
-target_link_libraries(cslens_render PUBLIC Eigen3::Eigen OpenCV::core PRIVATE cslens_core OpenCV::imgproc OpenCV::imgcodecs PkgConfig::OSMESA cslens_warnings)
+target_link_libraries(cslens_render PUBLIC Eigen3::Eigen OpenCV::core PRIVATE cslens_core OpenCV::imgproc OpenCV::imgcodecs PkgConfig::OSMESA PkgConfig::PLPLOT cslens_warnings)

@@ -1,0 +1,72 @@
+// Fig. 5: joint angles through time, rescaled per joint to [-1, 1] with the training set's range:
+//   s = -1 + 2 (q - lo_d) / (hi_d - lo_d)      (hi_d == lo_d -> s = 0)
+#include <stdexcept>
+
+#include "figures/csv.hpp"
+#include "figures/figures.hpp"
+#include "render/plot.hpp"
+
+namespace cslens::figures {
+
+std::vector<std::string> fig5_joint_angles(const JointAnglesData& d, const Output& out, const std::string& stem) {
+  const size_t n = size_t(d.T) * d.D;
+  if (d.T < 2 || d.D < 1 || d.trained.size() != n || (!d.generated.empty() && d.generated.size() != n) ||
+      d.lo.size() != size_t(d.D) || d.hi.size() != size_t(d.D))
+    throw std::invalid_argument("fig5: expected trained (and generated) joints of " + std::to_string(d.T) + " x " +
+                                std::to_string(d.D) + " and per-joint bounds of " + std::to_string(d.D));
+  auto rescale = [&](float q, int j) {
+    const double r = double(d.hi[j]) - d.lo[j];
+    return r > 0 ? -1.0 + 2.0 * (q - d.lo[j]) / r : 0.0;
+  };
+  render::Panel p;
+  p.xlabel = "time step (" + num(d.dt) + " s each)";
+  p.ylabel = "joint angle, rescaled";
+  p.x = {0, double(d.T - 1)};
+  p.y = {-1.15, 1.15};
+  std::vector<std::string> header{"t"};
+  for (int j = 0; j < d.D; ++j) header.push_back("trained_j" + std::to_string(j + 1));
+  if (!d.generated.empty())
+    for (int j = 0; j < d.D; ++j) header.push_back("generated_j" + std::to_string(j + 1));
+  Csv csv(header);
+  std::vector<std::vector<double>> tr(d.D), ge(d.D);
+  for (int t = 0; t < d.T; ++t) {
+    std::vector<std::string> row{num(t)};
+    for (int j = 0; j < d.D; ++j) tr[j].push_back(rescale(d.trained[size_t(t) * d.D + j], j)), row.push_back(num(tr[j].back()));
+    if (!d.generated.empty())
+      for (int j = 0; j < d.D; ++j)
+        ge[j].push_back(rescale(d.generated[size_t(t) * d.D + j], j)), row.push_back(num(ge[j].back()));
+    csv.row(row);
+  }
+  std::vector<double> ts(d.T);
+  for (int t = 0; t < d.T; ++t) ts[t] = t;
+  for (int j = 0; j < d.D; ++j) {
+    render::Series s;
+    s.x = ts, s.y = tr[j], s.colour = render::joint_colour(j), s.line = render::LineStyle::Dotted, s.line_width = 2.2;
+    s.label = "joint " + std::to_string(j + 1);
+    if (!d.generated.empty()) {
+      render::Series g = s;
+      g.y = ge[j], g.line = render::LineStyle::Solid, g.line_width = 2.0;
+      p.series.push_back(g);  // the solid line carries the joint's legend entry
+      s.label.clear();
+    }
+    p.series.push_back(s);
+  }
+  // Style key in black: which line is which source.
+  render::Series key;
+  key.colour = render::kInk;
+  key.line = render::LineStyle::Dotted, key.label = d.trained_label + " (dotted)";
+  p.series.push_back(key);
+  if (!d.generated.empty()) key.line = render::LineStyle::Solid, key.label = d.generated_label + " (solid)", p.series.push_back(key);
+
+  render::Figure f;
+  f.width = 1100, f.height = 620;
+  f.title = d.title;
+  f.panels = {p};
+  std::vector<std::string> files{out.path(stem, ".png"), out.path(stem, ".csv")};
+  render::draw(f, files[0]);
+  if (out.svg) render::draw(f, out.path(stem, ".svg")), files.push_back(out.path(stem, ".svg"));
+  csv.write(files[1]);
+  return files;
+}
+
+}  // namespace cslens::figures

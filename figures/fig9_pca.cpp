@@ -1,0 +1,171 @@
+// Fig. 9: PCA of the learned Cs(0) of the training tasks (the paper: the 16 pull tasks, PC1, PC4,
+// PC6), colour by action, marker by tool, the recognised Cs(0) of the experiments projected on
+// the same axes. Also the three 2-D projections and a scree plot. PCA: analysis/pca.hpp.
+#include <cstdio>
+#include <map>
+#include <stdexcept>
+
+#include "analysis/pca.hpp"
+#include "figures/csv.hpp"
+#include "figures/figures.hpp"
+#include "render/plot.hpp"
+
+namespace cslens::figures {
+namespace {
+
+std::vector<int> selected(const LatentData& d, bool pull_only) {
+  std::vector<int> idx;
+  for (int i = 0; i < int(d.trained.rows()); ++i)
+    if (!pull_only || d.action[i].rfind("pull", 0) == 0) idx.push_back(i);
+  if (idx.size() < 2)
+    throw std::invalid_argument(std::string("fig9: fewer than 2 ") + (pull_only ? "pull " : "") + "tasks to analyse");
+  return idx;
+}
+
+std::string axis_title(const analysis::Pca& p, int c) {
+  char b[64];
+  std::snprintf(b, sizeof b, "PC%d (%.1f %%)", c + 1, 100.0 * p.explained_variance_ratio[c]);
+  return b;
+}
+
+void check(const LatentData& d) {
+  const size_t n = size_t(d.trained.rows());
+  if (n == 0 || d.tool.size() != n || d.action.size() != n || d.name.size() != n)
+    throw std::invalid_argument("latent figures: " + std::to_string(n) + " trained points need as many tool, action and name labels");
+  if (d.recognized.rows() > 0 && d.recognized.cols() != d.trained.cols())
+    throw std::invalid_argument("latent figures: recognised points have " + std::to_string(d.recognized.cols()) +
+                                " dimensions, the trained ones " + std::to_string(d.trained.cols()));
+  if (size_t(d.recognized.rows()) != d.recognized_names.size())
+    throw std::invalid_argument("latent figures: recognised points and names differ in number");
+}
+
+}  // namespace
+
+std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o, const Output& out) {
+  check(d);
+  const std::vector<int> idx = selected(d, o.pull_only);
+  analysis::Points X(idx.size(), d.trained.cols());
+  for (size_t i = 0; i < idx.size(); ++i) X.row(i) = d.trained.row(idx[i]);
+  const analysis::Pca pca = analysis::fit_pca(X);
+  const std::vector<int> comp = analysis::parse_components(o.components, pca.n_components());
+  if (comp.size() != 2 && comp.size() != 3)
+    throw std::invalid_argument("fig9: give 2 or 3 components (e.g. 1,4,6), not " + std::to_string(comp.size()));
+  const analysis::Points S = pca.transform(X);
+  const analysis::Points R = d.recognized.rows() ? pca.transform(d.recognized) : analysis::Points(0, pca.n_components());
+
+  // Groups (action, tool) of the trained points, in a stable order; one series each.
+  std::map<std::pair<std::string, std::string>, std::vector<int>> groups;
+  for (size_t i = 0; i < idx.size(); ++i) groups[{d.action[idx[i]], d.tool[idx[i]]}].push_back(int(i));
+  auto make_series = [&](int a, int b, int c) {
+    std::vector<render::Series> ss;
+    for (auto& [key, members] : groups) {
+      render::Series s;
+      s.label = key.first + ", " + key.second;
+      s.colour = render::colour("action", key.first);
+      s.marker = render::marker("tool", key.second);
+      s.line = render::LineStyle::None;
+      s.marker_scale = 1.3;
+      s.drop_lines = c >= 0;
+      for (int i : members) {
+        s.x.push_back(S(i, a)), s.y.push_back(S(i, b));
+        if (c >= 0) s.z.push_back(S(i, c));
+      }
+      ss.push_back(s);
+    }
+    for (int m = 0; m < int(R.rows()); ++m) {
+      render::Series s;
+      s.label = d.recognized_names[m] + " (recognised)";
+      s.colour = render::colour("experiment", d.recognized_names[m]);
+      s.marker = render::marker("experiment", d.recognized_names[m]);
+      s.line = render::LineStyle::None;
+      s.marker_scale = 1.6;
+      s.drop_lines = c >= 0;
+      s.x = {R(m, a)}, s.y = {R(m, b)};
+      if (c >= 0) s.z = {R(m, c)};
+      ss.push_back(s);
+    }
+    return ss;
+  };
+  const std::string what = o.pull_only ? "the " + std::to_string(idx.size()) + " pull tasks" : "all " + std::to_string(idx.size()) + " training tasks";
+  std::vector<std::string> files;
+  auto save = [&](const render::Figure& f, const std::string& stem) {
+    files.push_back(out.path(stem, ".png"));
+    render::draw(f, files.back());
+    if (out.svg) files.push_back(out.path(stem, ".svg")), render::draw(f, files.back());
+  };
+  // Points CSV (shared by the 3-D and 2-D figures).
+  std::vector<std::string> header{"set", "name", "tool", "action"};
+  for (int c : comp) header.push_back("PC" + std::to_string(c + 1));
+  Csv pts(header);
+  for (size_t i = 0; i < idx.size(); ++i) {
+    std::vector<std::string> r{"trained", d.name[idx[i]], d.tool[idx[i]], d.action[idx[i]]};
+    for (int c : comp) r.push_back(num(S(i, c)));
+    pts.row(r);
+  }
+  for (int m = 0; m < int(R.rows()); ++m) {
+    std::vector<std::string> r{"recognised", d.recognized_names[m], "", ""};
+    for (int c : comp) r.push_back(num(R(m, c)));
+    pts.row(r);
+  }
+
+  if (comp.size() == 3) {
+    render::Panel p3;
+    p3.kind = render::PanelKind::XYZ;
+    p3.xlabel = axis_title(pca, comp[0]), p3.ylabel = axis_title(pca, comp[1]), p3.zlabel = axis_title(pca, comp[2]);
+    p3.altitude = o.altitude, p3.azimuth = o.azimuth;
+    p3.series = make_series(comp[0], comp[1], comp[2]);
+    render::Figure f;
+    f.width = 1150, f.height = 850;
+    f.title = "PCA of Cs(0): " + what + " (colour: action, marker: tool)";
+    f.legend_title = "action, tool";
+    f.panels = {p3};
+    save(f, "fig9_pca");
+    files.push_back(out.path("fig9_pca", ".csv")), pts.write(files.back());
+  }
+  // 2-D projections: every pair of the chosen components.
+  render::Figure f2;
+  for (size_t i = 0; i < comp.size(); ++i)
+    for (size_t j = i + 1; j < comp.size(); ++j) {
+      render::Panel p;
+      p.xlabel = axis_title(pca, comp[i]), p.ylabel = axis_title(pca, comp[j]);
+      p.series = make_series(comp[i], comp[j], -1);
+      f2.panels.push_back(p);
+    }
+  f2.cols = int(f2.panels.size());
+  f2.width = 560 * f2.cols + 300, f2.height = 560;
+  f2.title = "PCA of Cs(0), 2-D projections: " + what;
+  f2.legend_title = "action, tool";
+  save(f2, "fig9_pca_2d");
+  files.push_back(out.path("fig9_pca_2d", ".csv")), pts.write(files.back());
+
+  // Scree plot: explained variance ratio per component and its running sum.
+  render::Panel ps;
+  ps.xlabel = "principal component", ps.ylabel = "explained variance ratio";
+  render::Series ratio, cum, chosen;
+  double run = 0;
+  Csv scree({"component", "explained_variance", "ratio", "cumulative", "shown"});
+  for (int c = 0; c < pca.n_components(); ++c) {
+    run += pca.explained_variance_ratio[c];
+    ratio.x.push_back(c + 1), ratio.y.push_back(pca.explained_variance_ratio[c]);
+    cum.x.push_back(c + 1), cum.y.push_back(run);
+    bool shown = false;
+    for (int k : comp) shown |= (k == c);
+    if (shown) chosen.x.push_back(c + 1), chosen.y.push_back(pca.explained_variance_ratio[c]);
+    scree.row({num(c + 1), num(pca.explained_variance[c]), num(pca.explained_variance_ratio[c]), num(run), shown ? "1" : "0"});
+  }
+  ratio.label = "per component", ratio.colour = render::colour("action", "pull low"), ratio.marker = "●";
+  cum.label = "cumulative", cum.colour = render::kInk, cum.line = render::LineStyle::Dashed;
+  chosen.label = "shown in Fig. 9", chosen.colour = render::colour("action", "pull high"), chosen.marker = "★";
+  chosen.line = render::LineStyle::None, chosen.marker_scale = 1.5;
+  ps.series = {cum, ratio, chosen};
+  ps.x = {0.5, pca.n_components() + 0.5}, ps.y = {0, 1.05};
+  render::Figure fs;
+  fs.width = 1000, fs.height = 520;
+  fs.title = "Scree plot: PCA of Cs(0) of " + what;
+  fs.panels = {ps};
+  save(fs, "fig9_scree");
+  files.push_back(out.path("fig9_scree", ".csv")), scree.write(files.back());
+  return files;
+}
+
+}  // namespace cslens::figures

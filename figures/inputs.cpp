@@ -1,0 +1,242 @@
+#include "figures/inputs.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "core/h5.hpp"
+
+namespace cslens::figures {
+namespace {
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+}  // namespace
+
+int experiment_index(const Dataset& eval, const std::string& name) {
+  for (size_t i = 0; i < eval.experiment_name.size(); ++i)
+    if (eval.experiment_name[i] == name) return int(i);
+  throw std::invalid_argument("unknown experiment '" + name + "'; the evaluation set has: " + join(eval.experiment_name));
+}
+
+Expected expected_for(const Dataset& eval, const std::string& experiment) {
+  experiment_index(eval, experiment);
+  const std::string letter = experiment.substr(0, experiment.find('_'));
+  int k = 0;  // position among the experiments of this letter
+  for (auto& n : eval.experiment_name) {
+    if (n == experiment) break;
+    if (n.substr(0, n.find('_')) == letter) ++k;
+  }
+  std::vector<Expected> rows;
+  for (auto& e : eval.expected)
+    if (e.experiment == letter) rows.push_back(e);
+  if (rows.empty()) throw std::invalid_argument("no expected combination for experiment " + letter + " in the evaluation set");
+  return rows[std::min<size_t>(k, rows.size() - 1)];
+}
+
+int target_sequence(const Dataset& d, const Expected& e) {
+  const Labels& l = d.labels;
+  auto find = [&](auto object_ok) {
+    for (int n = 0; n < d.N; ++n)
+      if (l.tool[n] == e.tool && l.action[n] == e.action && object_ok(l.object[n])) return n;
+    return -1;
+  };
+  int n = find([&](const std::string& o) { return o == e.object; });
+  if (n < 0 && e.object == "short object") n = find([](const std::string& o) { return o == "short box"; });
+  if (n < 0 && e.object == "short object") n = find([](const std::string& o) { return o.rfind("short", 0) == 0; });
+  if (n < 0)
+    throw std::invalid_argument("no training sequence with tool '" + e.tool + "', object '" + e.object + "', action '" +
+                                e.action + "' (expected for experiment " + e.experiment + ")");
+  return n;
+}
+
+void joint_bounds(const Dataset& d, std::vector<float>& lo, std::vector<float>& hi) {
+  lo.assign(d.D, 1e30f), hi.assign(d.D, -1e30f);
+  for (size_t i = 0; i < size_t(d.N) * d.T; ++i)
+    for (int j = 0; j < d.D; ++j) lo[j] = std::min(lo[j], d.joints[i * d.D + j]), hi[j] = std::max(hi[j], d.joints[i * d.D + j]);
+}
+
+void check_steps(const std::vector<int>& steps, int T) {
+  if (steps.empty()) throw std::invalid_argument("no time steps given");
+  for (int s : steps)
+    if (s < 0 || s >= T)
+      throw std::invalid_argument("time step " + std::to_string(s) + " is outside the valid range 0.." + std::to_string(T - 1));
+}
+
+std::vector<int> parse_steps(const std::string& list, int T) {
+  std::vector<int> out;
+  std::stringstream ss(list);
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    size_t pos = 0;
+    int v = 0;
+    try {
+      v = std::stoi(tok, &pos);
+    } catch (const std::exception&) {
+      pos = 0;
+    }
+    if (pos == 0 || tok.find_first_not_of(" ", pos) != std::string::npos)
+      throw std::invalid_argument("bad time step '" + tok + "' in '" + list + "' (expected numbers 0.." +
+                                  std::to_string(T - 1) + " separated by commas)");
+    out.push_back(v);
+  }
+  check_steps(out, T);
+  return out;
+}
+
+int GeneratedJoints::index(const std::string& n) const {
+  auto it = std::find(names.begin(), names.end(), n);
+  return it == names.end() ? -1 : int(it - names.begin());
+}
+int PredictedFrames::index(const std::string& n) const {
+  auto it = std::find(names.begin(), names.end(), n);
+  return it == names.end() ? -1 : int(it - names.begin());
+}
+
+GeneratedJoints read_generated_joints(const RunDir& run) {
+  const std::string path = run.require("recognized.h5");
+  H5::H5File f = h5::open_read(path);
+  if (!h5::exists(f, "generated/joints"))
+    throw MissingInput(path + " has no /generated/joints; rerun: " + command_for("recognized.h5", run.dir()));
+  GeneratedJoints g;
+  h5::Shape s;
+  g.joints = h5::read<float>(f, "generated/joints", &s);
+  if (s.size() != 3) throw std::runtime_error(path + ": /generated/joints has shape " + h5::shape_str(s) + ", expected [E, T, D]");
+  g.T = int(s[1]), g.D = int(s[2]);
+  g.names = h5::read_strings(f, "experiments/name");
+  if (g.names.size() != s[0])
+    throw std::runtime_error(path + ": /experiments/name has " + std::to_string(g.names.size()) +
+                             " names for /generated/joints " + h5::shape_str(s));
+  return g;
+}
+
+PredictedFrames read_predicted_frames(const RunDir& run) {
+  const std::string path = run.require("generated.h5");
+  H5::H5File f = h5::open_read(path);
+  if (!h5::exists(f, "frames"))
+    throw MissingInput(path + " has no /frames (generated without a CAE); make it with: " +
+                       command_for("generated.h5", run.dir()));
+  PredictedFrames p;
+  h5::Shape s;
+  p.frames = h5::read<uint8_t>(f, "frames", &s);
+  if (s.size() != 5 || s[4] != 3)
+    throw std::runtime_error(path + ": /frames has shape " + h5::shape_str(s) + ", expected [B, T, H, W, 3]");
+  p.T = int(s[1]), p.H = int(s[2]), p.W = int(s[3]);
+  p.names = h5::read_strings(f, "names");
+  if (p.names.size() != s[0])
+    throw std::runtime_error(path + ": /names has " + std::to_string(p.names.size()) + " names for /frames " + h5::shape_str(s));
+  return p;
+}
+
+const Dataset& RunData::world() {
+  if (!world_) world_ = std::make_unique<Dataset>(read_dataset(run_.require("world.h5")));
+  return *world_;
+}
+const Dataset& RunData::eval() {
+  if (!eval_) {
+    eval_ = std::make_unique<Dataset>(read_dataset(run_.require("eval.h5")));
+    if (eval_->experiment_name.empty())
+      throw std::runtime_error(run_.path("eval.h5") + " has no /experiments; make it with: " + command_for("eval.h5", run_.dir()));
+  }
+  return *eval_;
+}
+const world::WorldConfig& RunData::config() {
+  if (!config_) {
+    const std::string& j = world().config_json;
+    config_ = std::make_unique<world::WorldConfig>(j.empty() ? world::default_config() : world::parse_config(j));
+  }
+  return *config_;
+}
+const GeneratedJoints* RunData::generated() {
+  if (!gen_tried_) {
+    gen_tried_ = true;
+    try {
+      gen_ = std::make_unique<GeneratedJoints>(read_generated_joints(run_));
+    } catch (const MissingInput& e) {
+      missing_gen_ = e.what();
+    }
+  }
+  return gen_.get();
+}
+const PredictedFrames* RunData::predicted() {
+  if (!pred_tried_) {
+    pred_tried_ = true;
+    try {
+      pred_ = std::make_unique<PredictedFrames>(read_predicted_frames(run_));
+    } catch (const MissingInput& e) {
+      missing_pred_ = e.what();
+    }
+  }
+  return pred_.get();
+}
+
+}  // namespace cslens::figures
+
+namespace cslens::figures {
+namespace {
+int key_index(const std::string& key, const std::vector<std::string>& names, const std::string& file) {
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == key) return int(i);
+  size_t pos = 0;
+  int v = -1;
+  try {
+    v = std::stoi(key, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == key.size() && v >= 0 && v < int(names.size())) return v;
+  throw std::invalid_argument(file + ": no sequence '" + key + "'; give an index 0.." + std::to_string(names.size() - 1) +
+                              " or one of: " + join(names));
+}
+}  // namespace
+
+FrameSequence load_frames(const std::string& spec) {
+  const size_t colon = spec.rfind(".h5:");
+  if (colon == std::string::npos)
+    throw std::invalid_argument("frames: '" + spec + "' is not FILE.h5:KEY (e.g. runs/r/world.h5:0 or runs/r/eval.h5:goal:A_X)");
+  const std::string file = spec.substr(0, colon + 3), key = spec.substr(colon + 4);
+  std::string format;
+  {
+    H5::H5File f = h5::open_read(file);
+    format = h5::has_attr(f, "format") ? h5::attr_string(f, "format") : "";
+    if (format == "cslens-generation") {
+      if (!h5::exists(f, "frames"))
+        throw std::invalid_argument(file + " has no /frames (generated without a CAE: rerun cslens generate with --cae)");
+      FrameSequence s;
+      h5::Shape sh;
+      auto all = h5::read<uint8_t>(f, "frames", &sh);
+      const auto names = h5::read_strings(f, "names");
+      if (sh.size() != 5 || sh[4] != 3 || names.size() != sh[0])
+        throw std::runtime_error(file + ": /frames has shape " + h5::shape_str(sh) + ", expected [B, T, H, W, 3] with /names [B]");
+      const int b = key_index(key, names, file);
+      s.T = int(sh[1]), s.H = int(sh[2]), s.W = int(sh[3]);
+      const size_t n = size_t(s.T) * s.H * s.W * 3;
+      s.frames.assign(all.begin() + n * b, all.begin() + n * (b + 1));
+      s.label = file + ": " + names[b];
+      return s;
+    }
+  }
+  if (format != kDatasetFormat)
+    throw std::invalid_argument(file + " has format '" + format + "'; frames come from a cslens-dataset or cslens-generation file");
+  const Dataset d = read_dataset(file);
+  FrameSequence s;
+  s.H = d.H, s.W = d.W;
+  if (key.rfind("goal:", 0) == 0) {
+    const int e = key_index(key.substr(5), d.experiment_name, file + " /experiments/name");
+    s.T = 1;
+    s.frames.assign(d.goal_images.begin() + d.frame_size() * e, d.goal_images.begin() + d.frame_size() * (e + 1));
+    s.label = "goal of " + d.experiment_name[e];
+    return s;
+  }
+  int n = -1;
+  for (size_t e = 0; e < d.experiment_name.size(); ++e)
+    if (d.experiment_name[e] == key) n = d.experiment_sequence[e];
+  if (n < 0) n = key_index(key, d.labels.name, file);
+  s.T = d.T;
+  s.frames.assign(d.frame(n, 0), d.frame(n, 0) + d.frame_size() * d.T);
+  s.label = d.labels.name[n];
+  return s;
+}
+
+}  // namespace cslens::figures

@@ -1,0 +1,41 @@
+#include "figures/run_dir.hpp"
+
+#include <filesystem>
+#include <map>
+
+namespace cslens::figures {
+
+RunDir::RunDir(std::string dir) : dir_(std::move(dir)) {
+  if (!std::filesystem::is_directory(dir_))
+    throw std::invalid_argument("run directory " + dir_ + " does not exist (make one with: cslens simulate --out " +
+                                dir_ + ")");
+}
+
+std::string RunDir::path(const std::string& file) const { return (std::filesystem::path(dir_) / file).string(); }
+
+bool RunDir::has(const std::string& file) const { return std::filesystem::is_regular_file(path(file)); }
+
+std::string RunDir::require(const std::string& file) const {
+  if (!has(file)) throw MissingInput(path(file) + " is missing; make it with: " + command_for(file, dir_));
+  return path(file);
+}
+
+std::string command_for(const std::string& file, const std::string& d) {
+  const std::map<std::string, std::string> cmd{
+      {"world.h5", "cslens simulate --out " + d},
+      {"eval.h5", "cslens simulate --out " + d},
+      {"cae.h5", "cslens train-cae --data " + d + "/world.h5 --out " + d + "/cae.h5"},
+      {"features.h5", "cslens encode --cae " + d + "/cae.h5 --data " + d + "/world.h5 --out " + d + "/features.h5"},
+      {"eval_features.h5", "cslens encode --cae " + d + "/cae.h5 --data " + d + "/eval.h5 --bounds " + d +
+                               "/features.h5 --out " + d + "/eval_features.h5"},
+      {"model.h5", "cslens train-mtrnn --features " + d + "/features.h5 --out " + d + "/model.h5"},
+      {"recognized.h5", "cslens recognize --model " + d + "/model.h5 --eval " + d + "/eval_features.h5 --out " + d +
+                            "/recognized.h5"},
+      {"generated.h5", "cslens generate --model " + d + "/model.h5 --recognized " + d + "/recognized.h5 --cae " + d +
+                           "/cae.h5 --out " + d + "/generated.h5"},
+  };
+  auto it = cmd.find(file);
+  return it == cmd.end() ? "cslens reproduce --out " + d : it->second;
+}
+
+}  // namespace cslens::figures

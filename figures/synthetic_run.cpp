@@ -1,0 +1,127 @@
+#include "figures/synthetic_run.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include "core/dataset.hpp"
+#include "core/h5.hpp"
+#include "world/config.hpp"
+#include "world/simulate.hpp"
+
+namespace cslens::figures {
+namespace {
+
+// Frames: the table colour with a square that moves with t, its colour set by the sequence.
+void fill_sequence(Dataset& d, int n, std::mt19937_64& rng) {
+  std::uniform_int_distribution<int> c(30, 220);
+  const uint8_t r = uint8_t(c(rng)), g = uint8_t(c(rng)), b = uint8_t(c(rng));
+  for (int t = 0; t < d.T; ++t) {
+    uint8_t* f = d.frame(n, t);
+    const int x0 = 4 + (t * 40) / std::max(1, d.T - 1), y0 = 10 + n % 20;
+    for (int y = 0; y < d.H; ++y)
+      for (int x = 0; x < d.W; ++x) {
+        uint8_t* p = f + (size_t(y) * d.W + x) * 3;
+        const bool sq = x >= x0 && x < x0 + 12 && y >= y0 && y < y0 + 10;
+        p[0] = sq ? r : 205, p[1] = sq ? g : 189, p[2] = sq ? b : 158;
+      }
+    float* q = d.joints.data() + (size_t(n) * d.T + t) * 6;
+    for (int j = 0; j < 6; ++j) q[j] = float(0.3 * std::sin(0.04 * t + j + 0.1 * n));
+    float* p = d.object_pose.data() + (size_t(n) * d.T + t) * 7;
+    p[0] = 0.66f - 0.001f * t, p[1] = -0.26f, p[2] = 0.02f, p[3] = p[4] = p[5] = 0, p[6] = 1;
+  }
+}
+
+Dataset make_set(const std::vector<world::TaskSpec>& tasks, int T, std::mt19937_64& rng) {
+  Dataset d;
+  d.N = int(tasks.size()), d.T = T, d.H = 48, d.W = 64;
+  d.images.assign(size_t(d.N) * T * d.frame_size(), 0);
+  d.joints.assign(size_t(d.N) * T * 6, 0);
+  d.object_pose.assign(size_t(d.N) * T * 7, 0);
+  d.config_json = world::default_config().json;
+  for (int n = 0; n < d.N; ++n) {
+    d.labels.tool.push_back(tasks[n].tool), d.labels.object.push_back(tasks[n].object);
+    d.labels.action.push_back(tasks[n].action), d.labels.effect.push_back("does not move");
+    d.labels.name.push_back(world::task_name(tasks[n]));
+    fill_sequence(d, n, rng);
+  }
+  return d;
+}
+
+}  // namespace
+
+void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
+  std::filesystem::create_directories(dir);
+  std::mt19937_64 rng(o.seed);
+  const world::WorldConfig& c = world::default_config();
+  const auto train_tasks = c.training_tasks();
+  const auto eval_tasks = c.evaluation_tasks();
+  Dataset train = make_set(train_tasks, o.T, rng), eval = make_set(eval_tasks, o.T, rng);
+  eval.kind = "evaluation";
+  for (auto& e : c.experiments) {
+    eval.experiment_name.push_back(e.name);
+    int seq = 0;
+    for (int n = 0; n < eval.N; ++n)
+      if (eval.labels.object[n] == e.object && eval.labels.action[n] == e.action) seq = n;
+    eval.experiment_sequence.push_back(seq);
+    eval.goal_images.insert(eval.goal_images.end(), eval.frame(seq, o.T - 1), eval.frame(seq, o.T - 1) + eval.frame_size());
+  }
+  for (auto& x : c.expected) eval.expected.push_back({x.experiment, x.tool, x.object, x.action, x.effect});
+  if (o.world) write_dataset(dir + "/world.h5", train), write_dataset(dir + "/eval.h5", eval);
+
+  // Cs(0): a centre per (action, tool) plus noise.
+  std::normal_distribution<double> noise(0.0, 0.08);
+  auto centre = [&](const std::string& tool, const std::string& action, int k) {
+    const double a = (action.find("pull") == 0 ? 1.0 : -1.0), h = (action.find("high") != std::string::npos ? 1.0 : -1.0),
+                 t = (tool == "rake" || tool == "unknown rake" ? 1.0 : -1.0);
+    const double v[6] = {0.6 * a, 0.5 * h, 0.4 * t, 0.2 * a * h, 0.15 * t * h, 0.1 * a * t};
+    return v[k % 6];
+  };
+  if (o.model) {
+    H5::H5File f = h5::create(dir + "/model.h5");
+    h5::write_format(f, "cslens-mtrnn", 1);
+    std::vector<double> cs0(train.N * o.cs);
+    for (int n = 0; n < train.N; ++n)
+      for (int k = 0; k < o.cs; ++k) cs0[n * o.cs + k] = centre(train.labels.tool[n], train.labels.action[n], k) + noise(rng);
+    h5::write(f, "cs0", cs0.data(), {hsize_t(train.N), hsize_t(o.cs)});
+    H5::Group g = h5::require_group(f, "labels");
+    h5::write_strings(g, "tool", train.labels.tool), h5::write_strings(g, "object", train.labels.object);
+    h5::write_strings(g, "action", train.labels.action), h5::write_strings(g, "effect", train.labels.effect);
+    h5::write_strings(g, "name", train.labels.name);
+  }
+  const int E = int(eval.experiment_name.size());
+  std::vector<float> gj(size_t(E) * o.T * 6);
+  for (int e = 0; e < E; ++e)
+    for (int t = 0; t < o.T; ++t)
+      for (int j = 0; j < 6; ++j)
+        gj[(size_t(e) * o.T + t) * 6 + j] = eval.joint(eval.experiment_sequence[e], t)[j] + float(0.05 * std::sin(0.1 * t));
+  if (o.recognized) {
+    H5::H5File f = h5::create(dir + "/recognized.h5");
+    h5::write_format(f, "cslens-recognition", 1);
+    const char* as[] = {"pull low", "pull low", "pull low", "pull high"};
+    const char* ts[] = {"rake", "rake", "stick", "rake"};
+    std::vector<double> cs0(E * o.cs);
+    for (int e = 0; e < E; ++e)
+      for (int k = 0; k < o.cs; ++k) cs0[e * o.cs + k] = centre(ts[e % 4], as[e % 4], k) + noise(rng);
+    h5::write(f, "cs0", cs0.data(), {hsize_t(E), hsize_t(o.cs)});
+    H5::Group g = h5::require_group(f, "experiments");
+    h5::write_strings(g, "name", eval.experiment_name);
+    H5::Group gg = h5::require_group(f, "generated");
+    h5::write(gg, "joints", gj.data(), {hsize_t(E), hsize_t(o.T), 6});
+  }
+  if (o.generated) {
+    H5::H5File f = h5::create(dir + "/generated.h5");
+    h5::write_format(f, "cslens-generation", 1);
+    h5::write_strings(f, "names", eval.experiment_name);
+    std::vector<uint8_t> frames;
+    for (int e = 0; e < E; ++e) {
+      const uint8_t* p = eval.frame(eval.experiment_sequence[e], 0);
+      frames.insert(frames.end(), p, p + eval.frame_size() * o.T);
+    }
+    for (size_t i = 0; i < frames.size(); i += 7) frames[i] = uint8_t(std::min(255, frames[i] + 25));  // not a copy
+    h5::write(f, "frames", frames.data(), {hsize_t(E), hsize_t(o.T), 48, 64, 3});
+    h5::write(f, "joints", gj.data(), {hsize_t(E), hsize_t(o.T), 6});
+  }
+}
+
+}  // namespace cslens::figures
