@@ -3,6 +3,7 @@ add_executable(cslens
   main.cpp
   cmd_simulate.cpp
   cmd_execute.cpp
+  cmd_reproduce.cpp
   cmd_train_mtrnn.cpp
   cmd_recognize.cpp
   cmd_generate.cpp

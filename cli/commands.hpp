@@ -7,6 +7,7 @@ namespace cslens::cli {
 
 void add_simulate(CLI::App& app);
 void add_execute(CLI::App& app);   // world: cmd_execute.cpp
+void add_reproduce(CLI::App& app); // the whole pipeline: cmd_reproduce.cpp
 void add_train_mtrnn(CLI::App& app);
 void add_recognize(CLI::App& app);
 void add_generate(CLI::App& app);

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "cslens 0.1.0");
   cslens::cli::add_simulate(app);
   cslens::cli::add_execute(app);
+  cslens::cli::add_reproduce(app);
   cslens::cli::add_train_mtrnn(app);
   cslens::cli::add_recognize(app);
   cslens::cli::add_generate(app);

@@ -1,0 +1,151 @@
+// cslens reproduce: the paper end to end in one run directory. Each stage is the documented
+// command, run as a child process and printed first, so any stage can be rerun by hand; a stage
+// whose output exists is skipped (the run resumes) unless --force.
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace cslens::cli {
+
+namespace {
+
+struct ReproduceOptions {
+  std::string out = "runs/default";
+  std::string config;
+  int threads = 2;
+  long seed = 0;
+  bool force = false;
+  int cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0;  // 0: the command's default
+  std::vector<std::string> skip;
+};
+
+struct Stage {
+  std::string name;
+  std::vector<std::string> args;  // after "cslens"
+  std::string output;             // the file whose presence means the stage is done
+  std::string stdout_to;          // optional: capture the stage's stdout in this file
+};
+
+std::string quoted(const std::string& a) {
+  return a.find_first_of(" \"'") == std::string::npos ? a : "\"" + a + "\"";
+}
+
+// Runs this same executable with `args`; returns the exit status.
+int run_child(const std::vector<std::string>& args, const std::string& stdout_to) {
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("cannot start a child process");
+  if (pid == 0) {
+    if (!stdout_to.empty()) {
+      int fd = ::open(stdout_to.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) { dup2(fd, 1); close(fd); }
+    }
+    std::vector<char*> argv;
+    std::string self = "/proc/self/exe";
+    argv.push_back(const_cast<char*>("cslens"));
+    for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(self.c_str(), argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+void run(const ReproduceOptions& o) {
+  namespace fs = std::filesystem;
+  const std::string d = o.out;
+  fs::create_directories(d);
+  const std::string threads = std::to_string(o.threads), seed = std::to_string(o.seed);
+  std::vector<Stage> stages;
+  {
+    Stage s{"simulate", {"simulate", "--out", d, "--preview", d + "/preview", "--threads", threads, "--seed", seed}, d + "/eval.h5", ""};
+    if (!o.config.empty()) { s.args.push_back("--config"); s.args.push_back(o.config); }
+    stages.push_back(s);
+  }
+  {
+    Stage s{"train-cae", {"train-cae", "--data", d + "/world.h5", "--out", d + "/cae.h5", "--seed", seed, "--threads", threads, "--resume"}, d + "/cae.h5", ""};
+    if (o.cae_epochs > 0) { s.args.push_back("--epochs"); s.args.push_back(std::to_string(o.cae_epochs)); }
+    stages.push_back(s);
+  }
+  stages.push_back({"encode", {"encode", "--cae", d + "/cae.h5", "--data", d + "/world.h5", "--out", d + "/features.h5", "--threads", threads}, d + "/features.h5", ""});
+  stages.push_back({"encode-eval", {"encode", "--cae", d + "/cae.h5", "--data", d + "/eval.h5", "--bounds", d + "/features.h5", "--out", d + "/eval_features.h5", "--threads", threads}, d + "/eval_features.h5", ""});
+  {
+    Stage s{"train-mtrnn", {"train-mtrnn", "--features", d + "/features.h5", "--out", d + "/model.h5", "--seed", seed, "--resume"}, d + "/model.h5", ""};
+    if (o.mtrnn_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.mtrnn_iterations)); }
+    stages.push_back(s);
+  }
+  {
+    Stage s{"recognize", {"recognize", "--model", d + "/model.h5", "--eval", d + "/eval_features.h5", "--out", d + "/recognized.h5"}, d + "/recognized.h5", ""};
+    if (o.recognition_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.recognition_iterations)); }
+    stages.push_back(s);
+  }
+  stages.push_back({"generate", {"generate", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--out", d + "/generated.h5"}, d + "/generated.h5", ""});
+  stages.push_back({"generate-training", {"generate", "--model", d + "/model.h5", "--features", d + "/features.h5", "--out", d + "/generated_training.h5"}, d + "/generated_training.h5", ""});
+  stages.push_back({"execute", {"execute", "--generated", d + "/recognized.h5", "--out", d + "/executed.h5"}, d + "/executed.h5", ""});
+  stages.push_back({"report", {"report", "--model", d + "/model.h5", "--purity", "--json-out", d + "/report.json"}, d + "/report.json", d + "/report.md"});
+  stages.push_back({"place", {"place", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--json"}, d + "/placement.json", d + "/placement.json"});
+  stages.push_back({"figures", {"figures", "--run", d, "--out", d + "/figures"}, d + "/figures/README.md", ""});
+
+  auto t_all = std::chrono::steady_clock::now();
+  for (const auto& s : stages) {
+    if (std::find(o.skip.begin(), o.skip.end(), s.name) != o.skip.end()) continue;
+    std::string line = "$ cslens";
+    for (auto& a : s.args) line += " " + quoted(a);
+    if (!s.stdout_to.empty()) line += " > " + s.stdout_to;
+    if (!o.force && fs::exists(s.output)) {
+      std::printf("[%s] %s exists: skipped (--force to redo)\n", s.name.c_str(), s.output.c_str());
+      continue;
+    }
+    std::printf("\n[%s]\n%s\n", s.name.c_str(), line.c_str());
+    auto t0 = std::chrono::steady_clock::now();
+    int rc = run_child(s.args, s.stdout_to);
+    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (rc != 0) {
+      if (!s.stdout_to.empty()) std::remove(s.stdout_to.c_str());
+      throw std::runtime_error("stage " + s.name + " failed (exit " + std::to_string(rc) + "); fix it and rerun the same "
+                               "cslens reproduce: finished stages are kept");
+    }
+    if (!s.stdout_to.empty() && s.name == "report") {  // show the table the report wrote
+      std::FILE* f = std::fopen(s.stdout_to.c_str(), "r");
+      char buf[4096];
+      size_t n;
+      while (f && (n = std::fread(buf, 1, sizeof buf, f)) > 0) std::fwrite(buf, 1, n, stdout);
+      if (f) std::fclose(f);
+    }
+    std::printf("[%s] done in %.1f s\n", s.name.c_str(), secs);
+  }
+  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
+  std::printf("\nreproduce: all stages done in %.1f s; results in %s (figures in %s/figures)\n", secs, d.c_str(), d.c_str());
+}
+
+}  // namespace
+
+void add_reproduce(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  auto* c = app.add_subcommand("reproduce", "Run the paper end to end: world, CAE, MTRNN, recognition, execution, analysis, figures");
+  c->add_option("--out", o->out, "run directory")->capture_default_str();
+  c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
+  c->add_option("--threads", o->threads, "threads for the stages that use them")->capture_default_str()->check(CLI::Range(1, 256));
+  c->add_option("--seed", o->seed, "seed of every stage")->capture_default_str();
+  c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's)");
+  c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
+  c->add_option("--recognition-iterations", o->recognition_iterations, "recognition iterations (default: recognize's)");
+  c->add_option("--skip", o->skip, "stages to skip (repeatable), e.g. figures");
+  c->add_flag("--force", o->force, "redo stages whose output exists");
+  c->callback([o] { run(*o); });
+}
+
+}  // namespace cslens::cli
