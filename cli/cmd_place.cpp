@@ -1,0 +1,138 @@
+// cslens place: where recognised Cs(0) land in the trained space — nearest trained tasks, nearest
+// cluster with Mahalanobis distance and spread, harmonic label distributions per factor.
+#include <cstdio>
+
+#include "analysis/kmeans.hpp"
+#include "analysis/pca.hpp"
+#include "analysis/placement.hpp"
+#include "commands.hpp"
+#include "points_input.hpp"
+
+namespace cslens::cli {
+
+namespace {
+
+struct PlaceArgs {
+  PointsInput in;
+  std::string recognized, new_points, components, sign = "component", by, clusters, factors;
+  analysis::PlaceOptions opt;
+  bool json = false;
+};
+
+void run_place(PlaceArgs a) {
+  LoadedPoints lp = load_input(a.in);
+  analysis::RecognizedPoints rec;
+  if (a.recognized.empty() == a.new_points.empty())
+    throw std::invalid_argument("give exactly one of --recognized recognized.h5 or --new-points FILE");
+  if (!a.recognized.empty()) {
+    rec = analysis::load_recognized(a.recognized);
+  } else {
+    rec.points = analysis::load_points(a.new_points);
+    for (Eigen::Index i = 0; i < rec.points.rows(); ++i) rec.names.push_back(std::to_string(i));
+  }
+  if (rec.points.cols() != lp.x.cols())
+    throw std::invalid_argument("recognised points have " + std::to_string(rec.points.cols()) +
+                                " dimensions but the trained points " + std::to_string(lp.x.cols()));
+  // The space: the trained PCA (all components unless --components).
+  analysis::Pca pca = analysis::fit_pca(lp.x, analysis::parse_sign_rule(a.sign));
+  std::vector<int> sel;
+  if (a.components.empty())
+    for (int c = 0; c < pca.n_components(); ++c) sel.push_back(c);
+  else
+    sel = analysis::parse_components(a.components, pca.n_components());
+  analysis::Points tr = analysis::select_columns(pca.transform(lp.x), sel);
+  analysis::Points q = analysis::select_columns(pca.transform(rec.points), sel);
+  // Clusters: a label column, or k-means in the space.
+  analysis::Labeling clusters;
+  std::string clusters_by;
+  if (!a.clusters.empty()) {
+    if (a.clusters.rfind("kmeans:", 0) != 0)
+      throw std::invalid_argument("--clusters '" + a.clusters + "': expected kmeans:K");
+    analysis::KMeansOptions ko;
+    try {
+      ko.k = std::stoi(a.clusters.substr(7));
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--clusters '" + a.clusters + "': K is not a number");
+    }
+    clusters = analysis::encode_ids(analysis::kmeans(tr, ko).labels);
+    clusters_by = a.clusters;
+  } else {
+    clusters_by = !a.by.empty() ? a.by : (lp.labels.columns.count("tool") ? "tool" : "");
+    if (clusters_by.empty()) throw std::invalid_argument("give --by COLUMN or --clusters kmeans:K");
+    clusters = lp.factor(clusters_by);
+  }
+  std::vector<analysis::NamedLabeling> factors;
+  if (lp.has_labels())
+    for (const auto& f : a.factors.empty() ? default_factors(lp.labels) : split_list(a.factors))
+      factors.push_back({f, lp.factor(f)});
+  analysis::PlacementResult r = analysis::place(tr, q, clusters, factors, a.opt);
+
+  nlohmann::json j;
+  std::vector<int> numbers;
+  for (int c : sel) numbers.push_back(c + 1);
+  j["space"] = {{"component_numbers", numbers}, {"sign", a.sign}};
+  j["clusters_by"] = clusters_by;
+  j["level"] = r.spread.level;
+  j["threshold"] = r.spread.threshold;
+  j["harmonic"] = {{"k", a.opt.harmonic.k}, {"sigma", r.harmonic_sigma}};
+  for (const auto& c : r.spread.clusters)
+    j["clusters"].push_back({{"name", c.name}, {"size", c.size}, {"centroid", to_json(c.centroid)},
+                             {"covariance", c.kind}, {"alpha", c.alpha}});
+  const bool named = lp.labels.columns.count("name") > 0;
+  for (size_t m = 0; m < r.points.size(); ++m) {
+    const analysis::Placed& p = r.points[m];
+    nlohmann::json pj = {{"name", rec.names[m]}, {"coords", to_json(Eigen::RowVectorXd(q.row(m)))}};
+    for (size_t i = 0; i < p.nearest.size(); ++i) {
+      nlohmann::json nj = {{"index", p.nearest[i]}, {"distance", p.nearest_dist[i]}};
+      if (named) nj["name"] = lp.labels.columns.at("name")[p.nearest[i]];
+      pj["nearest"].push_back(nj);
+    }
+    pj["cluster"] = {{"name", r.spread.clusters[p.cluster].name}, {"centroid_distance", p.centroid_distance},
+                     {"mahalanobis", p.mahalanobis}, {"inside", p.inside}};
+    pj["factors"] = nlohmann::json::object();
+    for (const auto& f : p.factors)
+      pj["factors"][f.factor] = {{"labels", f.labels}, {"p", f.p}, {"most_likely", f.most_likely}, {"reached", f.reached}};
+    j["points"].push_back(pj);
+  }
+  if (a.json) {
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  std::printf("placement of %zu recognised points in the PCA space of %s (clusters by %s, %.0f%% spread)\n",
+              r.points.size(), lp.source.c_str(), clusters_by.c_str(), 100 * r.spread.level);
+  for (const auto& pj : j["points"]) {
+    std::printf("%s: nearest", pj["name"].get<std::string>().c_str());
+    for (const auto& nj : pj["nearest"])
+      std::printf(" %s (%.3g)", nj.contains("name") ? nj["name"].get<std::string>().c_str()
+                                                    : std::to_string(nj["index"].get<int>()).c_str(),
+                  nj["distance"].get<double>());
+    std::printf("\n  cluster %s: Mahalanobis %.3g, %s\n", pj["cluster"]["name"].get<std::string>().c_str(),
+                pj["cluster"]["mahalanobis"].get<double>(), pj["cluster"]["inside"].get<bool>() ? "inside" : "outside");
+    for (auto& [f, fj] : pj["factors"].items())
+      std::printf("  %-8s %s%s\n", f.c_str(), fj["most_likely"].get<std::string>().c_str(),
+                  fj["reached"].get<bool>() ? "" : " (not reached: uniform)");
+  }
+}
+
+}  // namespace
+
+void add_place(CLI::App& app) {
+  auto a = std::make_shared<PlaceArgs>();
+  CLI::App* cmd = app.add_subcommand("place", "Place recognised Cs(0) in the trained latent space");
+  add_points_options(cmd, a->in);
+  cmd->add_option("--recognized", a->recognized, "recognized.h5 from `cslens recognize` (/cs0, /experiments/name)");
+  cmd->add_option("--new-points", a->new_points, "recognised points in any points format instead");
+  cmd->add_option("--components", a->components, "PCA components of the space (numbered from 1); default all");
+  cmd->add_option("--sign", a->sign, "PCA sign rule: component or legacy");
+  cmd->add_option("--by", a->by, "label column whose groups are the clusters (default tool)");
+  cmd->add_option("--clusters", a->clusters, "kmeans:K to cluster the trained points instead");
+  cmd->add_option("--factors", a->factors, "label columns to propagate, e.g. tool,object,action,effect");
+  cmd->add_option("--k", a->opt.k_nearest, "nearest trained tasks to list");
+  cmd->add_option("--graph-k", a->opt.harmonic.k, "neighbours of the label-propagation graph");
+  cmd->add_option("--sigma", a->opt.harmonic.sigma, "edge weight scale (default: median neighbour distance)");
+  cmd->add_option("--level", a->opt.level, "share of a cluster's spread counted as inside (chi-square quantile)");
+  cmd->add_flag("--json", a->json, "print one JSON object");
+  cmd->callback([a] { run_place(*a); });
+}
+
+}  // namespace cslens::cli
