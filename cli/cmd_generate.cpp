@@ -10,9 +10,7 @@
 #include "commands.hpp"
 #include "core/h5.hpp"
 #include "mtrnn/results_io.hpp"
-#ifdef CSLENS_HAVE_CAE
 #include "nn/codec.hpp"
-#endif
 
 namespace cslens::cli {
 namespace {
@@ -26,7 +24,6 @@ struct GenerateOptions {
 
 // Frames (B, T, H, W, 3) of the generated features through the CAE's decoder.
 void decode_frames(const std::string& cae, mtrnn::Generated& g) {
-#ifdef CSLENS_HAVE_CAE
   const nn::CaeCodec codec = nn::CaeCodec::load(cae);
   if (codec.features() != g.F)
     throw std::runtime_error("CAE " + cae + " has " + std::to_string(codec.features()) + " features, the model " +
@@ -34,9 +31,6 @@ void decode_frames(const std::string& cae, mtrnn::Generated& g) {
   g.frames = codec.decode_u8(g.features.data(), long(g.B) * g.T);
   g.H = codec.config().height;
   g.W = codec.config().width;
-#else
-  throw std::runtime_error("this build has no CAE (lib/nn): cannot decode frames with " + cae + "; pass --cae none");
-#endif
 }
 
 void run(const GenerateOptions& o) {

@@ -33,5 +33,5 @@ cslens_test(test_world_robot SOURCES world_robot_test.cpp LIBS cslens_world csle
 cslens_test(test_world_sim SOURCES world_sim_test.cpp LIBS cslens_world cslens_render)
 cslens_test(test_world_determinism SOURCES world_determinism_test.cpp LIBS cslens_world cslens_render LABEL slow)
 cslens_test(test_mtrnn_training SOURCES mtrnn_training_test.cpp LIBS cslens_mtrnn)
-cslens_test(test_mtrnn_cli SOURCES mtrnn_cli_test.cpp LIBS cslens_mtrnn)
 cslens_test(test_analysis_cli SOURCES analysis_cli_test.cpp LIBS cslens_analysis)
+cslens_test(test_mtrnn_cli SOURCES mtrnn_cli_test.cpp LIBS cslens_mtrnn cslens_nn)

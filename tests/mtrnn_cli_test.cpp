@@ -10,9 +10,11 @@
 
 #include "core/h5.hpp"
 #include "mtrnn/checkpoint.hpp"
+#include "nn/checkpoint.hpp"
 #include "mtrnn_test_util.hpp"
 
 using mtrnn_test::tmp;
+namespace nn = cslens::nn;
 
 namespace {
 
@@ -131,4 +133,27 @@ TEST(MtrnnCli, BadInputMessages) {
   EXPECT_NE(d.out.find("diverged"), std::string::npos) << d.out;
   EXPECT_NE(d.out.find("last good checkpoint"), std::string::npos) << d.out;
   EXPECT_NO_THROW(cslens::mtrnn::load_checkpoint(tmp("div.h5")));
+}
+
+TEST(MtrnnCli, GenerateDecodesFramesWithTheCae) {
+  const std::string model = trained_model();
+  nn::CaeCheckpoint cae;  // an untrained CAE with the synthetic data's 3 features: shapes are what count
+  cae.config.conv_channels = {4, 8, 8};
+  cae.config.hidden = 16;
+  cae.config.features = 3;
+  cae.params = nn::Cae<float>(cae.config).init_params(5);
+  nn::save_checkpoint(tmp("cli_cae.h5"), cae);
+  CmdResult g = run(cli() + " generate --model " + model + " --sequence 1 --sequence 3 --cae " + tmp("cli_cae.h5") +
+                    " --out " + tmp("cli_frames.h5"));
+  ASSERT_EQ(g.code, 0) << g.out;
+  H5::H5File f = cslens::h5::open_read(tmp("cli_frames.h5"));
+  EXPECT_EQ(cslens::h5::shape_of(f, "frames"), (cslens::h5::Shape{2, 24, 48, 64, 3}));
+  EXPECT_EQ(cslens::h5::attr_string(f, "cae"), tmp("cli_cae.h5"));
+  // A CAE with another code size is refused with both sizes named.
+  cae.config.features = 5;
+  cae.params = nn::Cae<float>(cae.config).init_params(5);
+  nn::save_checkpoint(tmp("cli_cae5.h5"), cae);
+  CmdResult bad = run(cli() + " generate --model " + model + " --cae " + tmp("cli_cae5.h5") + " --out " + tmp("x.h5"));
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.out.find("has 5 features, the model 3"), std::string::npos) << bad.out;
 }
