@@ -1,5 +1,6 @@
 // Fig. 5: joint angles through time, rescaled per joint to [-1, 1] with the training set's range:
 //   s = -1 + 2 (q - lo_d) / (hi_d - lo_d)      (hi_d == lo_d -> s = 0)
+#include <algorithm>
 #include <stdexcept>
 
 #include "figures/csv.hpp"
@@ -22,7 +23,7 @@ std::vector<std::string> fig5_joint_angles(const JointAnglesData& d, const Outpu
   p.xlabel = "time step (" + num(d.dt) + " s each)";
   p.ylabel = "joint angle, rescaled";
   p.x = {0, double(d.T - 1)};
-  p.y = {-1.15, 1.15};
+  double ylo = -1.0, yhi = 1.0;  // at least [-1, 1]; wider when a generated motion leaves it
   std::vector<std::string> header{"t"};
   for (int j = 0; j < d.D; ++j) header.push_back("trained_j" + std::to_string(j + 1));
   if (!d.generated.empty())
@@ -37,6 +38,10 @@ std::vector<std::string> fig5_joint_angles(const JointAnglesData& d, const Outpu
         ge[j].push_back(rescale(d.generated[size_t(t) * d.D + j], j)), row.push_back(num(ge[j].back()));
     csv.row(row);
   }
+  for (auto* v : {&tr, &ge})
+    for (auto& js : *v)
+      for (double y : js) ylo = std::min(ylo, y), yhi = std::max(yhi, y);
+  p.y = {ylo - 0.08 * (yhi - ylo), yhi + 0.08 * (yhi - ylo)};
   std::vector<double> ts(d.T);
   for (int t = 0; t < d.T; ++t) ts[t] = t;
   for (int j = 0; j < d.D; ++j) {

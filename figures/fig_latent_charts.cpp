@@ -58,9 +58,9 @@ std::vector<std::string> fig_cluster_metrics(const LatentData& d, const PcaFigur
     p.y = {-0.25, 1.1};
     p.bars.categories = factors;
     p.bars.value_labels = true;
-    render::BarSegment sil{"silhouette", render::colour("action", "pull low"), {}},
-        loo{"leave-one-out nearest-centroid accuracy", render::colour("action", "push low"), {}},
-        maj{"majority baseline (accuracy of always guessing the largest label)", render::kRecordedGrey, {}};
+    render::BarSegment sil{"silhouette", render::colour("action", "pull low"), {}, ""},
+        loo{"leave-one-out nearest-centroid accuracy", render::colour("action", "push low"), {}, ""},
+        maj{"majority baseline (accuracy of always guessing the largest label)", render::kRecordedGrey, {}, ""};
     for (auto& fac : factors) {
       const auto sep = analysis::factor_separation(X, analysis::encode_labels(column(d, fac)), fac);
       const double s = sep.has_silhouette ? sep.silhouette : std::numeric_limits<double>::quiet_NaN();
@@ -93,7 +93,8 @@ std::vector<std::string> fig_label_propagation(const LatentData& d, const PcaFig
     const auto y = analysis::encode_labels(column(d, factors[fi]));
     const auto h = analysis::harmonic_propagation(d.trained, y, d.recognized, ho);
     for (int k = 0; k < y.k(); ++k) {
-      render::BarSegment s{y.names[k], render::colour(factors[fi], y.names[k]), std::vector<double>(factors.size(), 0.0)};
+      render::BarSegment s{factors[fi] + ": " + y.names[k], render::colour(factors[fi], y.names[k]),
+                           std::vector<double>(factors.size(), 0.0), y.names[k]};
       for (int m = 0; m < M; ++m) {
         csv.row({d.recognized_names[m], factors[fi], y.names[k], num(h.distribution(m, k)), h.reached[m] ? "1" : "0"});
       }
@@ -111,7 +112,7 @@ std::vector<std::string> fig_label_propagation(const LatentData& d, const PcaFig
   }
   render::Figure f;
   f.cols = std::min(M, 4), f.rows = (M + 3) / 4;
-  f.width = 380 * f.cols + 330, f.height = 560 * f.rows;
+  f.width = 430 * f.cols + 380, f.height = 560 * f.rows;
   f.title = "Labels propagated to each recognised Cs(0) (harmonic, " + std::to_string(ho.k) + "-NN graph of the trained tasks)";
   for (int m = 0; m < M; ++m) {
     auto& p = panels[m];

@@ -11,20 +11,24 @@ constexpr Rgb kOrange{230, 159, 0}, kSky{86, 180, 233}, kGreen{0, 158, 115}, kYe
     kBlue{0, 114, 178}, kVermillion{213, 94, 0}, kPurple{204, 121, 167}, kBlack{0, 0, 0};
 // Paul Tol "bright" and "muted" extras for longer label sets.
 constexpr Rgb kTolCyan{51, 187, 238}, kTolWine{136, 34, 85}, kTolOlive{153, 153, 51}, kTolIndigo{51, 34, 136},
-    kTolTeal{68, 170, 153}, kTolRose{204, 102, 119}, kTolGrey{120, 120, 120};
+    kTolTeal{68, 170, 153}, kTolRose{204, 102, 119}, kTolGrey{120, 120, 120}, kTolSand{221, 204, 119},
+    kTolPurple{170, 68, 153}, kTolBrown{140, 81, 10}, kTolDarkGreen{17, 119, 51}, kTolDarkBlue{0, 68, 136},
+    kTolMagenta{238, 51, 119};
 
 const std::map<std::pair<std::string, std::string>, Rgb>& table() {
   static const std::map<std::pair<std::string, std::string>, Rgb> t{
       {{"action", "pull low"}, kBlue},          {{"action", "pull high"}, kVermillion},
       {{"action", "push low"}, kGreen},         {{"action", "push high"}, kPurple},
       {{"tool", "rake"}, kOrange},              {{"tool", "stick"}, kSky},
-      {{"tool", "unknown rake"}, kTolWine},     {{"object", "ball"}, kVermillion},
-      {{"object", "tall box"}, kBlue},          {{"object", "short box"}, kSky},
-      {{"object", "tall cylinder"}, kGreen},    {{"object", "short cylinder"}, kYellow},
-      {{"object", "box X"}, kTolWine},          {{"object", "box Y"}, kTolOlive},
-      {{"effect", "slides toward"}, kBlue},     {{"effect", "slides sideways"}, kGreen},
-      {{"effect", "rolls"}, kVermillion},       {{"effect", "falls over"}, kPurple},
-      {{"effect", "does not move"}, kTolGrey},  {{"experiment", "A_X"}, kBlack},
+      {{"tool", "unknown rake"}, kTolWine},
+      // Objects and effects take colours apart from the tools' and actions' (they share charts).
+      {{"object", "ball"}, kTolRose},           {{"object", "tall box"}, kTolIndigo},
+      {{"object", "short box"}, kTolOlive},     {{"object", "tall cylinder"}, kTolTeal},
+      {{"object", "short cylinder"}, kTolSand}, {{"object", "box X"}, kTolPurple},
+      {{"object", "box Y"}, kTolBrown},         {{"effect", "slides toward"}, kTolDarkGreen},
+      {{"effect", "slides sideways"}, kTolCyan}, {{"effect", "rolls"}, kTolDarkBlue},
+      {{"effect", "falls over"}, kTolMagenta},  {{"effect", "does not move"}, kTolGrey},
+      {{"experiment", "A_X"}, kBlack},
       {{"experiment", "A_Y"}, kTolIndigo},      {{"experiment", "B_X"}, kTolWine},
       {{"experiment", "B_Y"}, kTolTeal},
   };

@@ -121,7 +121,16 @@ std::vector<LegendEntry> legend_entries(const Figure& f) {
   return out;
 }
 
-struct Box { double x0, x1, y0, y1; };  // normalised page coordinates
+struct Box { double x0, x1, y0, y1; };
+
+double nice_step(double span) {  // 1, 2 or 5 x 10^k giving 3 to 6 ticks over span
+  const double raw = span / 4.0, e = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * e >= raw) return m * e;
+  return 10 * e;
+}
+
+double luminance(Rgb c) { return (0.299 * c.r + 0.587 * c.g + 0.114 * c.b) / 255.0; }  // normalised page coordinates
 
 void draw_xy(plstream& p, Painter& c, const Panel& pn, double ch_scale) {
   std::vector<const std::vector<double>*> xs, ys;
@@ -130,6 +139,8 @@ void draw_xy(plstream& p, Painter& c, const Panel& pn, double ch_scale) {
   data_range(xs, pn.x, x0, x1);
   data_range(ys, pn.y, y0, y1);
   p.wind(x0, x1, y0, y1);
+  p.sxax(6, 0);
+  p.syax(6, 0);
   if (pn.grid) {
     c.use(kGridGrey);
     p.width(0.6);
@@ -162,12 +173,16 @@ void draw_xyz(plstream& p, Painter& c, const Panel& pn, double ch_scale) {
   data_range(xs, pn.x, x0, x1);
   data_range(ys, pn.y, y0, y1);
   data_range(zs, pn.z, z0, z1);
-  p.wind(-1.0, 1.0, -0.95, 1.45);
-  p.w3d(1.0, 1.0, 1.1, x0, x1, y0, y1, z0, z1, pn.altitude, pn.azimuth);
+  p.wind(-0.92, 0.92, -0.62, 1.22);
+  p.w3d(1.0, 1.0, 1.0, x0, x1, y0, y1, z0, z1, pn.altitude, pn.azimuth);
   p.col0(1);
   p.width(1.0);
-  p.box3("bnstu", esc(pn.xlabel).c_str(), 0, 0, "bnstu", esc(pn.ylabel).c_str(), 0, 0, "bcdmnstuv",
-         esc(pn.zlabel).c_str(), 0, 0);
+  p.sxax(6, 0);
+  p.syax(6, 0);
+  p.szax(6, 0);  // plain numbers, never "(x10^-1)"
+  p.box3("bnstu", esc(pn.xlabel).c_str(), nice_step(x1 - x0), 0, "bnstu", esc(pn.ylabel).c_str(), nice_step(y1 - y0), 0,
+         "bnstv", "", nice_step(z1 - z0), 0);
+  p.mtex("l", 1.5, 0.62, 0.5, esc(pn.zlabel).c_str());  // box3 drops the z title on some views
   for (auto& s : pn.series) {
     if (s.drop_lines) {
       c.use(kGridGrey);
@@ -196,7 +211,7 @@ void draw_xyz(plstream& p, Painter& c, const Panel& pn, double ch_scale) {
   p.col0(1);
 }
 
-void draw_bars(plstream& p, Painter& c, const Panel& pn) {
+void draw_bars(plstream& p, Painter& c, const Panel& pn, double ch_mm, double vp_w_mm, double vp_h_mm) {
   const Bars& b = pn.bars;
   const int K = int(b.categories.size()), G = int(b.segments.size());
   double lo = 0, hi = 0;
@@ -209,8 +224,8 @@ void draw_bars(plstream& p, Painter& c, const Panel& pn) {
     }
     if (b.stacked) hi = std::max(hi, sum);
   }
-  if (pn.y.set()) lo = pn.y.lo, hi = pn.y.hi;
-  else hi += 0.08 * (hi - lo + 1e-12), lo -= (lo < 0 ? 0.08 * (hi - lo) : 0);
+  if (pn.y.set()) lo = std::min(pn.y.lo, lo - (lo < 0 ? 0.12 * (hi - lo) : 0)), hi = std::max(pn.y.hi, hi);
+  else hi += 0.08 * (hi - lo + 1e-12), lo -= (lo < 0 ? 0.12 * (hi - lo) : 0);
   if (hi - lo < 1e-12) hi = lo + 1;
   const double xa = -0.6, xb = K - 0.4;
   p.wind(xa, xb, lo, hi);
@@ -222,7 +237,8 @@ void draw_bars(plstream& p, Painter& c, const Panel& pn) {
   for (int k = 0; k < K; ++k) {
     double base = 0;
     for (int g = 0; g < G; ++g) {
-      double v = std::isfinite(b.segments[g].values[k]) ? b.segments[g].values[k] : 0;
+      const bool missing = !std::isfinite(b.segments[g].values[k]);
+      double v = missing ? 0 : b.segments[g].values[k];
       double l, r, y0, y1;
       if (b.stacked) l = k - 0.35, r = k + 0.35, y0 = base, y1 = base + v, base = y1;
       else l = k - 0.4 + 0.8 * g / G + 0.04 / G, r = k - 0.4 + 0.8 * (g + 1) / G - 0.04 / G, y0 = 0, y1 = v;
@@ -233,26 +249,37 @@ void draw_bars(plstream& p, Painter& c, const Panel& pn) {
       p.width(0.8);
       PLFLT ox[5] = {l, r, r, l, l}, oy[5] = {y0, y0, y1, y1, y0};
       p.line(5, ox, oy);
-      if (b.value_labels) {
-        if (b.stacked && v > 0.12 * (hi - lo)) {
-          p.schr(0, 0.75);
-          p.ptex(k, (y0 + y1) / 2 - 0.015 * (hi - lo), 1, 0, 0.5, esc(b.segments[g].label).c_str());
-          p.schr(0, 1.0);
-        } else if (!b.stacked) {
-          char t[32];
-          std::snprintf(t, sizeof t, "%.2f", v);
-          p.schr(0, 0.7);
-          p.ptex((l + r) / 2, y1 + (v >= 0 ? 0.01 : -0.05) * (hi - lo), 1, 0, 0.5, t);
-          p.schr(0, 1.0);
-        }
+      if (b.value_labels && b.stacked) {
+        // The segment's label inside it: across when it fits the bar, along it when it fits the
+        // segment's height, else none (the legend still names it). Dark segments get white text.
+        const std::string& raw = b.segments[g].inner_label.empty() ? b.segments[g].label : b.segments[g].inner_label;
+        const std::string t = esc(raw);
+        const double len_mm = 0.62 * 0.75 * ch_mm * double(glyphs(raw));
+        const double bar_mm = (r - l) / (xb - xa) * vp_w_mm, seg_mm = (y1 - y0) / (hi - lo) * vp_h_mm;
+        p.schr(0, 0.75);
+        if (luminance(b.segments[g].colour) < 0.45) c.use(Rgb{255, 255, 255});
+        if (len_mm < 0.92 * bar_mm && seg_mm > 1.3 * 0.75 * ch_mm)
+          p.ptex(k, (y0 + y1) / 2, 1, 0, 0.5, t.c_str());
+        else if (len_mm < 0.92 * seg_mm && bar_mm > 1.3 * 0.75 * ch_mm)
+          p.ptex(k, (y0 + y1) / 2, 0, 1, 0.5, t.c_str());
+        p.col0(1);
+        p.schr(0, 1.0);
+      } else if (b.value_labels) {
+        char t[32];
+        std::snprintf(t, sizeof t, missing ? "n/a" : "%.2f", v);
+        p.schr(0, 0.7);
+        p.ptex((l + r) / 2, y1 + (v >= 0 ? 0.045 : -0.05) * (hi - lo), 1, 0, 0.5, t);
+        p.schr(0, 1.0);
       }
     }
   }
   p.col0(1);
   p.width(1.0);
   p.box("bc", 0, 0, "bcnstv", 0, 0);
+  p.schr(0, K > 3 ? 0.85 : 1.0);
   for (int k = 0; k < K; ++k)
     p.mtex("b", 1.3, (k - xa) / (xb - xa), 0.5, esc(b.categories[k]).c_str());
+  p.schr(0, 1.0);
 }
 
 void draw_legend(plstream& p, Painter& c, const std::vector<LegendEntry>& es, const std::string& title,
@@ -317,7 +344,7 @@ void draw(const Figure& fig, const std::string& path) {
     auto entries = legend_entries(fig);
     size_t longest = glyphs(fig.legend_title);
     for (auto& e : entries) longest = std::max(longest, glyphs(e.label));
-    const double entry_w = ch * (0.64 * double(longest) + 5.0);  // mm: sample, gaps and text
+    const double entry_w = ch * (0.64 * double(longest) + 8.0);  // mm: sample, gaps and text
     Box area{0.0, 1.0, 0.0, 1.0};
     Box strip{0, 0, 0, 0};
     int ncol = 1;
@@ -356,12 +383,16 @@ void draw(const Figure& fig, const std::string& path) {
       const double top = (pn.title.empty() ? 0.8 : 2.2) * chh;
       p.col0(1);
       if (pn.kind == PanelKind::XYZ) {
-        p.vpor(cell.x0 + 0.3 * cw, cell.x1 - 0.3 * cw, cell.y0 + 0.3 * chh, cell.y1 - top);
+        p.vpor(cell.x0 + 4.5 * cw, cell.x1 - 0.3 * cw, cell.y0 + 0.3 * chh, cell.y1 - top);
         draw_xyz(p, painter, pn, 1.0);
       } else {
         p.vpor(cell.x0 + 6.0 * cw, cell.x1 - 1.2 * cw, cell.y0 + 4.2 * chh, cell.y1 - top);
         if (pn.kind == PanelKind::XY) draw_xy(p, painter, pn, 1.0);
-        else draw_bars(p, painter, pn);
+        else {
+          PLFLT a, bb, cc2, dd;
+          p.gvpd(a, bb, cc2, dd);
+          draw_bars(p, painter, pn, ch, (bb - a) * Wmm, (dd - cc2) * Hmm);
+        }
         if (!pn.xlabel.empty()) p.mtex("b", pn.kind == PanelKind::Bars ? 3.0 : 3.2, 0.5, 0.5, esc(pn.xlabel).c_str());
         if (!pn.ylabel.empty()) p.mtex("l", 4.4, 0.5, 0.5, esc(pn.ylabel).c_str());
       }

@@ -30,6 +30,7 @@ struct BarSegment {             // one colour of a bar chart, one value per cate
   std::string label;
   Rgb colour;
   std::vector<double> values;   // (K)
+  std::string inner_label;      // written inside stacked segments ("" = label)
 };
 
 struct Bars {
