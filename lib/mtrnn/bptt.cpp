@@ -163,35 +163,41 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
   ws.dU.setZero(B, N);  // dE/du(s+1), zero beyond the last frame
   ws.dY.setZero(B, N);  // dE/dy(s) arriving through x(s+1)
   ws.dX.resize(B, N);
-  for (int s = T - 1; s >= 1; --s) {
-    auto ys = tr.y(s);  // (B, N)
-    if (spec.uniform)   // dE/dy_io(s) += 2 (y_io(s) - R(s))
-      ws.dY.leftCols(IO) += S(2) * (ys.leftCols(IO) - spec.target.middleRows(long(s) * B, B));
-    else if (!spec.weight.row(s).isZero())  // dE/dy_io(s) += 2 w(s) (y_io(s) - R(s))
-      ws.dY.leftCols(IO).array() += S(2) * ((ys.leftCols(IO) - spec.target.middleRows(long(s) * B, B)).array()
-                                              .rowwise() * spec.weight.row(s).array());
-    // dE/du(s) = dE/dy(s) (1 - y(s)^2) + dE/du(s+1) (1 - 1/tau);  dE/dZ(s) = dE/du(s) / tau
-    auto dZs = ws.dZ.middleRows((s - 1) * B, B);
-    if constexpr (std::is_same_v<S, float>) {
-      kernel::leaky_tanh_backward(int(B), int(N), decay.data(), inv.data(), ys.data(), ws.dY.data(), ws.dU.data(),
-                                  dZs.data());
-    } else {
-      ws.dU.array() = ws.dY.array() * (S(1) - ys.array().square()) + ws.dU.array().rowwise() * decay.array();
-      dZs.array() = ws.dU.array().rowwise() * inv.array();
-    }
-    if constexpr (std::is_same_v<S, float>) {              // dE/dx(s) = dE/dZ(s) W
-      // Only the inputs that are fed back need their gradient: the IO columns only when a < 1.
+  if constexpr (std::is_same_v<S, float>) {
+    // ws.dX holds dE/dx(s+1) from the previous (later) step; ws.dY is used only at s = 0.
+    for (int s = T - 1; s >= 1; --s) {
+      const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
+      auto dZs = ws.dZ.middleRows((s - 1) * B, B);
+      kernel::bptt_step(int(B), int(N), int(IO), feedback, decay.data(), inv.data(), tr.y(s).data(),
+                        has_loss ? spec.target.data() + long(s) * B * IO : nullptr, IO,
+                        spec.uniform ? nullptr : spec.weight.row(s).data(), s == T - 1 ? nullptr : ws.dX.data(),
+                        ws.dU.data(), dZs.data());
+      // dE/dx(s) = dE/dZ(s) W; only the inputs that are fed back: the IO columns only when a < 1.
       const long first = (s >= 2 && feedback != S(0)) ? 0 : IO;
       ws.dX.setZero();
       kernel::gemm_nn_acc(int(B), int(N - first), int(N), dZs.data(), N, W.data() + first, N, ws.dX.data() + first, N);
-    } else {
-      ws.dX.noalias() = dZs * W;
     }
-    ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);     // x_ctx(s) = y_ctx(s-1)
-    if (s >= 2 && feedback != S(0))
-      ws.dY.leftCols(IO) = feedback * ws.dX.leftCols(IO);  // x_io(s) = ... + (1 - a) y_io(s-1)
-    else
-      ws.dY.leftCols(IO).setZero();                        // x_io(1) = T(0) is given
+    ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);  // x_ctx(1) = y_ctx(0); x_io(1) = T(0) is given
+    ws.dY.leftCols(IO).setZero();
+  } else {  // the reference path (double): the same step in Eigen expressions
+    for (int s = T - 1; s >= 1; --s) {
+      auto ys = tr.y(s);  // (B, N)
+      if (spec.uniform)   // dE/dy_io(s) += 2 (y_io(s) - R(s))
+        ws.dY.leftCols(IO) += S(2) * (ys.leftCols(IO) - spec.target.middleRows(long(s) * B, B));
+      else if (!spec.weight.row(s).isZero())  // dE/dy_io(s) += 2 w(s) (y_io(s) - R(s))
+        ws.dY.leftCols(IO).array() += S(2) * ((ys.leftCols(IO) - spec.target.middleRows(long(s) * B, B)).array()
+                                                .rowwise() * spec.weight.row(s).array());
+      // dE/du(s) = dE/dy(s) (1 - y(s)^2) + dE/du(s+1) (1 - 1/tau);  dE/dZ(s) = dE/du(s) / tau
+      auto dZs = ws.dZ.middleRows((s - 1) * B, B);
+      ws.dU.array() = ws.dY.array() * (S(1) - ys.array().square()) + ws.dU.array().rowwise() * decay.array();
+      dZs.array() = ws.dU.array().rowwise() * inv.array();
+      ws.dX.noalias() = dZs * W;                             // dE/dx(s) = dE/dZ(s) W
+      ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);     // x_ctx(s) = y_ctx(s-1)
+      if (s >= 2 && feedback != S(0))
+        ws.dY.leftCols(IO) = feedback * ws.dX.leftCols(IO);  // x_io(s) = ... + (1 - a) y_io(s-1)
+      else
+        ws.dY.leftCols(IO).setZero();                        // x_io(1) = T(0) is given
+    }
   }
   // dE/du(0) = dE/dy(0) (1 - y(0)^2) + dE/du(1) (1 - 1/tau); Cs(0) = u_cs(0)
   auto y0 = tr.y(0);

@@ -118,17 +118,20 @@ void leaky_tanh_forward(int m, int n, const float* decay, const float* inv_tau, 
   }
 }
 
-void leaky_tanh_backward(int m, int n, const float* decay, const float* inv_tau, const float* Y, const float* dY,
-                         float* dU, float* dZ) {
+void bptt_step(int m, int n, int n_io, float io_feedback, const float* decay, const float* inv_tau, const float* Y,
+               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
   for (int i = 0; i < m; ++i) {
     const float* __restrict y = Y + long(i) * n;
-    const float* __restrict dy = dY + long(i) * n;
     float* __restrict du = dU + long(i) * n;
     float* __restrict dz = dZ + long(i) * n;
+    const float* __restrict dx = dX_next ? dX_next + long(i) * n : nullptr;
+    const float* __restrict r = R ? R + long(i) * ldr : nullptr;
     for (int j = 0; j < n; ++j) {
-      const float g = dy[j] * (1.0f - y[j] * y[j]) + decay[j] * du[j];  // dE/du(s)
+      float dy = dx ? (j < n_io ? io_feedback : 1.0f) * dx[j] : 0.0f;       // through x(s+1)
+      if (r && j < n_io) dy += 2.0f * (w ? w[j] : 1.0f) * (y[j] - r[j]);   // dE/dy_io = 2 w (y - R)
+      const float g = dy * (1.0f - y[j] * y[j]) + decay[j] * du[j];        // dE/du(s)
       du[j] = g;
-      dz[j] = inv_tau[j] * g;                                           // dE/dZ(s) = dE/du(s) / tau
+      dz[j] = inv_tau[j] * g;                                              // dE/dZ(s)
     }
   }
 }

@@ -18,10 +18,14 @@ void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, 
 // tanh is a rational approximation (max error a few float ulps; Eigen's float tanh uses the same
 // published coefficients), written so that the compiler vectorises it.
 void leaky_tanh_forward(int m, int n, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y);
-// Its backward:  dU = dY * (1 - Y^2) + decay * dU;  dZ = inv_tau * dU
-void leaky_tanh_backward(int m, int n, const float* decay, const float* inv_tau, const float* Y, const float* dY,
-                         float* dU, float* dZ);
 float tanh_approx(float x);
+// One BPTT step of the leaky-tanh units over a (m, n) block (leading dimension n), with the
+// gradient that reaches y(s) through x(s+1) (dX_next, null at the last step) and the loss:
+//   dY = fb * dX_next + 2 w (Y - R)   (fb = io_feedback on the first n_io columns, 1 on the others;
+//                                      loss term on the first n_io columns; R, w may be null)
+//   dU = dY * (1 - Y^2) + decay * dU;  dZ = inv_tau * dU
+void bptt_step(int m, int n, int n_io, float io_feedback, const float* decay, const float* inv_tau, const float* Y,
+               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ);
 
 // Naive references (triple loops) of the two kernels above.
 void gemm_nn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
