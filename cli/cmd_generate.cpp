@@ -4,19 +4,22 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "core/dataset.hpp"
 #include "core/h5.hpp"
 #include "mtrnn/results_io.hpp"
 #include "nn/codec.hpp"
+#include "nn/quality.hpp"
 
 namespace cslens::cli {
 namespace {
 
 struct GenerateOptions {
-  std::string model, out, recognized, cae, features;
+  std::string model, out, recognized, cae, features, dataset;
   std::vector<int> sequences;
   int steps = 0;
   bool json = false;
@@ -31,6 +34,57 @@ void decode_frames(const std::string& cae, mtrnn::Generated& g) {
   g.frames = codec.decode_u8(g.features.data(), long(g.B) * g.T);
   g.H = codec.config().height;
   g.W = codec.config().width;
+}
+
+// Colours the world draws, from the dataset's config (the same palette `cslens decode` uses): the
+// object of each sequence is found by chromaticity against all of them.
+struct Palette {
+  std::vector<nn::Rgb> colours;
+  std::map<std::string, int> object;
+};
+
+Palette palette_of(const Dataset& d) {
+  auto rgb = [](const nlohmann::json& j) {
+    return nn::Rgb{uint8_t(std::lround(255 * j.at(0).get<double>())), uint8_t(std::lround(255 * j.at(1).get<double>())),
+                   uint8_t(std::lround(255 * j.at(2).get<double>()))};
+  };
+  Palette p;
+  const auto cfg = nlohmann::json::parse(d.config_json);
+  p.colours.push_back(rgb(cfg.at("table").at("rgb")));
+  p.colours.push_back({128, 128, 128});  // the robot's greys
+  for (const auto& t : cfg.at("tools")) p.colours.push_back(rgb(t.at("rgb")));
+  for (const auto& ob : cfg.at("objects")) {
+    p.object[ob.at("name").get<std::string>()] = int(p.colours.size());
+    p.colours.push_back(rgb(ob.at("rgb")));
+  }
+  return p;
+}
+
+// Distance (px) between the object's centroid in the recorded and in the generated final frame of
+// each training sequence; NaN where the object is not visible in the recording, +inf where the
+// generated frame lost it.
+std::vector<double> final_centroid_errors(const std::string& dataset, const mtrnn::Generated& g,
+                                          const std::vector<int>& seq) {
+  const Dataset d = read_dataset(dataset);
+  if (d.H != g.H || d.W != g.W) throw std::runtime_error(dataset + ": frames are not the CAE's size");
+  Palette pal;
+  try {
+    pal = palette_of(d);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(dataset + ": cannot read object colours from the config attribute: " + e.what());
+  }
+  std::vector<double> err;
+  const long fs = long(d.H) * d.W * 3;
+  for (int k = 0; k < g.B; ++k) {
+    const int n = seq[k];
+    auto it = pal.object.find(d.labels.object.at(n));
+    if (it == pal.object.end()) { err.push_back(NAN); continue; }
+    const auto a = nn::palette_centroid(d.frame(n, d.T - 1), d.H, d.W, pal.colours, it->second);
+    const auto b = nn::palette_centroid(g.frames.data() + (long(k) * g.T + g.T - 1) * fs, d.H, d.W, pal.colours,
+                                        it->second);
+    err.push_back(a.pixels == 0 ? NAN : b.pixels == 0 ? INFINITY : std::hypot(a.x - b.x, a.y - b.y));
+  }
+  return err;
 }
 
 void run(const GenerateOptions& o) {
@@ -73,12 +127,27 @@ void run(const GenerateOptions& o) {
   if (!cae.empty()) decode_frames(cae, g);
   mtrnn::write_generated(o.out, g, o.model, cae);
   nlohmann::json j = {{"out", o.out}, {"sequences", g.B}, {"steps", T}, {"frames", !g.frames.empty()}};
+  std::vector<int> seq = o.sequences;
+  if (seq.empty())
+    for (int n = 0; n < g.B; ++n) seq.push_back(n);
+  if (!o.dataset.empty()) {
+    if (!o.recognized.empty() || g.frames.empty())
+      throw std::invalid_argument("--dataset compares decoded frames of training sequences: needs a CAE, not --recognized");
+    const std::vector<double> e = final_centroid_errors(o.dataset, g, seq);
+    double worst = 0;
+    for (size_t k = 0; k < e.size(); ++k) {
+      if (!std::isnan(e[k])) worst = std::max(worst, e[k]);
+      if (!o.json) std::printf("%-32s final-frame object centroid error %.2f px\n", g.names[k].c_str(), e[k]);
+    }
+    j["final_centroid_error_px"] = e;  // NaN (object not visible) becomes null in JSON
+    j["max_final_centroid_error_px"] = worst;
+  }
   if (!o.features.empty()) {  // compare with the recorded sequences (training sequences only)
     if (!o.recognized.empty()) throw std::invalid_argument("--features compares training sequences, not --recognized");
     const mtrnn::TrainingData data = mtrnn::read_training_data(o.features, &ck.norm);
     std::vector<double> rmse;
     for (int k = 0; k < g.B; ++k) {
-      const int n = o.sequences.empty() ? k : o.sequences[k];
+      const int n = seq[k];
       double e = 0;
       for (int t = 1; t < std::min(T, data.T); ++t)
         for (int d = 0; d < g.D; ++d)
@@ -107,6 +176,7 @@ void add_generate(CLI::App& app) {
   c->add_option("--steps", o->steps, "steps to generate (default: the training length)");
   c->add_option("--cae", o->cae, "CAE checkpoint for decoding frames (default: the model's; 'none' to skip)");
   c->add_option("--features", o->features, "features file of the training data: report joint RMSE per sequence");
+  c->add_option("--dataset", o->dataset, "training dataset (world.h5): object centroid error of the decoded final frame");
   c->add_flag("--json", o->json, "print the summary as one JSON object");
   c->callback([o] { run(*o); });
 }
