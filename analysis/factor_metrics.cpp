@@ -41,7 +41,7 @@ FactorSeparation factor_separation(const Points& x, const Labeling& y, const std
   f.majority = x.rows() ? double(*std::max_element(counts.begin(), counts.end())) / double(x.rows()) : 0.0;
   if (f.n_labels >= 2 && f.n_labels <= x.rows() - 1) {
     f.has_silhouette = true;
-    f.silhouette = silhouette(x, y);
+    f.silhouette = silhouette_auto(x, y, kSilhouetteSample, 0, kSilhouetteExactMax, &f.silhouette_sampled);
   }
   f.loo_accuracy = loo_nearest_centroid_accuracy(x, y);
   return f;

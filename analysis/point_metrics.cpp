@@ -106,6 +106,12 @@ double silhouette_sampled(const Points& x, const Labeling& y, int sample, uint64
   return std::accumulate(s.begin(), s.end(), 0.0) / double(s.size());
 }
 
+double silhouette_auto(const Points& x, const Labeling& y, int sample, uint64_t seed, int exact_max, int* sampled_out) {
+  const bool sampled = x.rows() > exact_max;
+  if (sampled_out) *sampled_out = sampled ? sample : 0;
+  return sampled ? silhouette_sampled(x, y, sample, seed) : silhouette(x, y);
+}
+
 namespace {
 
 Points centroids(const Points& x, const Dense& d) {

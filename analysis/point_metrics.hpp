@@ -22,6 +22,11 @@ namespace cslens::analysis {
 std::vector<double> silhouette_samples(const Points& x, const Labeling& y);  // (N)
 double silhouette(const Points& x, const Labeling& y);
 double silhouette_sampled(const Points& x, const Labeling& y, int sample, uint64_t seed);
+// Exact up to `exact_max` points, else silhouette_sampled with `sample` points; *sampled_out
+// receives the sample size used (0 when exact).
+inline constexpr int kSilhouetteExactMax = 20000, kSilhouetteSample = 5000;
+double silhouette_auto(const Points& x, const Labeling& y, int sample = kSilhouetteSample, uint64_t seed = 0,
+                       int exact_max = kSilhouetteExactMax, int* sampled_out = nullptr);
 double davies_bouldin(const Points& x, const Labeling& y);
 double calinski_harabasz(const Points& x, const Labeling& y);
 

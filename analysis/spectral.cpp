@@ -59,7 +59,7 @@ SpectralEmbedding spectral_embedding(const SparseMatrix& w, const SpectralOption
   Eigen::VectorXd sqrt_deg;  // (N)
   SparseMatrix a = normalized_adjacency(w, sqrt_deg);
   EigenSolver solver = opt.solver;
-  if (solver == EigenSolver::Auto) solver = N <= 20000 ? EigenSolver::ShiftInvert : EigenSolver::Lanczos;
+  if (solver == EigenSolver::Auto) solver = N <= 2000 ? EigenSolver::ShiftInvert : EigenSolver::Lanczos;
   SpectralEmbedding out;
   out.solver_used = solver;
   Eigen::MatrixXd u;  // (N, K) eigenvectors of L_sym, ascending eigenvalues

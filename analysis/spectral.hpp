@@ -12,7 +12,8 @@
 //   ShiftInvert  eigenvalues of L_sym nearest a shift sigma < 0 through y = (L_sym - sigma I)^-1 x,
 //                the SPD matrix factorised once by CHOLMOD (supernodal LLT); few steps, but the
 //                factor fills in on graphs of high intrinsic dimension
-//   Auto         ShiftInvert up to 20,000 points, Lanczos beyond
+//   Auto         ShiftInvert up to 2,000 points, Lanczos beyond (measured: at 5,000 and 20,000
+//                6-D points Lanczos took 1.4 s and 3.0 s, shift-invert 2.0 s and 8.6 s)
 #pragma once
 #include <cstdint>
 #include <string>

@@ -47,6 +47,7 @@ void run_report(const ReportArgs& a) {
     nlohmann::json fj = {{"factor", f}, {"labels", s.n_labels}, {"loo_accuracy", s.loo_accuracy},
                          {"majority", s.majority}, {"silhouette", nullptr}};
     if (s.has_silhouette) fj["silhouette"] = s.silhouette;
+    fj["silhouette_sampled"] = s.silhouette_sampled;
     if (a.purity) {
       fj["purity"] = nlohmann::json::object();
       fj["ari"] = nlohmann::json::object();

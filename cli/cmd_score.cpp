@@ -14,7 +14,7 @@ namespace {
 struct ScoreArgs {
   PointsInput in;
   std::string truth, pred;
-  int silhouette_sample = 20000;
+  int silhouette_sample = analysis::kSilhouetteSample;
   long seed = 0;
   bool json = false;
 };
@@ -33,10 +33,10 @@ void run_score(const ScoreArgs& a) {
     LoadedPoints lp = load_input(a.in);
     analysis::check_count(lp.x, yp, lp.source + " against " + a.pred);
     analysis::check_label_range(lp.x, yp, "silhouette");
-    const bool sampled = lp.x.rows() > a.silhouette_sample;
-    j["silhouette"] = sampled ? analysis::silhouette_sampled(lp.x, yp, a.silhouette_sample, uint64_t(a.seed))
-                              : analysis::silhouette(lp.x, yp);
-    j["silhouette_sampled"] = sampled ? a.silhouette_sample : 0;
+    int sampled = 0;
+    j["silhouette"] = analysis::silhouette_auto(lp.x, yp, a.silhouette_sample, uint64_t(a.seed),
+                                                analysis::kSilhouetteExactMax, &sampled);
+    j["silhouette_sampled"] = sampled;
     j["davies_bouldin"] = analysis::davies_bouldin(lp.x, yp);
     j["calinski_harabasz"] = analysis::calinski_harabasz(lp.x, yp);
   }
@@ -60,7 +60,7 @@ void add_score(CLI::App& app) {
   cmd->add_option("--pred", a->pred, "FILE:COLUMN of the assignment (e.g. clusters.csv:cluster)")->required();
   add_points_options(cmd, a->in);
   cmd->add_option("--silhouette-sample", a->silhouette_sample,
-                  "above this many points the silhouette is the mean over this many sampled points");
+                  "beyond 20,000 points, the silhouette is the mean over this many sampled points");
   cmd->add_option("--seed", a->seed, "seed of the silhouette sample");
   cmd->add_flag("--json", a->json, "print one JSON object");
   cmd->callback([a] { run_score(*a); });
