@@ -67,7 +67,12 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
     latent = std::make_unique<LatentData>(read_latent(run, false));
     int n_pull = 0;
     for (auto& a : latent->action) n_pull += (!o.pull_only || a.rfind("pull", 0) == 0);
-    analysis::parse_components(o.components, std::min<int>(n_pull, int(latent->trained.cols())));
+    const int C = std::min<int>(n_pull, int(latent->trained.cols()));
+    try {
+      analysis::parse_components(o.components, C);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(e.what()) + "; the valid range is 1.." + std::to_string(C));
+    }
   }
   std::filesystem::create_directories(out_dir);
   Output out{out_dir, o.svg};

@@ -282,8 +282,10 @@ void draw_bars(plstream& p, Painter& c, const Panel& pn, double ch_mm, double vp
   p.schr(0, 1.0);
 }
 
-void draw_legend(plstream& p, Painter& c, const std::vector<LegendEntry>& es, const std::string& title,
-                 const Box& strip, int ncol, double sample_frac) {
+// Draws the legend at the top left of `strip`; returns its width and height in mm.
+std::pair<double, double> draw_legend(plstream& p, Painter& c, const std::vector<LegendEntry>& es,
+                                      const std::string& title, const Box& strip, int ncol, double sample_frac,
+                                      double text_scale, double Wmm, double Hmm) {
   std::vector<LegendEntry> all;
   if (!title.empty()) all.push_back({title, "", kInk, LineStyle::None, false});
   all.insert(all.end(), es.begin(), es.end());
@@ -311,8 +313,25 @@ void draw_legend(plstream& p, Painter& c, const std::vector<LegendEntry>& es, co
   const int nrow = (n + ncol - 1) / ncol;
   p.legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX | (ncol > 1 ? PL_LEGEND_ROW_MAJOR : 0),
            PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.0, 0.0, sample_frac, 0, 1, 1, nrow, ncol, n,
-           opt.data(), 0.8, 1.0, 1.9, 0.0, tc.data(), text.data(), bc.data(), bp.data(), bs.data(), bw.data(),
+           opt.data(), 0.8, text_scale, 1.9, 0.0, tc.data(), text.data(), bc.data(), bp.data(), bs.data(), bw.data(),
            lc.data(), ls.data(), lw.data(), sc.data(), ss.data(), sn.data(), sym.data());
+  return {w * (strip.x1 - strip.x0) * Wmm, h * (strip.y1 - strip.y0) * Hmm};
+}
+
+// The legend's size in mm, measured by drawing it once into a scratch page of the same size.
+std::pair<double, double> measure_legend(const Figure& fig, const std::vector<LegendEntry>& es, double ch,
+                                         double Wmm, double Hmm) {
+  std::vector<unsigned char> scratch(size_t(fig.width) * fig.height * 3, 255);
+  plstream p;
+  p.sdev("memcairo");
+  p.smem(fig.width, fig.height, scratch.data());
+  p.scmap0n(256);
+  p.init();
+  p.adv(0);
+  p.schr(ch, 1.0);
+  Painter painter(p);
+  const Box strip{0.0, 0.5, 0.0, 1.0};
+  return draw_legend(p, painter, es, fig.legend_title, strip, 1, 2.6 * ch / (0.5 * Wmm), 1.0, Wmm, Hmm);
 }
 
 }  // namespace
@@ -352,9 +371,9 @@ void draw(const Figure& fig, const std::string& path) {
     const int nent = int(entries.size()) + (fig.legend_title.empty() ? 0 : 1);
     double legend_scale = 1.0;  // shrinks the legend's text when its strip would take too much
     if (legend && fig.legend == LegendPlace::Right) {
-      const double want = (entry_w + 1.5 * ch) / Wmm;
-      const double w = std::min(0.42, want);
-      if (want > w) legend_scale = std::max(0.6, w / want);
+      const double want = (measure_legend(fig, entries, ch, Wmm, Hmm).first + 1.2 * ch) / Wmm;
+      if (want > 0.42) legend_scale = std::max(0.55, 0.42 / want);
+      const double w = std::min(0.42, want * legend_scale) + 0.4 * cw;
       strip = {1.0 - w + 0.3 * cw, 1.0 - 0.4 * cw, 0.05, 1.0 - (fig.title.empty() ? 0.6 : 2.6) * chh};
       area.x1 = 1.0 - w;
     } else if (legend) {
@@ -407,9 +426,7 @@ void draw(const Figure& fig, const std::string& path) {
     }
     if (legend) {
       const double sample_frac = 2.6 * ch / ((strip.x1 - strip.x0) * Wmm);
-      p.schr(0, legend_scale);
-      draw_legend(p, painter, entries, fig.legend_title, strip, ncol, sample_frac * legend_scale);
-      p.schr(0, 1.0);
+      draw_legend(p, painter, entries, fig.legend_title, strip, ncol, sample_frac * legend_scale, legend_scale, Wmm, Hmm);
     }
   }  // ~plstream ends the stream and closes the file
   af.commit();

@@ -35,3 +35,6 @@ cslens_test(test_world_determinism SOURCES world_determinism_test.cpp LIBS cslen
 cslens_test(test_mtrnn_training SOURCES mtrnn_training_test.cpp LIBS cslens_mtrnn)
 cslens_test(test_analysis_cli SOURCES analysis_cli_test.cpp LIBS cslens_analysis)
 cslens_test(test_mtrnn_cli SOURCES mtrnn_cli_test.cpp LIBS cslens_mtrnn cslens_nn)
+cslens_test(test_render_plot SOURCES render_plot_test.cpp LIBS cslens_render)
+cslens_test(test_render_overlay SOURCES render_overlay_test.cpp LIBS cslens_figures)
+cslens_test(test_figures SOURCES figures_test.cpp LIBS cslens_figures)
