@@ -73,6 +73,10 @@ nlohmann::json measure(const Dataset& d, const std::vector<uint8_t>& rec, const 
   }
   nlohmann::json j = {{"frames", M}, {"mse", sse / double(M)}, {"psnr_db", nn::psnr_from_mse(sse / double(M))},
                       {"mean_frame_psnr_db", psnr_sum / double(M)}};
+  if (!nlohmann::json::parse(d.config_json, nullptr, false).contains("objects")) {
+    j["objects"] = nlohmann::json::object();  // no colours to find objects by
+    return j;
+  }
   const Palette pal = palette_from(d, path);
   std::map<std::string, std::vector<double>> err;  // per object: centroid distances (px)
   std::map<std::string, long> missing;

@@ -18,7 +18,7 @@ namespace cslens::cli {
 namespace {
 
 struct TrainCaeOptions {
-  std::string data, out, conv_channels = "32,64,128";
+  std::string data, out, conv_channels = "32,64,128", init = "he";
   int epochs = 30, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, holdout = 0.05;
@@ -64,7 +64,8 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     c.hidden = o.hidden;
     c.features = o.features;
     nn::Cae<float> model(c);  // validates the architecture
-    ck.params = model.init_params(o.seed);
+    if (o.init != "he" && o.init != "torch") throw std::invalid_argument("--init must be 'he' or 'torch', got '" + o.init + "'");
+    ck.params = model.init_params(o.seed, o.init == "he" ? nn::Cae<float>::Init::He : nn::Cae<float>::Init::Torch);
     ck.lr = o.lr;
     ck.batch = o.batch;
     ck.seed = o.seed;
@@ -141,6 +142,8 @@ void add_train_cae(CLI::App& app) {
   c->add_option("--padding", o->padding, "convolution zero padding")->capture_default_str();
   c->add_option("--hidden", o->hidden, "fully connected layer beside the code")->capture_default_str();
   c->add_option("--features", o->features, "image features (the code)")->capture_default_str();
+  c->add_option("--init", o->init, "initial weights: he (sqrt(6/fan_in), zero biases) or torch (1/sqrt(fan_in))")
+      ->capture_default_str();
   c->add_flag("--resume", o->resume, "continue the checkpoint at --out if it exists");
   c->add_flag("--quiet", o->quiet, "no progress output");
   c->add_flag("--json", o->json, "print a JSON summary on stdout");

@@ -97,14 +97,18 @@ Cae<Scalar>::Cae(const CaeConfig& c) : config_(c) {
 }
 
 template <class Scalar>
-typename Cae<Scalar>::Vec Cae<Scalar>::init_params(uint64_t seed) const {
-  Vec p(static_cast<size_t>(num_params()));
+typename Cae<Scalar>::Vec Cae<Scalar>::init_params(uint64_t seed, Init init) const {
+  Vec p(static_cast<size_t>(num_params()), Scalar(0));
   std::mt19937_64 rng(seed);
   for (int i = 0; i < num_layers(); ++i) {
-    const double bound = 1.0 / std::sqrt(double(layers_[i]->fan_in()));
-    for (long k = offsets_[i]; k < offsets_[i + 1]; ++k) {
-      const double u = double(rng() >> 11) * 0x1.0p-53;  // U[0, 1), 53 bits
-      p[k] = Scalar((2 * u - 1) * bound);                // U(-bound, bound)
+    const double fan = double(layers_[i]->fan_in());
+    const double bound = init == Init::He ? std::sqrt(6.0 / fan) : 1.0 / std::sqrt(fan);
+    for (const ParamView& v : layers_[i]->params()) {
+      if (v.name == "bias" && init == Init::He) continue;  // zero
+      for (long k = offsets_[i] + v.offset; k < offsets_[i] + v.offset + v.size(); ++k) {
+        const double u = double(rng() >> 11) * 0x1.0p-53;  // U[0, 1), 53 bits
+        p[k] = Scalar((2 * u - 1) * bound);                // U(-bound, bound)
+      }
     }
   }
   return p;

@@ -56,8 +56,12 @@ class Cae {
   int code_layer() const { return code_layer_; }  // the layer whose output is the features
   long frame_size() const { return long(config_.height) * config_.width * config_.channels; }
 
-  // PyTorch-like initialisation from a seed (mt19937_64, platform independent).
-  Vec init_params(uint64_t seed) const;
+  // Initial weights from a seed (mt19937_64, platform independent), every weight ~ U(-a, a):
+  //   Init::He     a = sqrt(6 / fan_in), biases 0 (keeps the activations' variance through ReLUs)
+  //   Init::Torch  a = 1 / sqrt(fan_in), biases likewise (PyTorch's default; its activations shrink
+  //                about sixfold in variance per layer, which leaves a deep CAE on the mean image)
+  enum class Init { He, Torch };
+  Vec init_params(uint64_t seed, Init init = Init::He) const;
 
   // Runs layers [first, last) on x (B, in_first); the result is ws.out[last - 1].
   void forward(const Scalar* p, const Scalar* x, int B, Workspace& ws, int first, int last) const;

@@ -102,10 +102,12 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
                                     : runner.squared_error(params.data(), xh.data(), long(held.size())) /
                                           double(held.size() * fs);
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!std::isfinite(rec.train_loss)) {
-      result.status = TrainStatus::NonFiniteLoss;
+    if (!std::isfinite(rec.train_loss) || !(held.empty() || std::isfinite(rec.holdout_loss))) {
+      result.status = TrainStatus::NonFiniteLoss;  // e.g. the last step blew the weights up
       result.epoch = e + 1;
-      result.message = "the epoch's loss is not finite; stopped at epoch " + std::to_string(ck.epochs_done());
+      result.message = "the held-out loss became " + std::to_string(rec.holdout_loss) + " after epoch " +
+                       std::to_string(e + 1) + "; training stopped at the last finished epoch (" +
+                       std::to_string(ck.epochs_done()) + "); a lower learning rate may help";
       return result;
     }
     ck.params = params;

@@ -1,0 +1,292 @@
+// Tests of the CAE model and its training: the whole model's gradient against finite differences,
+// thread splitting, a tiny auto-encoder that must learn, determinism and bit-exact resume, the NaN
+// stop, the checkpoint round trip and its refusals, the codec and the feature scaling.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/gradcheck.hpp"
+#include "core/h5.hpp"
+#include "nn/codec.hpp"
+#include "nn/features.hpp"
+#include "nn/runner.hpp"
+#include "nn/trainer.hpp"
+#include "nn_synthetic.hpp"
+
+namespace fs = std::filesystem;
+using namespace cslens;
+using namespace cslens::nn;
+
+namespace {
+
+std::string tmp(const std::string& name) {
+  auto dir = fs::temp_directory_path() / ("cslens-nn-test-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+CaeConfig tiny_config() {  // 12 x 16 frames, two convolutions
+  CaeConfig c;
+  c.height = 12;
+  c.width = 16;
+  c.conv_channels = {3, 5};
+  c.hidden = 7;
+  c.features = 4;
+  return c;
+}
+
+std::vector<float> frames_float(const Dataset& d) {
+  std::vector<float> x(d.images.size());
+  frames_to_float(d.images.data(), long(x.size()), x.data());
+  return x;
+}
+
+CaeCheckpoint fresh(const CaeConfig& c, uint64_t seed, int batch, double lr) {
+  CaeCheckpoint ck;
+  ck.config = c;
+  ck.params = Cae<float>(c).init_params(seed);
+  ck.seed = seed;
+  ck.batch = batch;
+  ck.lr = lr;
+  ck.holdout = 0.1;
+  return ck;
+}
+
+}  // namespace
+
+TEST(Cae, DefaultArchitectureMatchesTheReference) {
+  Cae<float> m(CaeConfig{});
+  EXPECT_EQ(m.num_params(), 3469059);  // torch_cae.py's parameter count
+  EXPECT_EQ(m.num_layers(), 10);
+  EXPECT_EQ(m.layer(2).out_shape(), (Shape3{6, 8, 128}));
+  EXPECT_EQ(m.layer_name(m.code_layer()), "encoder/fc1");
+  EXPECT_EQ(m.activation(m.num_layers() - 1), Activation::Sigmoid);
+}
+
+TEST(Cae, RefusesArchitecturesThatDoNotInvert) {
+  CaeConfig c;
+  c.height = 47;
+  try {
+    Cae<float> m(c);
+    FAIL() << "47 rows accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("decoder"), std::string::npos) << e.what();
+  }
+  c = CaeConfig{};
+  c.features = 0;
+  EXPECT_THROW(Cae<float>{c}, std::invalid_argument);
+}
+
+TEST(Cae, WholeModelGradientMatchesFiniteDifferences) {
+  CaeConfig c = tiny_config();
+  c.stride = 2;
+  c.kernel = 4;
+  c.padding = 1;
+  Cae<double> m(c);
+  const int B = 3;
+  auto d = nntest::synthetic_dataset(1, B, c.height, c.width);
+  std::vector<double> x(d.images.size());
+  for (size_t i = 0; i < x.size(); ++i) x[i] = d.images[i] / 255.0;
+  const auto p0 = m.init_params(3);
+  const long N = B * m.frame_size();
+  Cae<double>::Workspace ws;
+  std::vector<double> grad(p0.size(), 0.0);
+  m.loss_grad(p0.data(), x.data(), B, N, ws, grad.data());
+  auto loss = [&](const Eigen::VectorXd& p) {
+    Cae<double>::Workspace w;
+    std::vector<double> g(p0.size(), 0.0);
+    return m.loss_grad(p.data(), x.data(), B, N, w, g.data()) / double(N);
+  };
+  std::vector<double> p = p0;
+  auto r = check_gradient(loss, Eigen::Map<Eigen::VectorXd>(p.data(), long(p.size())),
+                          Eigen::Map<Eigen::VectorXd>(grad.data(), long(grad.size())), 1e-6, 600);
+  EXPECT_LT(r.max_rel_error, 1e-6) << "parameter " << r.worst << ": " << r.analytic << " vs " << r.numeric;
+}
+
+TEST(Runner, ThreadSplitSumsToTheSameGradient) {
+  const CaeConfig c = tiny_config();
+  Cae<float> m(c);
+  auto d = nntest::synthetic_dataset(1, 7, c.height, c.width);
+  auto x = frames_float(d);
+  auto p = m.init_params(5);
+  std::vector<float> g1, g3;
+  CaeRunner<float> r1(m, 1), r3(m, 3);
+  const double s1 = r1.loss_grad(p.data(), x.data(), 7, g1);
+  const double s3 = r3.loss_grad(p.data(), x.data(), 7, g3);
+  EXPECT_NEAR(s1, s3, 1e-5 * s1);
+  for (size_t i = 0; i < g1.size(); ++i) ASSERT_NEAR(g1[i], g3[i], 1e-5 + 1e-4 * std::abs(g1[i])) << i;
+  std::vector<float> f1(7 * c.features), f3(f1.size());
+  r1.encode(p.data(), x.data(), 7, f1.data(), 2);
+  r3.encode(p.data(), x.data(), 7, f3.data(), 2);
+  for (size_t i = 0; i < f1.size(); ++i) EXPECT_NEAR(f1[i], f3[i], 1e-6);
+}
+
+TEST(Training, TinyAutoEncoderLearnsFewFrames) {
+  CaeConfig c = tiny_config();
+  c.conv_channels = {8, 16};
+  c.hidden = 32;
+  auto d = nntest::synthetic_dataset(2, 8, c.height, c.width);
+  CaeCheckpoint ck = fresh(c, 7, 4, 3e-3);
+  ck.holdout = 0;
+  auto res = train_cae(ck, d.images.data(), 16, 300, 1);
+  ASSERT_EQ(res.status, TrainStatus::Completed) << res.message;
+  const double first = ck.history.front().train_loss, last = ck.history.back().train_loss;
+  EXPECT_LT(last, 0.1 * first) << "first " << first << " last " << last;
+  EXPECT_LT(last, 2e-3);
+}
+
+TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(2, 10, c.height, c.width);
+  for (int threads : {1, 2}) {
+    CaeCheckpoint a = fresh(c, 11, 3, 1e-3), b = fresh(c, 11, 3, 1e-3), r = fresh(c, 11, 3, 1e-3);
+    train_cae(a, d.images.data(), 20, 4, threads);
+    train_cae(b, d.images.data(), 20, 4, threads);
+    EXPECT_EQ(a.params, b.params) << threads << " thread(s)";
+    // 2 epochs, through a checkpoint file, then 2 more
+    train_cae(r, d.images.data(), 20, 2, threads);
+    save_checkpoint(tmp("resume.h5"), r);
+    CaeCheckpoint loaded = load_checkpoint(tmp("resume.h5"));
+    train_cae(loaded, d.images.data(), 20, 4, threads);
+    EXPECT_EQ(loaded.params, a.params) << "resumed run differs, " << threads << " thread(s)";
+    EXPECT_EQ(loaded.epochs_done(), 4);
+    EXPECT_EQ(loaded.history.back().train_loss, a.history.back().train_loss);
+  }
+  CaeCheckpoint other = fresh(c, 12, 3, 1e-3), a = fresh(c, 11, 3, 1e-3);
+  train_cae(other, d.images.data(), 20, 1, 1);
+  train_cae(a, d.images.data(), 20, 1, 1);
+  EXPECT_NE(other.params, a.params);
+}
+
+TEST(Training, NonFiniteLossStopsAndKeepsTheLastGoodState) {
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(2, 6, c.height, c.width);
+  CaeCheckpoint ck = fresh(c, 3, 4, 1e-3);
+  ASSERT_EQ(train_cae(ck, d.images.data(), 12, 1, 1).status, TrainStatus::Completed);
+  const auto good = ck.params;
+  ck.lr = 1e30;  // the first step overflows the weights
+  int saved = 0;
+  TrainHooks hooks;
+  hooks.on_epoch = [&](const CaeCheckpoint&) { ++saved; };
+  auto res = train_cae(ck, d.images.data(), 12, 5, 1, hooks);
+  EXPECT_EQ(res.status, TrainStatus::NonFiniteLoss);
+  EXPECT_NE(res.message.find("epoch 2"), std::string::npos) << res.message;
+  EXPECT_EQ(ck.epochs_done(), 1);
+  EXPECT_EQ(ck.params, good);
+  EXPECT_EQ(saved, 0);
+}
+
+TEST(Training, RefusesAnotherDatasetOnResume) {
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(2, 6, c.height, c.width);
+  CaeCheckpoint ck = fresh(c, 3, 4, 1e-3);
+  train_cae(ck, d.images.data(), 12, 1, 1);
+  EXPECT_THROW(train_cae(ck, d.images.data(), 6, 2, 1), std::invalid_argument);
+}
+
+TEST(Checkpoint, RoundTripKeepsEverything) {
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(1, 6, c.height, c.width);
+  CaeCheckpoint ck = fresh(c, 9, 2, 2e-3);
+  ck.dataset = "synthetic.h5";
+  train_cae(ck, d.images.data(), 6, 2, 1);
+  save_checkpoint(tmp("rt.h5"), ck);
+  CaeCheckpoint b = load_checkpoint(tmp("rt.h5"));
+  EXPECT_EQ(b.params, ck.params);
+  EXPECT_EQ(b.adam_m, ck.adam_m);
+  EXPECT_EQ(b.adam_v, ck.adam_v);
+  EXPECT_EQ(b.adam_step, ck.adam_step);
+  EXPECT_EQ(b.config.conv_channels, c.conv_channels);
+  EXPECT_EQ(b.config.features, c.features);
+  EXPECT_EQ(b.seed, 9u);
+  EXPECT_EQ(b.lr, 2e-3);
+  EXPECT_EQ(b.dataset, "synthetic.h5");
+  ASSERT_EQ(b.history.size(), 2u);
+  EXPECT_EQ(b.history[1].train_loss, ck.history[1].train_loss);
+  // the weights sit where the README says, row-major [Cout, k, k, Cin]
+  H5::H5File f = h5::open_read(tmp("rt.h5"));
+  EXPECT_EQ(h5::shape_of(f, "encoder/conv0/weight"), (h5::Shape{3, 4, 4, 3}));
+  EXPECT_EQ(h5::shape_of(f, "decoder/deconv1/weight"), (h5::Shape{3, 4, 4, 3}));
+  EXPECT_EQ(h5::shape_of(f, "encoder/fc0/weight"), (h5::Shape{7, 3 * 4 * 5}));
+  EXPECT_EQ(h5::read<float>(f, "encoder/conv0/weight")[1], ck.params[1]);
+}
+
+TEST(Checkpoint, RefusesOtherVersionsTruncatedFilesAndWrongShapes) {
+  const CaeConfig c = tiny_config();
+  CaeCheckpoint ck = fresh(c, 1, 2, 1e-3);
+  save_checkpoint(tmp("ok.h5"), ck);
+  auto expect_refusal = [](const std::string& path, const std::string& needle) {
+    try {
+      load_checkpoint(path);
+      ADD_FAILURE() << path << " accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  {  // another version
+    fs::copy_file(tmp("ok.h5"), tmp("v2.h5"), fs::copy_options::overwrite_existing);
+    H5::H5File f(tmp("v2.h5"), H5F_ACC_RDWR);
+    f.removeAttr("format_version");
+    h5::set_attr(f, "format_version", 2);
+  }
+  expect_refusal(tmp("v2.h5"), "version");
+  {  // truncated to half its size
+    std::ifstream in(tmp("ok.h5"), std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), {});
+    std::ofstream out(tmp("half.h5"), std::ios::binary);
+    out.write(bytes.data(), long(bytes.size() / 2));
+  }
+  expect_refusal(tmp("half.h5"), "half.h5");
+  {  // a weight whose shape disagrees with the attributes
+    fs::copy_file(tmp("ok.h5"), tmp("shape.h5"), fs::copy_options::overwrite_existing);
+    H5::H5File f(tmp("shape.h5"), H5F_ACC_RDWR);
+    H5::Group g = f.openGroup("encoder");
+    g.unlink("conv0/weight");
+    std::vector<float> w(10, 0.f);
+    H5::Group conv = g.openGroup("conv0");
+    h5::write(conv, "weight", w.data(), {10});
+  }
+  expect_refusal(tmp("shape.h5"), "conv0/weight has shape [10]");
+  expect_refusal(tmp("missing.h5"), "missing.h5");
+}
+
+TEST(Codec, EncodesAndDecodesLikeTheModel) {
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(1, 5, c.height, c.width);
+  CaeCheckpoint ck = fresh(c, 4, 2, 1e-3);
+  CaeCodec codec(ck);
+  auto f = codec.encode(d.images.data(), 5, 2);
+  ASSERT_EQ(f.size(), size_t(5 * c.features));
+  for (float v : f) EXPECT_LE(std::abs(v), 1.f);  // tanh outputs
+  Cae<float> m(c);
+  auto x = frames_float(d);
+  Cae<float>::Workspace ws;
+  std::vector<float> ref(f.size()), frames(x.size());
+  m.encode(ck.params.data(), x.data(), 5, ws, ref.data());
+  for (size_t i = 0; i < f.size(); ++i) EXPECT_NEAR(f[i], ref[i], 1e-6);
+  auto y = codec.decode(f.data(), 5);
+  auto y8 = codec.decode_u8(f.data(), 5);
+  m.decode(ck.params.data(), ref.data(), 5, ws, frames.data());
+  for (size_t i = 0; i < y.size(); ++i) {
+    EXPECT_NEAR(y[i], frames[i], 1e-6);
+    EXPECT_EQ(y8[i], uint8_t(std::lround(y[i] * 255)));
+  }
+  EXPECT_THROW(check_frame_shape(c, 13, 16, 3, "x.h5"), std::invalid_argument);
+}
+
+TEST(Features, ScaleAndUnscaleInvertEachOther) {
+  const float x[] = {0.2f, -3.f, 5.f, 0.6f, -1.f, 5.f, -0.2f, 1.f, 5.f};  // (3, 3); last column constant
+  std::vector<float> mn, mx, s(9), back(9);
+  min_max(x, 3, 3, mn, mx);
+  EXPECT_EQ(mn, (std::vector<float>{-0.2f, -3.f, 5.f}));
+  EXPECT_EQ(mx, (std::vector<float>{0.6f, 1.f, 5.f}));
+  scale(x, 3, 3, mn.data(), mx.data(), kJointRange, s.data());
+  EXPECT_NEAR(s[0], 0.0f, 1e-6);  // -0.8 + 1.6 * (0.2 + 0.2) / 0.8
+  EXPECT_FLOAT_EQ(s[6], -0.8f);   // the minimum
+  EXPECT_FLOAT_EQ(s[3], 0.8f);    // the maximum
+  EXPECT_FLOAT_EQ(s[2], 0.0f);    // constant dimension -> (lo + hi) / 2
+  unscale(s.data(), 3, 3, mn.data(), mx.data(), kJointRange, back.data());
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(back[i], x[i], 1e-6) << i;
+  EXPECT_THROW(min_max(x, 0, 3, mn, mx), std::invalid_argument);
+}

@@ -1,0 +1,152 @@
+// Tests of `cslens train-cae`, `encode` and `decode` on synthetic frames: the whole pipeline,
+// resume, refusals (frame shape, run options on resume, damaged checkpoints), the NaN stop that
+// keeps the last good checkpoint, and numpy reproducing the encoding from the README's description.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/dataset.hpp"
+#include "core/h5.hpp"
+#include "nn_synthetic.hpp"
+
+namespace fs = std::filesystem;
+using namespace cslens;
+
+namespace {
+
+struct CmdResult {
+  int code;
+  std::string out;
+};
+
+CmdResult sh(const std::string& cmd) {
+  CmdResult r{0, ""};
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf;
+  while (fgets(buf.data(), int(buf.size()), p)) r.out += buf.data();
+  const int st = pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string cli() { return std::string(CSLENS_CLI); }
+
+std::string bytes_of(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+class CaeCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = (fs::temp_directory_path() / ("cslens-nn-cli-" + std::to_string(::getpid()))).string();
+    fs::create_directories(dir_);
+    write_dataset(path("world.h5"), nntest::synthetic_dataset(2, 12, 48, 64));
+    write_dataset(path("small.h5"), nntest::synthetic_dataset(1, 4, 40, 64));
+    const CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("cae.h5") +
+                     " --epochs 2 --threads 2 --quiet --json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    ASSERT_NE(r.out.find("\"epochs\":2"), std::string::npos) << r.out;
+  }
+  static std::string path(const std::string& name) { return dir_ + "/" + name; }
+  static std::string dir_;
+};
+std::string CaeCli::dir_;
+
+}  // namespace
+
+TEST_F(CaeCli, ResumeContinuesAndRefusesAnotherSeed) {
+  fs::copy_file(path("cae.h5"), path("resume.h5"), fs::copy_options::overwrite_existing);
+  CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume.h5") +
+             " --epochs 3 --resume --quiet --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"epochs\":3"), std::string::npos) << r.out;
+  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume.h5") +
+         " --epochs 4 --resume --seed 99 --quiet");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("--seed 99 differs"), std::string::npos) << r.out;
+}
+
+TEST_F(CaeCli, NanStopsTrainingAndKeepsTheLastGoodCheckpoint) {
+  // minibatches of 8: the first step at lr 1e30 blows the weights up, the second sees NaN
+  CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("nan.h5") +
+                   " --epochs 1 --batch 8 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string before = bytes_of(path("nan.h5"));
+  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("nan.h5") +
+         " --epochs 5 --resume --lr 1e30 --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("NaN at epoch 2, minibatch 2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("keeps the last good checkpoint (epoch 1)"), std::string::npos) << r.out;
+  EXPECT_EQ(bytes_of(path("nan.h5")), before);
+}
+
+TEST_F(CaeCli, RefusesFramesOfAnotherShape) {
+  CmdResult r = sh(cli() + " train-cae --data " + path("small.h5") + " --out " + path("never.h5") + " --epochs 1 --quiet");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("frames are 40x64x3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("expects 48x64x3"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("never.h5")));
+  r = sh(cli() + " encode --cae " + path("cae.h5") + " --data " + path("small.h5") + " --out " + path("never.h5"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("40x64x3"), std::string::npos) << r.out;
+}
+
+TEST_F(CaeCli, RefusesDamagedCheckpoints) {
+  const std::string all = bytes_of(path("cae.h5"));
+  std::ofstream(path("cut.h5"), std::ios::binary).write(all.data(), long(all.size() / 3));
+  CmdResult r = sh(cli() + " encode --cae " + path("cut.h5") + " --data " + path("world.h5") + " --out " + path("f.h5"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("cut.h5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("error"), std::string::npos) << r.out;
+  r = sh(cli() + " encode --cae " + path("world.h5") + " --data " + path("world.h5") + " --out " + path("f.h5"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("expected format cslens-cae"), std::string::npos) << r.out;
+}
+
+TEST_F(CaeCli, EncodeDecodeAndNumpyReproducesTheEncoding) {
+  CmdResult r = sh(cli() + " encode --cae " + path("cae.h5") + " --data " + path("world.h5") + " --out " +
+             path("features.h5") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  {
+    H5::H5File f = h5::open_read(path("features.h5"));
+    h5::check_format(f, "features.h5", "cslens-features", 1);
+    EXPECT_EQ(h5::shape_of(f, "features"), (h5::Shape{2, 12, 20}));
+    EXPECT_EQ(h5::shape_of(f, "joints"), (h5::Shape{2, 12, 6}));
+    auto fmin = h5::read<float>(f, "bounds/features_min"), fmax = h5::read<float>(f, "bounds/features_max");
+    auto feats = h5::read<float>(f, "features");
+    for (size_t i = 0; i < feats.size(); ++i) {
+      ASSERT_GE(feats[i], fmin[i % 20]);
+      ASSERT_LE(feats[i], fmax[i % 20]);
+    }
+    EXPECT_EQ(h5::attr_double(f, "joint_range_lo"), -0.8);
+  }
+  r = sh(cli() + " encode --cae " + path("cae.h5") + " --data " + path("world.h5") + " --out " +
+         path("features_b.h5") + " --bounds " + path("features.h5") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"bounds_from\":\"" + path("features.h5")), std::string::npos) << r.out;
+  r = sh(cli() + " decode --cae " + path("cae.h5") + " --features " + path("features.h5") + " --out " +
+         path("frames.h5") + " --compare " + path("world.h5") + " --grid " + path("grid.png") + " --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"psnr_db\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"ball\":{\"lost_frames\""), std::string::npos) << r.out;  // the disc of sequence 0
+  EXPECT_TRUE(fs::file_size(path("grid.png")) > 100);
+  {
+    H5::H5File f = h5::open_read(path("frames.h5"));
+    EXPECT_EQ(h5::shape_of(f, "images"), (h5::Shape{2, 12, 48, 64, 3}));
+  }
+  // numpy + h5py, following the README's description of the checkpoint
+  std::string py;
+  for (std::string cand : {std::string(CSLENS_PYTHON), std::string("/usr/bin/python3")})
+    if (!cand.empty() && sh(cand + " -c 'import numpy, h5py'").code == 0) {
+      py = cand;
+      break;
+    }
+  if (py.empty()) GTEST_SKIP() << "no python3 with numpy and h5py";
+  r = sh(py + " " + CSLENS_SOURCE_DIR + "/tests/nn_numpy_encode.py " + path("cae.h5") + " " + path("world.h5") + " " +
+         path("features.h5") + " " + path("frames.h5"));
+  EXPECT_EQ(r.code, 0) << r.out;
+}
