@@ -133,6 +133,18 @@ double loss(const Trajectory<S>& tr, const LossSpec<S>& spec, int n_io, Vec<doub
                                 " do not match the trajectory (T*B, IO) = " + dims(long(tr.T) * B, n_io));
   if (per_sequence) per_sequence->setZero(B);
   double E = 0;
+  if constexpr (std::is_same_v<S, float>) {
+    if (!per_sequence) {  // training: one vectorised pass per frame
+      const long N = tr.Y.cols();
+      for (int s = 1; s < tr.T; ++s) {
+        if (!spec.uniform && spec.weight.row(s).isZero()) continue;
+        E += kernel::squared_error(int(B), n_io, tr.Y.data() + long(s) * B * N, N,
+                                   spec.target.data() + long(s) * B * n_io, n_io,
+                                   spec.uniform ? nullptr : spec.weight.row(s).data());
+      }
+      return E;
+    }
+  }
   for (int s = 1; s < tr.T; ++s) {
     if (!spec.uniform && spec.weight.row(s).isZero()) continue;
     auto diff = (tr.y(s).leftCols(n_io) - spec.target.middleRows(long(s) * B, B)).eval();  // (B, IO)

@@ -118,22 +118,69 @@ void leaky_tanh_forward(int m, int n, const float* decay, const float* inv_tau, 
   }
 }
 
-void bptt_step(int m, int n, int n_io, float io_feedback, const float* decay, const float* inv_tau, const float* Y,
+namespace {
+
+// bptt_step's rows with the optional inputs resolved at compile time, so both loops vectorise.
+template <bool HasDx, bool HasR, bool HasW>
+void bptt_rows(int m, int n, int n_io, float fb, const float* decay, const float* inv_tau, const float* Y,
                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
   for (int i = 0; i < m; ++i) {
     const float* __restrict y = Y + long(i) * n;
     float* __restrict du = dU + long(i) * n;
     float* __restrict dz = dZ + long(i) * n;
-    const float* __restrict dx = dX_next ? dX_next + long(i) * n : nullptr;
-    const float* __restrict r = R ? R + long(i) * ldr : nullptr;
-    for (int j = 0; j < n; ++j) {
-      float dy = dx ? (j < n_io ? io_feedback : 1.0f) * dx[j] : 0.0f;       // through x(s+1)
-      if (r && j < n_io) dy += 2.0f * (w ? w[j] : 1.0f) * (y[j] - r[j]);   // dE/dy_io = 2 w (y - R)
-      const float g = dy * (1.0f - y[j] * y[j]) + decay[j] * du[j];        // dE/du(s)
+    const float* __restrict dx = HasDx ? dX_next + long(i) * n : nullptr;
+    const float* __restrict r = HasR ? R + long(i) * ldr : nullptr;
+    for (int j = 0; j < n_io; ++j) {  // IO columns: fed back with weight fb, and the loss
+      float dy = 0.0f;
+      if constexpr (HasDx) dy = fb * dx[j];
+      if constexpr (HasR) dy += 2.0f * (HasW ? w[j] : 1.0f) * (y[j] - r[j]);  // dE/dy_io = 2 w (y - R)
+      const float g = dy * (1.0f - y[j] * y[j]) + decay[j] * du[j];          // dE/du(s)
       du[j] = g;
-      dz[j] = inv_tau[j] * g;                                              // dE/dZ(s)
+      dz[j] = inv_tau[j] * g;                                                // dE/dZ(s)
+    }
+    for (int j = n_io; j < n; ++j) {  // context columns: fed back as they are
+      const float dy = HasDx ? dx[j] : 0.0f;
+      const float g = dy * (1.0f - y[j] * y[j]) + decay[j] * du[j];
+      du[j] = g;
+      dz[j] = inv_tau[j] * g;
     }
   }
+}
+
+}  // namespace
+
+void bptt_step(int m, int n, int n_io, float io_feedback, const float* decay, const float* inv_tau, const float* Y,
+               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
+  const int key = (dX_next ? 4 : 0) | (R ? 2 : 0) | (w ? 1 : 0);
+  switch (key) {
+#define CSLENS_BPTT_CASE(K, A, B, C) \
+  case K: return bptt_rows<A, B, C>(m, n, n_io, io_feedback, decay, inv_tau, Y, R, ldr, w, dX_next, dU, dZ);
+    CSLENS_BPTT_CASE(0, false, false, false)
+    CSLENS_BPTT_CASE(1, false, false, true)
+    CSLENS_BPTT_CASE(2, false, true, false)
+    CSLENS_BPTT_CASE(3, false, true, true)
+    CSLENS_BPTT_CASE(4, true, false, false)
+    CSLENS_BPTT_CASE(5, true, false, true)
+    CSLENS_BPTT_CASE(6, true, true, false)
+    CSLENS_BPTT_CASE(7, true, true, true)
+#undef CSLENS_BPTT_CASE
+  }
+}
+
+double squared_error(int m, int n, const float* Y, long ldy, const float* R, long ldr, const float* w) {
+  double E = 0;
+  for (int i = 0; i < m; ++i) {
+    const float* __restrict y = Y + long(i) * ldy;
+    const float* __restrict r = R + long(i) * ldr;
+    float e = 0.0f;
+    if (w) {
+      for (int j = 0; j < n; ++j) e += w[j] * (y[j] - r[j]) * (y[j] - r[j]);
+    } else {
+      for (int j = 0; j < n; ++j) e += (y[j] - r[j]) * (y[j] - r[j]);
+    }
+    E += double(e);  // sum_j w_j (y_j - r_j)^2, rows accumulated in double
+  }
+  return E;
 }
 
 void gemm_nn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,

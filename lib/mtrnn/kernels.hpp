@@ -27,6 +27,10 @@ float tanh_approx(float x);
 void bptt_step(int m, int n, int n_io, float io_feedback, const float* decay, const float* inv_tau, const float* Y,
                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ);
 
+// sum over rows i < m, columns j < n of w_j (Y_ij - R_ij)^2 (w null: all ones), each row summed in
+// float, the rows in double. Y has leading dimension ldy, R ldr.
+double squared_error(int m, int n, const float* Y, long ldy, const float* R, long ldr, const float* w);
+
 // Naive references (triple loops) of the two kernels above.
 void gemm_nn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
                            long ldc);
