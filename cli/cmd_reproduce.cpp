@@ -94,7 +94,11 @@ void run(const ReproduceOptions& o) {
   }
   stages.push_back({"generate", {"generate", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--out", d + "/generated.h5"}, d + "/generated.h5", ""});
   stages.push_back({"generate-training", {"generate", "--model", d + "/model.h5", "--features", d + "/features.h5", "--out", d + "/generated_training.h5"}, d + "/generated_training.h5", ""});
-  stages.push_back({"execute", {"execute", "--generated", d + "/recognized.h5", "--out", d + "/executed.h5"}, d + "/executed.h5", ""});
+  {
+    Stage s{"execute", {"execute", "--generated", d + "/recognized.h5", "--out", d + "/executed.h5"}, d + "/executed.h5", ""};
+    if (!o.config.empty()) { s.args.push_back("--config"); s.args.push_back(o.config); }
+    stages.push_back(s);
+  }
   stages.push_back({"report", {"report", "--model", d + "/model.h5", "--purity", "--json-out", d + "/report.json"}, d + "/report.json", d + "/report.md"});
   stages.push_back({"place", {"place", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--json"}, d + "/placement.json", d + "/placement.json"});
   stages.push_back({"figures", {"figures", "--run", d, "--out", d + "/figures"}, d + "/figures/README.md", ""});
