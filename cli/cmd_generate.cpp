@@ -60,13 +60,11 @@ Palette palette_of(const Dataset& d) {
   return p;
 }
 
-// Distance (px) between the object's centroid in the recorded and in the generated final frame of
-// each training sequence; NaN where the object is not visible in the recording, +inf where the
-// generated frame lost it.
-std::vector<double> final_centroid_errors(const std::string& dataset, const mtrnn::Generated& g,
+// Distance (px) between the object's centroid in the recorded final frame of training sequence
+// seq[k] and in finals (K, H, W, 3); NaN where the object is not visible in the recording, +inf
+// where the other frame lost it.
+std::vector<double> final_centroid_errors(const Dataset& d, const std::string& dataset, const uint8_t* finals,
                                           const std::vector<int>& seq) {
-  const Dataset d = read_dataset(dataset);
-  if (d.H != g.H || d.W != g.W) throw std::runtime_error(dataset + ": frames are not the CAE's size");
   Palette pal;
   try {
     pal = palette_of(d);
@@ -75,13 +73,12 @@ std::vector<double> final_centroid_errors(const std::string& dataset, const mtrn
   }
   std::vector<double> err;
   const long fs = long(d.H) * d.W * 3;
-  for (int k = 0; k < g.B; ++k) {
+  for (size_t k = 0; k < seq.size(); ++k) {
     const int n = seq[k];
     auto it = pal.object.find(d.labels.object.at(n));
     if (it == pal.object.end()) { err.push_back(NAN); continue; }
     const auto a = nn::palette_centroid(d.frame(n, d.T - 1), d.H, d.W, pal.colours, it->second);
-    const auto b = nn::palette_centroid(g.frames.data() + (long(k) * g.T + g.T - 1) * fs, d.H, d.W, pal.colours,
-                                        it->second);
+    const auto b = nn::palette_centroid(finals + long(k) * fs, d.H, d.W, pal.colours, it->second);
     err.push_back(a.pixels == 0 ? NAN : b.pixels == 0 ? INFINITY : std::hypot(a.x - b.x, a.y - b.y));
   }
   return err;
@@ -133,13 +130,31 @@ void run(const GenerateOptions& o) {
   if (!o.dataset.empty()) {
     if (!o.recognized.empty() || g.frames.empty())
       throw std::invalid_argument("--dataset compares decoded frames of training sequences: needs a CAE, not --recognized");
-    const std::vector<double> e = final_centroid_errors(o.dataset, g, seq);
+    const Dataset d = read_dataset(o.dataset);
+    if (d.H != g.H || d.W != g.W || d.N < ck.S) throw std::runtime_error(o.dataset + ": not the model's training frames");
+    const long fs = long(g.H) * g.W * 3;
+    std::vector<uint8_t> finals(size_t(g.B) * fs);  // generated final frames (B, H, W, 3)
+    for (int k = 0; k < g.B; ++k)
+      std::copy_n(g.frames.data() + (long(k) * g.T + g.T - 1) * fs, fs, finals.data() + long(k) * fs);
+    const std::vector<double> e = final_centroid_errors(d, o.dataset, finals.data(), seq);
+    // The CAE's own share: its reconstruction of each recorded final frame.
+    const nn::CaeCodec codec = nn::CaeCodec::load(cae);
+    std::vector<uint8_t> rec_frames(size_t(g.B) * fs);
+    for (int k = 0; k < g.B; ++k) {
+      const std::vector<float> code = codec.encode(d.frame(seq[k], d.T - 1), 1);
+      const std::vector<uint8_t> img = codec.decode_u8(code.data(), 1);
+      std::copy(img.begin(), img.end(), rec_frames.begin() + long(k) * fs);
+    }
+    const std::vector<double> base = final_centroid_errors(d, o.dataset, rec_frames.data(), seq);
     double worst = 0;
     for (size_t k = 0; k < e.size(); ++k) {
       if (!std::isnan(e[k])) worst = std::max(worst, e[k]);
-      if (!o.json) std::printf("%-32s final-frame object centroid error %.2f px\n", g.names[k].c_str(), e[k]);
+      if (!o.json)
+        std::printf("%-32s final-frame object centroid error %.2f px (CAE reconstruction alone %.2f px)\n",
+                    g.names[k].c_str(), e[k], base[k]);
     }
     j["final_centroid_error_px"] = e;  // NaN (object not visible) becomes null in JSON
+    j["cae_reconstruction_final_centroid_error_px"] = base;
     j["max_final_centroid_error_px"] = worst;
   }
   if (!o.features.empty()) {  // compare with the recorded sequences (training sequences only)
