@@ -2,10 +2,12 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 
 #include "analysis/io.hpp"
 #include "analysis/pca.hpp"
+#include "core/atomic_file.hpp"
 #include "figures/inputs.hpp"
 #include "world/simulate.hpp"
 
@@ -37,6 +39,50 @@ LatentData read_latent(const RunDir& run, bool need_recognized) {
     d.recognized = r.points, d.recognized_names = r.names;
   }
   return d;
+}
+
+const char* describe(const std::string& figure) {
+  static const std::vector<std::pair<std::string, const char*>> d{
+      {"fig5_joint_angles", "Fig. 5: the six joint angles rescaled to [-1, 1], trained data dotted, generated solid."},
+      {"fig6_image_grid", "Fig. 6: given initial and goal images (blue) and the predicted images (red), one row per experiment."},
+      {"fig6_target_grid", "Fig. 6 reference: the given images (blue) beside the trained task each experiment should recall (grey)."},
+      {"frames_", "Predicted vs trained frames with |difference| heatmaps and the RMSE per frame."},
+      {"fig7_transitions", "Fig. 7: transition of the robot's movement (experiment A with object X), rendered in the world."},
+      {"fig8_transitions", "Fig. 8: transition of the robot's movement (experiment B with object Y), rendered in the world."},
+      {"fig_overlay_strip", "The arm of the URDF at the motion's joint angles drawn over the camera frames through time."},
+      {"fig9_pca", "Fig. 9: PCA of Cs(0) of the pull tasks (PC1, PC4, PC6), recognised experiments added; 2-D projections; scree plot."},
+      {"fig_cluster_metrics", "Beyond the paper: silhouette and leave-one-out accuracy of Cs(0) per factor, with the majority baseline."},
+      {"fig_label_propagation", "Beyond the paper: labels propagated (harmonic) from the trained tasks to each recognised Cs(0)."},
+  };
+  for (auto& [k, v] : d)
+    if (figure.rfind(k, 0) == 0) return v;
+  return "";
+}
+
+// OUT/README.md: what was made, from what, and what was skipped and why (reproduce checks it).
+void write_index(const std::string& out_dir, const std::string& run, const std::vector<FigureOutcome>& res) {
+  std::string md = "# Figures of run `" + run + "`\n\nMade by `cslens figures --run " + run + " --out " + out_dir +
+                   "`. Each figure has a CSV beside it with the numbers it plots.\n";
+  for (auto& r : res) {
+    md += "\n## " + r.figure + "\n\n" + describe(r.figure) + "\n\n";
+    if (!r.skipped.empty()) {
+      md += "Not made: " + r.skipped + "\n";
+      continue;
+    }
+    if (!r.note.empty()) md += "Note: " + r.note + "\n\n";
+    for (auto& f : r.files) {
+      const std::string name = std::filesystem::path(f).filename().string();
+      if (std::filesystem::path(f).extension() == ".png") md += "![" + name + "](" + name + ")\n\n";
+      else md += "- [" + name + "](" + name + ")\n";
+    }
+  }
+  AtomicFile af(out_dir + "/README.md");
+  {
+    std::ofstream f(af.temp_path());
+    f << md;
+    if (!f) throw std::runtime_error("cannot write " + out_dir + "/README.md");
+  }
+  af.commit();
 }
 
 }  // namespace
@@ -252,6 +298,7 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
     run.require("recognized.h5");
     return fig_label_propagation(*latent, po, out);
   });
+  write_index(out_dir, run.dir(), res);
   return res;
 }
 

@@ -29,18 +29,17 @@ cv::Mat image_grid(const ImageGridData& d, render::GridGeometry* geo) {
                                   " x " + std::to_string(d.W) + " x 3 and " + std::to_string(d.T) + " frames");
     render::GridRow g;
     g.label = r.label;
-    g.cells.push_back({render::to_bgr(r.initial.data(), d.W, d.H, d.scale), true, render::kGivenBlue, "t = 0"});
+    g.cells.push_back({render::to_bgr(r.initial.data(), d.W, d.H, d.scale), true, render::kGivenBlue, ""});
     for (int s : d.steps)
-      g.cells.push_back({render::to_bgr(r.frames.data() + fs * s, d.W, d.H, d.scale), true, r.frames_border,
-                         "t = " + std::to_string(s)});
-    g.cells.push_back({render::to_bgr(r.goal.data(), d.W, d.H, d.scale), true, render::kGivenBlue, "goal"});
+      g.cells.push_back({render::to_bgr(r.frames.data() + fs * s, d.W, d.H, d.scale), true, r.frames_border, ""});
+    g.cells.push_back({render::to_bgr(r.goal.data(), d.W, d.H, d.scale), true, render::kGivenBlue, ""});
     rows.push_back(std::move(g));
   }
   render::GridStyle st;
   st.title = d.title;
   st.text_px = std::max(14.0, 6.0 * d.scale);
-  st.column_titles.push_back("initial");
-  for (size_t i = 0; i < d.steps.size(); ++i) st.column_titles.push_back(d.frames_word);
+  st.column_titles.push_back("initial, t = 0");
+  for (int s : d.steps) st.column_titles.push_back("t = " + std::to_string(s));
   st.column_titles.push_back("goal");
   const bool red = d.rows[0].frames_border == render::kPredictedRed;
   st.footnotes.push_back("Blue border: given frames (initial state and goal image). " + std::string(red ? "Red" : "Grey") +

@@ -59,7 +59,8 @@ std::vector<std::string> fig7_8_transitions(const world::WorldConfig& c, const M
   st.title = title;
   st.border_px = 1;
   st.text_px = std::max(15.0, o.height / 14.0);
-  st.footnotes = {"Motion: " + m.source + ". Tool: " + m.tool + "; object: " + m.object + "."};
+  st.footnotes = {"Motion: " + m.source + ".", "Tool: " + m.tool + "; object: " + m.object + "; observer camera."};
+  if (o.view == View::Head) st.footnotes.back() = "Tool: " + m.tool + "; object: " + m.object + "; head camera.";
   std::vector<std::string> files{out.path(stem, ".png"), out.path(stem, ".csv")};
   render::write_png(files[0], render::frame_grid(rows, st));
   csv.write(files[1]);

@@ -16,7 +16,7 @@ constexpr double kPxPerMm = 72.0 / 25.4;  // the cairo devices' resolution
 double text_width(const std::string& text, double height_px) {
   size_t n = 0;
   for (unsigned char c : text) n += (c & 0xC0) != 0x80;
-  return 0.66 * height_px * double(n);
+  return 0.72 * height_px * double(n);
 }
 
 void draw_text(cv::Mat& bgr, const std::vector<TextItem>& items) {

@@ -23,15 +23,23 @@ namespace fs = std::filesystem;
 namespace {
 constexpr int kT = 48;
 
-const fs::path& run_dir() {  // one synthetic run for the whole suite
-  static const fs::path d = [] {
+struct RemovedAtExit {
+  fs::path dir;
+  ~RemovedAtExit() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+const fs::path& run_dir() {  // one synthetic run per test process, removed at exit
+  static RemovedAtExit d{[] {
     fs::path p = fs::temp_directory_path() / ("cslens-figures-test-" + std::to_string(::getpid()));
     figures::SyntheticRunOptions o;
     o.T = kT;
     figures::write_synthetic_run(p.string(), o);
     return p;
-  }();
-  return d;
+  }()};
+  return d.dir;
 }
 
 figures::FigureSetOptions small() {

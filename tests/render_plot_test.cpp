@@ -18,10 +18,18 @@ using namespace cslens::render;
 namespace fs = std::filesystem;
 
 namespace {
+struct RemovedAtExit {
+  fs::path dir;
+  ~RemovedAtExit() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
 fs::path tmp(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("cslens-render-plot-" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
+  static RemovedAtExit d{fs::temp_directory_path() / ("cslens-render-plot-" + std::to_string(::getpid()))};
+  fs::create_directories(d.dir);
+  return d.dir / name;
 }
 
 // PNG of w x h, more than one colour, white along all four borders.
