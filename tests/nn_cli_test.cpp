@@ -147,6 +147,7 @@ TEST_F(CaeCli, EncodeDecodeAndNumpyReproducesTheEncoding) {
     }
   if (py.empty()) GTEST_SKIP() << "no python3 with numpy and h5py";
   r = sh(py + " " + CSLENS_SOURCE_DIR + "/tests/nn_numpy_encode.py " + path("cae.h5") + " " + path("world.h5") + " " +
-         path("features.h5") + " " + path("frames.h5"));
+         path("features.h5") + " " + path("frames.h5") + " " + CSLENS_SOURCE_DIR + "/README.md");
   EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("README snippet"), std::string::npos) << r.out;
 }

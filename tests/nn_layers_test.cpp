@@ -110,7 +110,8 @@ TEST(Conv2d, ForwardMatchesFormulaLoops) {
     auto x = random_vec<double>(size_t(B * g.image_size()), 8);
     std::vector<double> y(size_t(B * conv.out_shape().size())), ref(y.size());
     LayerCache<double> cache;
-    conv.forward(p.data(), x.data(), B, y.data(), cache);
+    std::vector<double> scratch;
+    conv.forward(p.data(), x.data(), B, y.data(), cache, scratch);
     const long wsize = cout * g.patch_size();
     conv2d_naive(g, cout, B, x.data(), p.data(), p.data() + wsize, ref.data());
     EXPECT_LT(max_abs_diff(y, ref), 1e-12);
@@ -126,7 +127,8 @@ TEST(Deconv2d, ForwardMatchesScatterLoops) {
       auto x = random_vec<double>(size_t(B * in.size()), 10);
       std::vector<double> y(size_t(B * dc.out_shape().size())), ref(y.size());
       LayerCache<double> cache;
-      dc.forward(w.data(), x.data(), B, y.data(), cache);
+      std::vector<double> scratch;
+      dc.forward(w.data(), x.data(), B, y.data(), cache, scratch);
       deconv2d_naive(in, cout, k, s, p, B, x.data(), w.data(), w.data() + long(in.c) * k * k * cout, ref.data());
       EXPECT_LT(max_abs_diff(y, ref), 1e-12) << "in " << in.str() << " k" << k << " s" << s << " p" << p;
     }
@@ -141,15 +143,17 @@ void gradcheck_layer(const Layer<double>& l, int B, unsigned seed) {
   auto loss = [&](const double* p, const double* x) {
     std::vector<double> y(static_cast<size_t>(nout));
     LayerCache<double> c;
-    l.forward(p, x, B, y.data(), c);
+    std::vector<double> scratch;
+    l.forward(p, x, B, y.data(), c, scratch);
     double s = 0;
     for (long i = 0; i < nout; ++i) s += r[i] * y[i];
     return s;
   };
   std::vector<double> y(static_cast<size_t>(nout)), dp(static_cast<size_t>(P), 0.25), dx(static_cast<size_t>(nin));
   LayerCache<double> cache;
-  l.forward(p0.data(), x0.data(), B, y.data(), cache);
-  l.backward(p0.data(), x0.data(), r.data(), B, cache, dx.data(), dp.data());
+  std::vector<double> scratch;
+  l.forward(p0.data(), x0.data(), B, y.data(), cache, scratch);
+  l.backward(p0.data(), x0.data(), r.data(), B, cache, dx.data(), dp.data(), scratch);
   for (auto& v : dp) v -= 0.25;  // backward accumulates onto what was there
   Eigen::VectorXd pv = Eigen::Map<Eigen::VectorXd>(p0.data(), P), xv = Eigen::Map<Eigen::VectorXd>(x0.data(), nin);
   auto rp = check_gradient([&](const Eigen::VectorXd& q) { return loss(q.data(), x0.data()); }, pv,
@@ -223,7 +227,9 @@ TEST(Layers, FloatMatchesDouble) {
   std::vector<double> yd(yf.size());
   LayerCache<float> c1;
   LayerCache<double> c2;
-  cf.forward(pf.data(), xf.data(), 2, yf.data(), c1);
-  cd.forward(pd.data(), xd.data(), 2, yd.data(), c2);
+  std::vector<float> s1;
+  std::vector<double> s2;
+  cf.forward(pf.data(), xf.data(), 2, yf.data(), c1, s1);
+  cd.forward(pd.data(), xd.data(), 2, yd.data(), c2, s2);
   for (size_t i = 0; i < yf.size(); ++i) EXPECT_NEAR(yf[i], yd[i], 1e-5);
 }

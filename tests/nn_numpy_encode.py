@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
 """Reproduces `cslens encode` and `cslens decode` from a CAE checkpoint with numpy and h5py alone,
-following only README.md's description of the checkpoint (the test of that description).
+following only README.md's description of the checkpoint (the test of that description): first by
+running README.md's encoding snippet verbatim (in the directory of cae.h5, beside world.h5), then
+with the generic encoder and decoder below.
 
-    nn_numpy_encode.py cae.h5 dataset.h5 features.h5 frames.h5
+    nn_numpy_encode.py cae.h5 world.h5 features.h5 frames.h5 README.md
 
 Exits 0 when the features agree to 1e-4 and the decoded frames to one grey level."""
+import os
+import re
 import sys
 
 import h5py
@@ -57,8 +61,24 @@ def run(cae, names, x):
     return x
 
 
+def readme_snippet(readme, cae_path, feat_path):
+    text = open(readme).read()
+    m = re.search(r"<!-- cae-encode-begin -->\s*```python\n(.*?)```\s*<!-- cae-encode-end -->", text, re.S)
+    assert m, "README.md has no cae-encode snippet"
+    here = os.getcwd()
+    os.chdir(os.path.dirname(os.path.abspath(cae_path)))
+    scope = {}
+    exec(m.group(1), scope)
+    os.chdir(here)
+    ours = h5py.File(feat_path, "r")["features"][0]
+    err = np.abs(scope["features"] - ours).max()
+    print(f"README snippet: max |numpy - cslens| = {err:.3g}")
+    return err < 1e-4
+
+
 def main():
-    cae_path, data_path, feat_path, frames_path = sys.argv[1:5]
+    cae_path, data_path, feat_path, frames_path, readme = sys.argv[1:6]
+    ok = readme_snippet(readme, cae_path, feat_path)
     cae = h5py.File(cae_path, "r")
     assert cae.attrs["format"] == "cslens-cae" and cae.attrs["format_version"] == 1
     layers = cae.attrs["layers"].split(",")
@@ -76,7 +96,7 @@ def main():
     theirs = h5py.File(frames_path, "r")["images"][:].reshape(y8.shape).astype(np.int64)
     derr = np.abs(y8 - theirs).max()
     print(f"decoded frames: max |numpy - cslens| = {derr} grey levels")
-    return 0 if err < 1e-4 and derr <= 1 else 1
+    return 0 if ok and err < 1e-4 and derr <= 1 else 1
 
 
 if __name__ == "__main__":

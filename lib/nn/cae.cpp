@@ -122,7 +122,7 @@ void Cae<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Workspace& ws
   for (int i = first; i < last; ++i) {
     const long n = B * layers_[i]->out_shape().size();
     ws.out[i].resize(size_t(n));
-    layers_[i]->forward(p + offsets_[i], in, B, ws.out[i].data(), ws.cache[i]);  // z = layer(in)
+    layers_[i]->forward(p + offsets_[i], in, B, ws.out[i].data(), ws.cache[i], ws.scratch);  // z = layer(in)
     activation_forward(acts_[i], ws.out[i].data(), n);                          // out = act(z)
     in = ws.out[i].data();
   }
@@ -145,7 +145,8 @@ double Cae<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, long N, W
     const long n = B * layers_[i]->out_shape().size();
     activation_backward(acts_[i], ws.out[i].data(), g, g, n);  // dL/dz = dL/dout * act'(z)
     const Scalar* in = i > 0 ? ws.out[i - 1].data() : x;
-    layers_[i]->backward(p + offsets_[i], in, g, B, ws.cache[i], i > 0 ? gin : nullptr, grad + offsets_[i]);
+    layers_[i]->backward(p + offsets_[i], in, g, B, ws.cache[i], i > 0 ? gin : nullptr, grad + offsets_[i],
+                         ws.scratch);
     std::swap(g, gin);
   }
   return sse;

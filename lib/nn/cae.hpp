@@ -43,6 +43,7 @@ class Cae {
     std::vector<Vec> out;                     // out[i] = act_i(layer_i(in_i))   (B, out_i)
     std::vector<LayerCache<Scalar>> cache;    // per layer
     Vec grad_a, grad_b;                       // dL/d(activation), ping-pong (B, largest map)
+    Vec scratch;                              // the layers' working memory, kept between calls
   };
 
   explicit Cae(const CaeConfig& config);  // validates the config

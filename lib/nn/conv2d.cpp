@@ -24,7 +24,8 @@ std::vector<ParamView> Conv2d<Scalar>::params() const {
 }
 
 template <class Scalar>
-void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache) const {
+void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
+                             std::vector<Scalar>&) const {
   const long K = g_.patch_size(), N = B * g_.patches();
   const Scalar* Wt = p;                                       // [K, Cout]
   Eigen::Map<const Vec<Scalar>> bias(p + K * cout_, cout_);   // [Cout]
@@ -37,7 +38,8 @@ void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y,
 
 template <class Scalar>
 void Conv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
-                              const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp) const {
+                              const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp,
+                              std::vector<Scalar>& scratch) const {
   const long K = g_.patch_size(), N = B * g_.patches();
   const Scalar* Wt = p;                                     // [K, Cout]
   const Scalar* cols = cache.cols.data();                   // [K, B*P]
@@ -46,10 +48,11 @@ void Conv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
   gemm(Op::N, Op::T, K, cout_, N, cols, K, dy, cout_, dp, K, true);  // dL/dW' += cols dy'
   dbias += dY.rowwise().sum();                                       // dL/db += sum over pixels of dy
   if (!dx) return;
-  std::vector<Scalar> dcols(size_t(K * N));                          // [K, B*P]
-  gemm(Op::N, Op::N, K, N, cout_, Wt, K, dy, cout_, dcols.data(), K, false);  // dL/dcols = W' dy
+  if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
+  Scalar* dcols = scratch.data();                                    // [K, B*P]
+  gemm(Op::N, Op::N, K, N, cout_, Wt, K, dy, cout_, dcols, K, false);  // dL/dcols = W' dy
   std::fill(dx, dx + B * g_.image_size(), Scalar(0));
-  col2im(g_, B, dcols.data(), dx);  // dL/dx = col2im(dL/dcols)
+  col2im(g_, B, dcols, dx);  // dL/dx = col2im(dL/dcols)
 }
 
 template <class Scalar>

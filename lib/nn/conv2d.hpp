@@ -21,9 +21,10 @@ class Conv2d final : public Layer<Scalar> {
   Shape3 out_shape() const override { return {g_.out_height(), g_.out_width(), cout_}; }
   std::vector<ParamView> params() const override;
   long fan_in() const override { return g_.patch_size(); }
-  void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache) const override;
+  void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
+               std::vector<Scalar>& scratch) const override;
   void backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B, const LayerCache<Scalar>& cache,
-                Scalar* dx, Scalar* dp) const override;
+                Scalar* dx, Scalar* dp, std::vector<Scalar>& scratch) const override;
 
  private:
   PatchGeometry g_;

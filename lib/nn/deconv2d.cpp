@@ -37,31 +37,35 @@ std::vector<ParamView> Deconv2d<Scalar>::params() const {
 }
 
 template <class Scalar>
-void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>&) const {
+void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>&,
+                               std::vector<Scalar>& scratch) const {
   const long K = g_.patch_size(), N = B * g_.patches(), cout = g_.channels;
   const Scalar* Wm = p;                                       // [K, Cin]
   Eigen::Map<const Vec<Scalar>> bias(p + K * in_.c, cout);    // [Cout]
-  std::vector<Scalar> cols(size_t(K * N));                    // [K, B*P]
-  gemm(Op::N, Op::N, K, N, in_.c, Wm, K, x, in_.c, cols.data(), K, false);  // cols = W x
+  if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
+  Scalar* cols = scratch.data();                              // [K, B*P]
+  gemm(Op::N, Op::N, K, N, in_.c, Wm, K, x, in_.c, cols, K, false);  // cols = W x
   std::fill(y, y + B * g_.image_size(), Scalar(0));
-  col2im(g_, B, cols.data(), y);  // y = col2im(cols)
+  col2im(g_, B, cols, y);  // y = col2im(cols)
   Eigen::Map<Mat<Scalar>> Y(y, cout, long(B) * g_.height * g_.width);
   Y.colwise() += bias;  // y += b
 }
 
 template <class Scalar>
 void Deconv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
-                                const LayerCache<Scalar>&, Scalar* dx, Scalar* dp) const {
+                                const LayerCache<Scalar>&, Scalar* dx, Scalar* dp,
+                                std::vector<Scalar>& scratch) const {
   const long K = g_.patch_size(), N = B * g_.patches(), cout = g_.channels;
   const Scalar* Wm = p;                                      // [K, Cin]
   Eigen::Map<const Mat<Scalar>> dY(dy, cout, long(B) * g_.height * g_.width);  // [Cout, B*Ho*Wo]
   Eigen::Map<Vec<Scalar>> dbias(dp + K * in_.c, cout);       // [Cout]
-  std::vector<Scalar> dcols(size_t(K * N));                  // [K, B*P]
-  im2col(g_, B, dy, dcols.data());                                        // dL/dcols = im2col(dy)
-  gemm(Op::N, Op::T, K, in_.c, N, dcols.data(), K, x, in_.c, dp, K, true);  // dL/dW += dcols x'
+  if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
+  Scalar* dcols = scratch.data();                            // [K, B*P]
+  im2col(g_, B, dy, dcols);                                        // dL/dcols = im2col(dy)
+  gemm(Op::N, Op::T, K, in_.c, N, dcols, K, x, in_.c, dp, K, true);  // dL/dW += dcols x'
   dbias += dY.rowwise().sum();                                            // dL/db += sum over pixels of dy
   if (!dx) return;
-  gemm(Op::T, Op::N, in_.c, N, K, Wm, K, dcols.data(), K, dx, in_.c, false);  // dL/dx = W' dcols
+  gemm(Op::T, Op::N, in_.c, N, K, Wm, K, dcols, K, dx, in_.c, false);  // dL/dx = W' dcols
 }
 
 template <class Scalar>

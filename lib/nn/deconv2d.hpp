@@ -24,9 +24,10 @@ class Deconv2d final : public Layer<Scalar> {
   Shape3 out_shape() const override { return {g_.height, g_.width, g_.channels}; }
   std::vector<ParamView> params() const override;
   long fan_in() const override { return g_.patch_size(); }  // k*k*Cout, as PyTorch computes it
-  void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache) const override;
+  void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
+               std::vector<Scalar>& scratch) const override;
   void backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B, const LayerCache<Scalar>& cache,
-                Scalar* dx, Scalar* dp) const override;
+                Scalar* dx, Scalar* dp, std::vector<Scalar>& scratch) const override;
 
  private:
   Shape3 in_;

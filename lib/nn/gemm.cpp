@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace cslens::nn {
@@ -15,7 +16,9 @@ namespace {
 
 using I = Eigen::Index;  // long long here: see above
 
-// Eigen's blocking with packing buffers we own (so Eigen allocates nothing itself).
+// Eigen's blocking with packing buffers we own (so Eigen allocates nothing itself). The buffers
+// are per thread and only grow: allocating, zeroing and faulting in megabytes on every product
+// cost more than the packing itself.
 template <class Scalar>
 class Blocking : public Eigen::internal::level3_blocking<Scalar, Scalar> {
  public:
@@ -24,8 +27,13 @@ class Blocking : public Eigen::internal::level3_blocking<Scalar, Scalar> {
     this->m_mc = mc;
     this->m_nc = nc;
     const size_t a = size_t(kc * mc), b = size_t(kc * nc), pad = 64 / sizeof(Scalar);
-    buffer_.resize(a + b + 2 * pad);
-    Scalar* base = align(buffer_.data());
+    thread_local std::unique_ptr<Scalar[]> buffer;  // uninitialised: packing overwrites it
+    thread_local size_t capacity = 0;
+    if (capacity < a + b + 2 * pad) {
+      capacity = a + b + 2 * pad;
+      buffer.reset(new Scalar[capacity]);
+    }
+    Scalar* base = align(buffer.get());
     this->m_blockA = base;
     this->m_blockB = align(base + a);
   }
@@ -34,7 +42,6 @@ class Blocking : public Eigen::internal::level3_blocking<Scalar, Scalar> {
   static Scalar* align(Scalar* p) {  // round up to 64 bytes, as Eigen's packed loads expect
     return reinterpret_cast<Scalar*>((reinterpret_cast<std::uintptr_t>(p) + 63) & ~std::uintptr_t(63));
   }
-  std::vector<Scalar> buffer_;
 };
 
 template <class Scalar, int LhsOrder, int RhsOrder>

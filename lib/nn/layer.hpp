@@ -52,11 +52,15 @@ class Layer {
   // PyTorch's default initialisation: every entry ~ U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
   virtual long fan_in() const = 0;
 
-  // y (B, out) = layer(x (B, in)); may fill `cache` for backward.
-  virtual void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache) const = 0;
+  // y (B, out) = layer(x (B, in)); may fill `cache` for backward. `scratch` is working memory the
+  // caller keeps between calls (its contents mean nothing afterwards), so that big temporaries are
+  // not allocated, zeroed and faulted in on every minibatch.
+  virtual void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
+                       std::vector<Scalar>& scratch) const = 0;
   // Given dy = dL/dy (B, out): dp += dL/dp; dx = dL/dx (B, in) unless dx is null.
   virtual void backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
-                        const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp) const = 0;
+                        const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp,
+                        std::vector<Scalar>& scratch) const = 0;
 };
 
 }  // namespace cslens::nn

@@ -22,7 +22,8 @@ std::vector<ParamView> Linear<Scalar>::params() const {
 }
 
 template <class Scalar>
-void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>&) const {
+void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>&,
+                             std::vector<Scalar>&) const {
   const long n = in_.size();
   const Scalar* Wt = p;                                 // [n, m]
   Eigen::Map<const Vec<Scalar>> bias(p + n * m_, m_);   // [m]
@@ -33,7 +34,7 @@ void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y,
 
 template <class Scalar>
 void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
-                              const LayerCache<Scalar>&, Scalar* dx, Scalar* dp) const {
+                              const LayerCache<Scalar>&, Scalar* dx, Scalar* dp, std::vector<Scalar>&) const {
   const long n = in_.size();
   const Scalar* Wt = p;                           // [n, m]
   Eigen::Map<const Mat<Scalar>> dY(dy, m_, B);    // [m, B]

@@ -19,9 +19,10 @@ class Linear final : public Layer<Scalar> {
   Shape3 out_shape() const override { return {1, 1, m_}; }
   std::vector<ParamView> params() const override;
   long fan_in() const override { return in_.size(); }
-  void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache) const override;
+  void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
+               std::vector<Scalar>& scratch) const override;
   void backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B, const LayerCache<Scalar>& cache,
-                Scalar* dx, Scalar* dp) const override;
+                Scalar* dx, Scalar* dp, std::vector<Scalar>& scratch) const override;
 
  private:
   Shape3 in_;
