@@ -153,9 +153,22 @@ void run(const GenerateOptions& o) {
         std::printf("%-32s final-frame object centroid error %.2f px (CAE reconstruction alone %.2f px)\n",
                     g.names[k].c_str(), e[k], base[k]);
     }
-    j["final_centroid_error_px"] = e;  // NaN (object not visible) becomes null in JSON
-    j["cae_reconstruction_final_centroid_error_px"] = base;
-    j["max_final_centroid_error_px"] = worst;
+    // JSON has no inf/NaN: errors are null where unmeasurable, with the reason in a status array.
+    auto js = [](const std::vector<double>& v) {
+      nlohmann::json err = nlohmann::json::array(), st = nlohmann::json::array();
+      for (double x : v) {
+        err.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+        st.push_back(std::isnan(x) ? "not visible in the recording" : std::isinf(x) ? "lost" : "ok");
+      }
+      return std::make_pair(err, st);
+    };
+    auto [ge, gs] = js(e);
+    auto [be, bs] = js(base);
+    j["final_centroid_error_px"] = ge;
+    j["final_centroid_status"] = gs;
+    j["cae_reconstruction_final_centroid_error_px"] = be;
+    j["cae_reconstruction_final_centroid_status"] = bs;
+    j["max_final_centroid_error_px"] = worst;  // over the measured ones, +inf (null) if one was lost
   }
   if (!o.features.empty()) {  // compare with the recorded sequences (training sequences only)
     if (!o.recognized.empty()) throw std::invalid_argument("--features compares training sequences, not --recognized");
