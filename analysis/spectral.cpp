@@ -1,10 +1,10 @@
 #include "analysis/spectral.hpp"
 
 #include <Eigen/CholmodSupport>
-#include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymEigsShiftSolver.h>
 #include <Spectra/SymEigsSolver.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "analysis/kmeans.hpp"
@@ -20,11 +20,43 @@ EigenSolver parse_eigen_solver(const std::string& s) {
 
 namespace {
 
-// y = (L_sym - sigma I)^-1 x with L_sym - sigma I = (1 - sigma) I - A factorised by CHOLMOD.
-class CholmodShiftInvert {
+// Null space of L_sym: one unit vector per connected component, D^1/2 1_component / norm.
+// (N, c); eigenvalue 0 each.
+Eigen::MatrixXd null_basis(const SparseMatrix& w, const Eigen::VectorXd& sqrt_deg) {
+  int nc = 0;
+  std::vector<int> comp = connected_components(w, &nc);
+  Eigen::MatrixXd u = Eigen::MatrixXd::Zero(w.rows(), nc);
+  for (Eigen::Index i = 0; i < w.rows(); ++i) u(i, comp[i]) = sqrt_deg(i);
+  for (int c = 0; c < nc; ++c) u.col(c).normalize();
+  return u;
+}
+
+// y = (A - 2 U0 U0^T) x: A with its eigenvalue-1 space (the null space of L_sym) moved to -1, the
+// bottom of A's spectrum, so that Lanczos for the largest eigenvalues finds the next ones.
+class DeflatedProd {
  public:
   using Scalar = double;
-  explicit CholmodShiftInvert(const SparseMatrix& a) : a_(a) {}
+  DeflatedProd(const SparseMatrix& a, const Eigen::MatrixXd& u0) : a_(a), u0_(u0) {}
+  Eigen::Index rows() const { return a_.rows(); }
+  Eigen::Index cols() const { return a_.cols(); }
+  void perform_op(const double* x, double* y) const {
+    Eigen::Map<const Eigen::VectorXd> xin(x, a_.rows());
+    Eigen::Map<Eigen::VectorXd>(y, a_.rows()) = a_ * xin - 2.0 * (u0_ * (u0_.transpose() * xin));
+    ++products;
+  }
+  mutable long products = 0;
+
+ private:
+  const SparseMatrix& a_;
+  const Eigen::MatrixXd& u0_;
+};
+
+// y = P (L_sym - sigma I)^-1 P x, P = I - U0 U0^T, with L_sym - sigma I = (1 - sigma) I - A factorised
+// by CHOLMOD. The null space maps to 0; the rest keeps 1 / (lambda - sigma) > 0.
+class DeflatedShiftInvert {
+ public:
+  using Scalar = double;
+  DeflatedShiftInvert(const SparseMatrix& a, const Eigen::MatrixXd& u0) : a_(a), u0_(u0) {}
   Eigen::Index rows() const { return a_.rows(); }
   Eigen::Index cols() const { return a_.cols(); }
   void set_shift(double sigma) {
@@ -38,13 +70,16 @@ class CholmodShiftInvert {
   }
   void perform_op(const double* x, double* y) const {
     Eigen::Map<const Eigen::VectorXd> xin(x, a_.rows());
-    Eigen::Map<Eigen::VectorXd>(y, a_.rows()) = llt_.solve(xin);
+    Eigen::VectorXd px = xin - u0_ * (u0_.transpose() * xin);
+    Eigen::VectorXd z = llt_.solve(px);
+    Eigen::Map<Eigen::VectorXd>(y, a_.rows()) = z - u0_ * (u0_.transpose() * z);
     ++solves;
   }
   mutable long solves = 0;
 
  private:
   const SparseMatrix& a_;
+  const Eigen::MatrixXd& u0_;
   Eigen::CholmodSupernodalLLT<SparseMatrix, Eigen::Lower> llt_;
 };
 
@@ -58,50 +93,60 @@ SpectralEmbedding spectral_embedding(const SparseMatrix& w, const SpectralOption
                                 std::to_string(K + 1) + " points, got " + std::to_string(N));
   Eigen::VectorXd sqrt_deg;  // (N)
   SparseMatrix a = normalized_adjacency(w, sqrt_deg);
+  const Eigen::MatrixXd u0 = null_basis(w, sqrt_deg);  // (N, c)
+  const int c = static_cast<int>(u0.cols());
   EigenSolver solver = opt.solver;
   if (solver == EigenSolver::Auto) solver = N <= 2000 ? EigenSolver::ShiftInvert : EigenSolver::Lanczos;
   SpectralEmbedding out;
   out.solver_used = solver;
-  Eigen::MatrixXd u;  // (N, K) eigenvectors of L_sym, ascending eigenvalues
-  if (solver == EigenSolver::ShiftInvert) {
+  out.converged = true;
+  const int nev = K - c;       // eigenvectors still to find beyond the null space
+  Eigen::MatrixXd v;           // (N, nev) next eigenvectors of L_sym
+  Eigen::VectorXd lambda;      // (nev) their eigenvalues
+  if (nev > 0 && solver == EigenSolver::ShiftInvert) {
     if (!(opt.shift < 0)) throw std::invalid_argument("spectral: the shift must be negative (L_sym - sigma I SPD)");
-    const Eigen::Index ncv = std::min<Eigen::Index>(N, std::max(2 * K + 1, 20));
-    CholmodShiftInvert op(a);
-    Spectra::SymEigsShiftSolver<CholmodShiftInvert> eigs(op, K, ncv, opt.shift);
+    const Eigen::Index ncv = std::min<Eigen::Index>(N, std::max(2 * nev + 1, 20));
+    DeflatedShiftInvert op(a, u0);
+    Spectra::SymEigsShiftSolver<DeflatedShiftInvert> eigs(op, nev, ncv, opt.shift);
     eigs.init();
     eigs.compute(Spectra::SortRule::LargestMagn, 1000, opt.tol, Spectra::SortRule::SmallestAlge);
     out.converged = eigs.info() == Spectra::CompInfo::Successful;
     if (!out.converged) throw std::runtime_error("spectral: shift-invert Lanczos did not converge");
-    out.eigenvalues = eigs.eigenvalues();  // back-transformed: eigenvalues of L_sym
-    u = eigs.eigenvectors();
+    lambda = eigs.eigenvalues();  // back-transformed: eigenvalues of L_sym
+    v = eigs.eigenvectors();
     out.matrix_ops = op.solves;
-  } else {
-    const Eigen::Index ncv = std::min<Eigen::Index>(N, std::max(4 * K, 40));
-    Spectra::SparseSymMatProd<double> op(a);
-    Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, K, ncv);
+  } else if (nev > 0) {
+    const Eigen::Index ncv = std::min<Eigen::Index>(N, std::max(4 * nev, 40));
+    DeflatedProd op(a, u0);
+    Spectra::SymEigsSolver<DeflatedProd> eigs(op, nev, ncv);
     eigs.init();
     eigs.compute(Spectra::SortRule::LargestAlge, 100000, opt.tol, Spectra::SortRule::LargestAlge);
     out.converged = eigs.info() == Spectra::CompInfo::Successful;
     if (!out.converged) throw std::runtime_error("spectral: Lanczos did not converge");
-    out.eigenvalues = 1.0 - eigs.eigenvalues().array();  // lambda(L_sym) = 1 - mu(A)
-    u = eigs.eigenvectors();
-    out.matrix_ops = eigs.num_operations();
+    lambda = 1.0 - eigs.eigenvalues().array();  // lambda(L_sym) = 1 - mu(A)
+    v = eigs.eigenvectors();
+    out.matrix_ops = op.products;
   }
-  // Ascending eigenvalues of L_sym.
-  std::vector<int> order(K);
-  for (int j = 0; j < K; ++j) order[j] = j;
-  std::stable_sort(order.begin(), order.end(), [&](int p, int q) { return out.eigenvalues(p) < out.eigenvalues(q); });
-  Eigen::VectorXd ev(K);
-  out.embedding.resize(N, K);
-  for (int j = 0; j < K; ++j) {
-    ev(j) = out.eigenvalues(order[j]);
-    Eigen::VectorXd v = u.col(order[j]).cwiseQuotient(sqrt_deg);  // D^-1/2 u
+  // Null space first, then the found eigenvectors by ascending eigenvalue.
+  std::vector<int> order(std::max(nev, 0));
+  for (int j = 0; j < nev; ++j) order[j] = j;
+  std::stable_sort(order.begin(), order.end(), [&](int p, int q) { return lambda(p) < lambda(q); });
+  const int cols = std::max(K, c);
+  Eigen::MatrixXd u(N, cols);  // (N, cols) eigenvectors of L_sym
+  out.eigenvalues = Eigen::VectorXd::Zero(cols);
+  u.leftCols(c) = u0;
+  for (int j = 0; j < nev; ++j) {
+    u.col(c + j) = v.col(order[j]);
+    out.eigenvalues(c + j) = lambda(order[j]);
+  }
+  out.embedding.resize(N, cols);
+  for (int j = 0; j < cols; ++j) {
+    Eigen::VectorXd e = u.col(j).cwiseQuotient(sqrt_deg);  // D^-1/2 u
     Eigen::Index m = 0;
-    for (Eigen::Index i = 1; i < N; ++i) if (std::abs(v(i)) > std::abs(v(m))) m = i;
-    if (v(m) < 0) v = -v;  // deterministic sign: largest |entry| positive
-    out.embedding.col(j) = v;
+    for (Eigen::Index i = 1; i < N; ++i) if (std::abs(e(i)) > std::abs(e(m))) m = i;
+    if (e(m) < 0) e = -e;  // deterministic sign: largest |entry| positive
+    out.embedding.col(j) = e;
   }
-  out.eigenvalues = ev;
   return out;
 }
 

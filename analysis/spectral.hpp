@@ -3,8 +3,12 @@
 //
 // Dimension legend:  N = points, K = clusters (= eigenvectors used), k = neighbours (self included).
 //   W (N, N) sparse affinity (graph.hpp), L_sym = I - D^-1/2 W D^-1/2 (normalised Laplacian)
-//   U (N, K) eigenvectors of the K smallest eigenvalues of L_sym
-//   embedding (N, K) = D^-1/2 U, each column's entry of largest magnitude made positive
+//   U (N, K) eigenvectors of the K smallest eigenvalues of L_sym. The null space (eigenvalue 0,
+//       one vector D^1/2 1_component per connected component c of the graph) is known exactly and
+//       deflated; only the next K - c eigenvectors are computed, so a disconnected graph (e.g. tasks
+//       that form separate groups) does not ask a Krylov solver for a repeated eigenvalue. When
+//       c >= K the embedding is the c component vectors.
+//   embedding (N, max(K, c)) = D^-1/2 U, each column's entry of largest magnitude made positive
 //   labels = k-means (n_init, seed) on the embedding rows
 // Eigen-solvers (Spectra, restarted Lanczos):
 //   Lanczos      largest eigenvalues of A = D^-1/2 W D^-1/2 (1 - eigenvalue of L_sym), products
@@ -38,8 +42,8 @@ struct SpectralOptions {
 };
 
 struct SpectralEmbedding {
-  Points embedding;                 // (N, K)
-  Eigen::VectorXd eigenvalues;      // (K) of L_sym, ascending
+  Points embedding;                 // (N, max(K, c))
+  Eigen::VectorXd eigenvalues;      // (max(K, c)) of L_sym, ascending (c zeros first)
   EigenSolver solver_used = EigenSolver::Lanczos;
   bool converged = false;
   long matrix_ops = 0;              // products (Lanczos) or solves (ShiftInvert)

@@ -28,6 +28,11 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 double peak_rss_mb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -118,12 +123,13 @@ int main(int argc, char** argv) {
   so.k = 8;
   so.n_neighbors = 10;
   auto t3 = Clock::now();
+  double c3 = cpu_seconds();
   SpectralResult sr = spectral_clustering(y, so);
-  double t_spec = seconds_since(t3);
+  double t_spec = seconds_since(t3), cpu_spec = cpu_seconds() - c3;
   double ari_truth = adjusted_rand(contingency(encode_ids(sr.labels), encode_ids(blob2)));
   std::printf("\npart 2: spectral clustering of %d x 6 points, 10 neighbours, k = 8\n", n_spec);
-  std::printf("  cslens                    %8.3f s   (solver %s, %ld products, graph components %d, ARI vs blobs %.4f)\n",
-              t_spec, sr.spectral.solver_used == EigenSolver::Lanczos ? "lanczos" : "shift-invert", sr.spectral.matrix_ops,
+  std::printf("  cslens                    %8.3f s   (CPU %.3f s; solver %s, %ld products, graph components %d, ARI vs blobs %.4f)\n",
+              t_spec, cpu_spec, sr.spectral.solver_used == EigenSolver::Lanczos ? "lanczos" : "shift-invert", sr.spectral.matrix_ops,
               sr.graph_components, ari_truth);
   if (sklearn) {
     const std::string dir = "/tmp/cslens-bench-analysis";
@@ -133,15 +139,16 @@ int main(int argc, char** argv) {
                       "/bench_sklearn_spectral.py " + dir + "/points.npy 8 10 " + dir + "/labels.npy";
     std::printf("  running: %s\n", cmd.c_str());
     FILE* f = popen(cmd.c_str(), "r");
-    double t_sk = -1;
-    if (f && std::fscanf(f, "%lf", &t_sk) != 1) t_sk = -1;
+    double t_sk = -1, cpu_sk = -1;
+    if (f && std::fscanf(f, "%lf %lf", &t_sk, &cpu_sk) != 2) t_sk = -1;
     if (f) pclose(f);
     if (t_sk > 0) {
       auto sk = cslens::npy::read(dir + "/labels.npy");
       std::vector<int> skl(sk.values.begin(), sk.values.end());
       double agree = adjusted_rand(contingency(encode_ids(sr.labels), encode_ids(skl)));
-      std::printf("  scikit-learn              %8.3f s   (ARI vs ours %.4f)\n", t_sk, agree);
-      std::printf("  speed-up                  %8.1fx     (target >= 5x; ours <= 60 s)\n", t_sk / t_spec);
+      std::printf("  scikit-learn              %8.3f s   (CPU %.3f s; ARI vs ours %.4f)\n", t_sk, cpu_sk, agree);
+      std::printf("  speed-up                  %8.1fx     (CPU time %.1fx; target >= 5x; ours <= 60 s)\n", t_sk / t_spec,
+                  cpu_sk / cpu_spec);
     } else {
       std::printf("  scikit-learn run failed (is python3-sklearn installed?)\n");
     }

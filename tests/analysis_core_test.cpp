@@ -166,6 +166,40 @@ TEST(Spectral, EigenpairsFromBothSolvers) {
   EXPECT_THROW_MSG(spectral_clustering(y, o), "k = 800 clusters");
 }
 
+TEST(Spectral, DisconnectedGraphNullSpaceIsDeflated) {
+  // Four groups of 9 points far apart: with 9 neighbours (8 others) each group is one component.
+  std::vector<int> truth;
+  Points x = test::blobs(36, 6, 4, 1000.0, 3, &truth);
+  SparseMatrix w = knn_affinity(x, 9);
+  int nc = 0;
+  connected_components(w, &nc);
+  ASSERT_EQ(nc, 4);
+  Eigen::VectorXd sd;
+  SparseMatrix a = normalized_adjacency(w, sd);
+  SparseMatrix id(a.rows(), a.cols());
+  id.setIdentity();
+  SparseMatrix l = id - a;
+  for (EigenSolver solver : {EigenSolver::Lanczos, EigenSolver::ShiftInvert}) {
+    SpectralOptions o;
+    o.solver = solver;
+    o.n_neighbors = 9;
+    o.k = 4;  // exactly the components
+    SpectralResult r = spectral_clustering(x, o);
+    EXPECT_DOUBLE_EQ(adjusted_rand(contingency(encode_ids(r.labels), encode_ids(truth))), 1.0);
+    EXPECT_EQ(r.graph_components, 4);
+    o.k = 6;  // two more eigenvectors beyond the null space
+    SpectralEmbedding e = spectral_embedding(w, o);
+    ASSERT_EQ(e.embedding.cols(), 6);
+    for (int j = 0; j < 6; ++j) {
+      Eigen::VectorXd u = e.embedding.col(j).cwiseProduct(sd);
+      u.normalize();
+      EXPECT_LT((l * u - e.eigenvalues(j) * u).norm(), 1e-7) << j;
+      if (j < 4) EXPECT_EQ(e.eigenvalues(j), 0.0);
+      else EXPECT_GT(e.eigenvalues(j), 1e-3);
+    }
+  }
+}
+
 TEST(LabelMetrics, KnownValuesAndFastEmi) {
   Labeling a = encode_ids({0, 0, 1, 1, 2, 2}), b = encode_ids({5, 5, 3, 3, 9, 9});
   LabelScores s = label_scores(a, b);  // same partition, other names
