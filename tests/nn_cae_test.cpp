@@ -8,6 +8,7 @@
 
 #include "core/gradcheck.hpp"
 #include "core/h5.hpp"
+#include "nn/augment.hpp"
 #include "nn/codec.hpp"
 #include "nn/features.hpp"
 #include "nn/runner.hpp"
@@ -141,6 +142,7 @@ TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
   auto d = nntest::synthetic_dataset(2, 10, c.height, c.width);
   for (int threads : {1, 2}) {
     CaeCheckpoint a = fresh(c, 11, 3, 1e-3), b = fresh(c, 11, 3, 1e-3), r = fresh(c, 11, 3, 1e-3);
+    a.augment_hue = b.augment_hue = r.augment_hue = 0.5;  // the augmentation is seeded too
     train_cae(a, d.images.data(), 20, 4, threads);
     train_cae(b, d.images.data(), 20, 4, threads);
     EXPECT_EQ(a.params, b.params) << threads << " thread(s)";
@@ -289,4 +291,20 @@ TEST(Features, ScaleAndUnscaleInvertEachOther) {
   unscale(s.data(), 3, 3, mn.data(), mx.data(), kJointRange, back.data());
   for (int i = 0; i < 9; ++i) EXPECT_NEAR(back[i], x[i], 1e-6) << i;
   EXPECT_THROW(min_max(x, 0, 3, mn, mx), std::invalid_argument);
+}
+
+TEST(Augment, HueRotationKeepsGreysAndTurnsSaturatedColours) {
+  // pixels: grey, the table's beige, pure red, a saturated orange
+  std::vector<float> px = {0.5f, 0.5f, 0.5f, 0.8f, 0.74f, 0.62f, 1.f, 0.f, 0.f, 0.9f, 0.5f, 0.1f};
+  std::vector<float> same = px;
+  rotate_hue(same.data(), 4, 0.0);
+  for (size_t i = 0; i < px.size(); ++i) EXPECT_NEAR(same[i], px[i], 1e-6);
+  std::vector<float> q = px;
+  rotate_hue(q.data(), 4, 2 * M_PI / 3);  // a third of a turn: red -> green
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(q[i], px[i]) << "grey or table changed at " << i;
+  EXPECT_NEAR(q[6], 0.f, 1e-6);
+  EXPECT_NEAR(q[7], 1.f, 1e-6);
+  EXPECT_NEAR(q[8], 0.f, 1e-6);
+  EXPECT_NEAR(q[9] + q[10] + q[11], px[9] + px[10] + px[11], 1e-5);  // the rotation keeps r + g + b
+  EXPECT_NEAR(q[10], 0.9f, 1e-5);  // orange (r, g, b) -> (b, r, g)
 }

@@ -9,6 +9,7 @@ option(CSLENS_NN_NATIVE "Compile the CAE's GEMM (lib/nn/gemm.cpp) for the build 
 
 add_library(cslens_nn
   activation.cpp
+  augment.cpp
   cae.cpp
   checkpoint.cpp
   codec.cpp

@@ -7,7 +7,7 @@
 //       conv   weight [Cout, k, k, Cin]    linear weight [out, in]    deconv weight [Cin, k, k, Cout]
 //       each group has attributes kind, activation, in_shape, out_shape (and kernel/stride/padding)
 //   /history/train_loss, /history/holdout_loss, /history/seconds   float64 [epochs]
-//   /training  attributes seed, batch, lr, holdout, frames, dataset, epochs_done, adam_step;
+//   /training  attributes seed, batch, lr, holdout, augment_hue, frames, dataset, epochs_done, adam_step;
 //              datasets adam_m, adam_v float32 [parameters]
 #pragma once
 #include <cstdint>
@@ -36,6 +36,7 @@ struct CaeCheckpoint {
   int batch = 64;
   uint64_t seed = 1;
   double holdout = 0.05;           // fraction of frames held out
+  double augment_hue = 0;          // probability that a training frame's hues are rotated (augment.hpp)
   long frames = 0;                 // frames of the training dataset (checked on resume)
   std::string dataset;             // path it was trained on
   std::vector<EpochRecord> history;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/optim.hpp"
+#include "nn/augment.hpp"
 #include "nn/runner.hpp"
 
 namespace cslens::nn {
@@ -79,7 +80,14 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
     long seen = 0;
     for (long bi = 0; bi < nb; ++bi) {
       const long b0 = bi * ck.batch, B = std::min<long>(ck.batch, long(order.size()) - b0);
-      for (long i = 0; i < B; ++i) frames_to_float(frames + order[b0 + i] * fs, fs, x.data() + i * fs);
+      for (long i = 0; i < B; ++i) {
+        frames_to_float(frames + order[b0 + i] * fs, fs, x.data() + i * fs);
+        if (ck.augment_hue > 0 && ck.config.channels == 3) {
+          std::mt19937_64 rng(ck.seed ^ (uint64_t(e) << 32) ^ uint64_t(b0 + i));
+          const double u = double(rng() >> 11) * 0x1.0p-53, angle = double(rng() >> 11) * 0x1.0p-53;
+          if (u < ck.augment_hue) rotate_hue(x.data() + i * fs, fs / 3, 2 * M_PI * angle);
+        }
+      }
       const double s = runner.loss_grad(params.data(), x.data(), int(B), grad);
       if (!std::isfinite(s) || !g.allFinite()) {
         result.status = TrainStatus::NonFiniteLoss;

@@ -6,6 +6,8 @@
 //   split    : frames shuffled with seed; the last round(holdout * M) are held out
 //   epoch e  : the training frames shuffled with seed + 1000003 (e + 1); minibatches of B in
 //              that order, the last one smaller when B does not divide the count
+//   augment  : the j-th frame of epoch e gets its hues rotated (augment.hpp) with probability
+//              ck.augment_hue, angle uniform in [0, 2 pi), from mt19937_64(seed ^ (e << 32) ^ j)
 #pragma once
 #include <cstdint>
 #include <functional>
