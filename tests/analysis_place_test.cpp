@@ -57,6 +57,24 @@ TEST(Harmonic, FollowsNeighboursAndMarksUnreached) {
   EXPECT_GT(w.distribution(2, 1), 0.5);
 }
 
+// A pair of recognised points close to each other but ~6 sigma from every labelled point (seen
+// in a short training run): their links to the labelled points weigh ~1e-18, which made Lap_uu
+// numerically singular. They must come back as unreached, not as a factorisation error.
+TEST(Harmonic, FarPairIsUnreachedNotAnError) {
+  Points lab(6, 2);
+  lab << 0, 0, 0, 1, 1, 0, 20, 20, 20, 21, 21, 20;
+  Labeling y = encode_labels({"rake", "rake", "rake", "stick", "stick", "stick"});
+  Points unl(2, 2);
+  unl << 5, 5, 5.05, 5;
+  HarmonicOptions o;
+  o.k = 3;
+  HarmonicResult r;
+  ASSERT_NO_THROW(r = harmonic_propagation(lab, y, unl, o));
+  EXPECT_FALSE(r.reached[0]);
+  EXPECT_FALSE(r.reached[1]);
+  EXPECT_DOUBLE_EQ(r.distribution(0, 0), 0.5);
+}
+
 TEST(Spread, MahalanobisAndInside) {
   // One cluster with many points: shrinkage is small, the distance close to the plain one.
   Points x = test::gaussian(4000, 2, 5);  // variances about 1 and 1.7^2
