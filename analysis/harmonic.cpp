@@ -40,7 +40,7 @@ HarmonicSystem harmonic_system(const Points& lab, const Labeling& y, const Point
     }
   SparseMatrix wd(n, n);
   wd.setFromTriplets(t.begin(), t.end(), [](double a, double) { return a; });  // an edge found twice: same w
-  // Weights below 1e-8 (d > ~4.3 sigma) are no edges: kept, a point linked to the labelled ones
+  // Weights below 1e-8 (d > ~4.3 sigma) are no edges: were they kept, a point linked to the labelled ones
   // only through them would make Lap_uu numerically singular (its smallest eigenvalue ~ that weight).
   wd.prune(1e-8, 1.0);
   // Components holding a labelled point.
