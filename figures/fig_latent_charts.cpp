@@ -88,26 +88,17 @@ std::vector<std::string> fig_label_propagation(const LatentData& d, const PcaFig
   ho.k = std::min(o.harmonic_k, int(d.trained.rows() + M) - 1);
   Csv csv({"experiment", "factor", "label", "probability", "reached"});
   std::vector<render::Panel> panels(M);
-  std::vector<render::BarSegment> segs;
   for (size_t fi = 0; fi < factors.size(); ++fi) {
     const auto y = analysis::encode_labels(column(d, factors[fi]));
-    const auto h = analysis::harmonic_propagation(d.trained, y, d.recognized, ho);
-    for (int k = 0; k < y.k(); ++k) {
-      render::BarSegment s{factors[fi] + ": " + y.names[k], render::colour(factors[fi], y.names[k]),
-                           std::vector<double>(factors.size(), 0.0), y.names[k]};
-      for (int m = 0; m < M; ++m) {
-        csv.row({d.recognized_names[m], factors[fi], y.names[k], num(h.distribution(m, k)), h.reached[m] ? "1" : "0"});
-      }
-      s.values[fi] = 1;  // placeholder, replaced per panel below
-      segs.push_back(s);
-    }
+    const auto h = analysis::harmonic_propagation(d.trained, y, d.recognized, ho);  // distribution (M, K)
     for (int m = 0; m < M; ++m)
       for (int k = 0; k < y.k(); ++k) {
-        auto& p = panels[m];
-        render::BarSegment s = segs[segs.size() - y.k() + k];
-        s.values.assign(factors.size(), 0.0);
+        // One segment per label: its probability in this factor's bar, 0 in the others.
+        render::BarSegment s{factors[fi] + ": " + y.names[k], render::colour(factors[fi], y.names[k]),
+                             std::vector<double>(factors.size(), 0.0), y.names[k]};
         s.values[fi] = h.distribution(m, k);
-        p.bars.segments.push_back(s);
+        panels[m].bars.segments.push_back(s);
+        csv.row({d.recognized_names[m], factors[fi], y.names[k], num(h.distribution(m, k)), h.reached[m] ? "1" : "0"});
       }
   }
   render::Figure f;

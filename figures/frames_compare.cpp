@@ -76,7 +76,8 @@ std::vector<std::string> frames_compare(const FrameCompareData& d, const Output&
   render::Panel pn;
   pn.xlabel = "time step";
   pn.ylabel = "RMSE (intensity, 0-255)";
-  pn.x = {0, double(std::max(1, d.T - 1))};
+  const double span = std::max(1, d.T - 1);
+  pn.x = {-0.02 * span, 1.02 * span};  // room for the markers at the ends
   render::Series all, shown;
   for (int t = 0; t < d.T; ++t) all.x.push_back(t), all.y.push_back(rmse[t]);
   all.colour = render::kPredictedRed, all.label = "RMSE per frame";

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -150,6 +151,17 @@ TEST(Figures, PcaCsvHoldsTheScoresOfTheChosenComponents) {
   }
   EXPECT_EQ(rows[17][0], "recognised");
   EXPECT_EQ(rows[17][1], "A_X");
+  // Scree: ratios over all components sum to 1; label propagation: each factor's distribution too.
+  const auto scree = read_csv(out / "fig9_scree.csv");
+  ASSERT_EQ(scree.size(), 7u);
+  EXPECT_NEAR(std::stod(scree[6][3]), 1.0, 1e-9);
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(std::stod(scree[c + 1][2]), pca.explained_variance_ratio[c], 1e-5);
+  std::map<std::string, double> sums;
+  for (auto& r : read_csv(out / "fig_label_propagation.csv"))
+    if (r[0] != "experiment") sums[r[0] + "/" + r[1]] += std::stod(r[3]);
+  EXPECT_EQ(sums.size(), 4u * 4u);  // 4 experiments x 4 factors
+  for (auto& [k, v] : sums) EXPECT_NEAR(v, 1.0, 1e-4) << k;
+  EXPECT_EQ(read_csv(out / "fig_cluster_metrics.csv").size(), 1 + 2 * 4u);
 }
 
 TEST(Figures, ImageGridHasOneRowPerExperimentAndTheRightBorders) {
