@@ -25,13 +25,7 @@ struct TrainMtrnnOptions {
 void apply_mask(mtrnn::Architecture& a, const std::string& kind) {
   if (kind == "full") return;
   if (kind != "no-io-cs") throw std::invalid_argument("--mask must be 'full' or 'no-io-cs', got '" + kind + "'");
-  const int N = a.N();
-  a.mask.assign(size_t(N) * N, 1);  // cut IO <-> Cs links: slow context reaches IO only through Cf
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) {
-      const bool io_i = i < a.n_io, io_j = j < a.n_io, cs_i = i >= a.cs_begin(), cs_j = j >= a.cs_begin();
-      if ((io_i && cs_j) || (cs_i && io_j)) a.mask[size_t(i) * N + j] = 0;
-    }
+  a.cut_io_cs();
 }
 
 void run(const TrainMtrnnOptions& o) {

@@ -201,6 +201,31 @@ TEST(MtrnnCheckpoint, DivergenceKeepsLastGoodCheckpoint) {
   EXPECT_TRUE(std::isfinite(ck.loss));
 }
 
+TEST(MtrnnTraining, MaskedConnectionsStayZeroAndSurviveTheCheckpoint) {
+  mtrnn_test::SyntheticFeatures sf;
+  sf.write(tmp("mask_features.h5"));
+  TrainingData data = read_training_data(tmp("mask_features.h5"));
+  Architecture arch = Architecture::grouped(data.F + data.D, 6, 2, 1.0, 4.0, 20.0, data.F);
+  arch.cut_io_cs();
+  Trainer tr(arch, TrainConfig{}, data.io(), data.N, data.T);
+  SessionOptions so;
+  so.iterations = 30;
+  so.out = tmp("mask_model.h5");
+  std::vector<double> log;
+  ASSERT_EQ(run_session(tr, data, so, log).status, SessionStatus::Finished);
+  const int N = arch.N();
+  ParamsView<float> p = tr.params();
+  double cut = 0, kept = 0;
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) (arch.mask[size_t(i) * N + j] ? kept : cut) += std::abs(p.W(i, j));
+  EXPECT_EQ(cut, 0.0);
+  EXPECT_GT(kept, 0.0);
+  EXPECT_EQ(p.W(0, N - 1), 0.0f);  // Cs -> IO
+  EXPECT_EQ(p.W(N - 1, 0), 0.0f);  // IO -> Cs
+  Checkpoint ck = load_checkpoint(so.out);
+  EXPECT_EQ(ck.arch.mask, arch.mask);
+}
+
 TEST(MtrnnData, BadInputIsRefusedWithItsPlace) {
   mtrnn_test::SyntheticFeatures mismatch;
   mismatch.bad_joint_T = 20;

@@ -40,6 +40,16 @@ void Architecture::validate() const {
                                 " entries, expected N*N = " + std::to_string(N() * N()));
 }
 
+void Architecture::cut_io_cs() {
+  const int n = N();
+  if (mask.empty()) mask.assign(size_t(n) * n, 1);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const bool io_i = i < n_io, io_j = j < n_io, cs_i = i >= cs_begin(), cs_j = j >= cs_begin();
+      if ((io_i && cs_j) || (cs_i && io_j)) mask[size_t(i) * n + j] = 0;
+    }
+}
+
 std::string Architecture::describe() const {
   std::ostringstream s;
   s << "IO " << n_io << " (tau " << tau[0] << ") / Cf " << n_cf;

@@ -25,6 +25,10 @@ struct Architecture {
                               double tau_cs, int n_image);
   static Architecture paper() { return grouped(26, 50, 6, 1.0, 5.0, 40.0, 20); }
 
+  // Removes the direct IO <-> Cs connections (the slow context then reaches IO only through Cf, as in
+  // Yamashita and Tani's MTRNN); keeps any mask already set.
+  void cut_io_cs();
+
   // Throws std::invalid_argument naming the violated constraint.
   void validate() const;
   std::string describe() const;  // "IO 26 (tau 1) / Cf 50 (tau 5) / Cs 6 (tau 40)"
