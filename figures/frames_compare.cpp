@@ -47,10 +47,16 @@ std::vector<std::string> frames_compare(const FrameCompareData& d, const Output&
   const size_t fs = size_t(d.H) * d.W * 3;
   render::GridRow rp{d.predicted_label, {}}, rr{d.reference_label, {}}, rd{"|difference|", {}};
   std::vector<std::string> titles;
-  for (int t : d.steps) {
+  for (const int& t : d.steps) {
     const uint8_t *p = d.predicted.data() + fs * t, *r = ref_frame(d, t);
     rp.cells.push_back({render::to_bgr(p, d.W, d.H, d.scale), true, render::kPredictedRed, ""});
-    rr.cells.push_back({render::to_bgr(r, d.W, d.H, d.scale), true, render::kGivenBlue, ""});
+    // One reference frame (a goal) is drawn once, under the last step; every heatmap compares with it.
+    const bool single = d.reference.size() == fs, last = (&t == &d.steps.back());
+    if (!single || last)
+      rr.cells.push_back({render::to_bgr(r, d.W, d.H, d.scale), true, render::kGivenBlue,
+                          single ? "compared with every step" : ""});
+    else
+      rr.cells.push_back({cv::Mat(), false, render::kInk, ""});
     cv::Mat diff(d.H, d.W, CV_8UC1);
     for (int i = 0; i < d.H * d.W; ++i) {
       const double m = (std::abs(p[3 * i] - r[3 * i]) + std::abs(p[3 * i + 1] - r[3 * i + 1]) + std::abs(p[3 * i + 2] - r[3 * i + 2])) / 3.0;
