@@ -1,8 +1,10 @@
 // CAE training and encoding throughput, the counterpart of ../shared/bench/torch_cae.py:
 // the same architecture, image count, minibatch and thread count; uniform random images in [0, 1];
 // Adam at lr 1e-3; one warm-up of 4 minibatches, then one timed epoch. Prints one JSON object last.
+// With --torch SCRIPT it then runs that PyTorch reference with the same arguments (OPENBLAS_CORETYPE
+// and OPENBLAS_L2_SIZE unset, as its README asks) and prints both figures and their ratio.
 //
-//   bench_cae --threads 2 --images 5184 --batch 64
+//   bench_cae --threads 2 --images 5184 --batch 64 [--torch ../shared/bench/torch_cae.py] [--python /usr/bin/python3]
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -20,14 +22,18 @@ using namespace cslens::nn;
 int main(int argc, char** argv) {
   int threads = 2, images = 5184, batch = 64;
   bool json_only = false;
+  std::string torch, python = "/usr/bin/python3";
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() { return i + 1 < argc ? std::atoi(argv[++i]) : 0; };
     if (!std::strcmp(argv[i], "--threads")) threads = next();
     else if (!std::strcmp(argv[i], "--images")) images = next();
     else if (!std::strcmp(argv[i], "--batch")) batch = next();
     else if (!std::strcmp(argv[i], "--json-only")) json_only = true;
+    else if (!std::strcmp(argv[i], "--torch") && i + 1 < argc) torch = argv[++i];
+    else if (!std::strcmp(argv[i], "--python") && i + 1 < argc) python = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only]\n");
+      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only] [--torch SCRIPT] "
+                           "[--python PYTHON]\n");
       return 2;
     }
   }
@@ -65,8 +71,32 @@ int main(int argc, char** argv) {
   if (!json_only)
     std::printf("cslens, %d thread(s): %.2f s/epoch, %.0f images/s training, %.0f images/s encoding\n", threads, dt,
                 images / dt, images / de);
+  double torch_ips = 0;
+  if (!torch.empty()) {
+    const std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " + python + " " + torch + " --threads " +
+                            std::to_string(threads) + " --images " + std::to_string(images) + " --batch " +
+                            std::to_string(batch) + " --json-only";
+    std::string out;
+    if (FILE* p = popen(cmd.c_str(), "r")) {
+      char buf[4096];
+      while (std::fgets(buf, sizeof buf, p)) out += buf;
+      pclose(p);
+    }
+    const auto at = out.rfind("\"images_per_second\": ");
+    if (at == std::string::npos) {
+      std::fprintf(stderr, "bench_cae: the reference printed no images_per_second:\n%s\n", out.c_str());
+      return 1;
+    }
+    torch_ips = std::atof(out.c_str() + at + 21);
+    if (!json_only)
+      std::printf("pytorch, %d thread(s): %.0f images/s training; cslens / pytorch = %.2f\n", threads, torch_ips,
+                  images / dt / torch_ips);
+  }
   std::printf("{\"impl\": \"cslens\", \"threads\": %d, \"images\": %d, \"batch\": %d, \"parameters\": %ld, "
-              "\"seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, \"encode_images_per_second\": %.2f}\n",
+              "\"seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, \"encode_images_per_second\": %.2f",
               threads, images, batch, model.num_params(), dt, images / dt, images / de);
+  if (torch_ips > 0)
+    std::printf(", \"pytorch_images_per_second\": %.2f, \"ratio\": %.3f", torch_ips, images / dt / torch_ips);
+  std::printf("}\n");
   return 0;
 }
