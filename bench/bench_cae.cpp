@@ -6,6 +6,7 @@
 //
 //   bench_cae --threads 2 --images 5184 --batch 64 [--torch ../shared/bench/torch_cae.py] [--python /usr/bin/python3]
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -61,9 +62,15 @@ int main(int argc, char** argv) {
   };
   using clock = std::chrono::steady_clock;
   epoch(std::min<long>(images, 4L * batch));  // warm-up
+  auto cpu = []() {  // process CPU time (all threads), s
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+  };
   auto t0 = clock::now();
+  const double c0 = cpu();
   epoch(images);
-  const double dt = std::chrono::duration<double>(clock::now() - t0).count();
+  const double dt = std::chrono::duration<double>(clock::now() - t0).count(), dcpu = cpu() - c0;
   std::vector<float> f(size_t(images) * model.config().features);
   t0 = clock::now();
   runner.encode(p.data(), X.data(), images, f.data());
@@ -93,8 +100,9 @@ int main(int argc, char** argv) {
                   images / dt / torch_ips);
   }
   std::printf("{\"impl\": \"cslens\", \"threads\": %d, \"images\": %d, \"batch\": %d, \"parameters\": %ld, "
-              "\"seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, \"encode_images_per_second\": %.2f",
-              threads, images, batch, model.num_params(), dt, images / dt, images / de);
+              "\"seconds_per_epoch\": %.4f, \"cpu_seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, "
+              "\"encode_images_per_second\": %.2f",
+              threads, images, batch, model.num_params(), dt, dcpu, images / dt, images / de);
   if (torch_ips > 0)
     std::printf(", \"pytorch_images_per_second\": %.2f, \"ratio\": %.3f", torch_ips, images / dt / torch_ips);
   std::printf("}\n");
