@@ -1,0 +1,44 @@
+// End-to-end test of `cslens reproduce` on a small world (2 tools x 2 objects, the whole evaluation set),
+// with a few epochs and iterations: every stage runs, writes its file, and a rerun resumes.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/dataset.hpp"
+
+namespace fs = std::filesystem;
+
+static std::string slurp(const std::string& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(Reproduce, SmallWorldEndToEnd) {
+  std::string dir = (fs::temp_directory_path() / ("cslens-reproduce-" + std::to_string(::getpid()))).string();
+  std::string cmd = std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
+                    "/tests/data/small_world.json --cae-epochs 1 --mtrnn-iterations 200 --recognition-iterations 30";
+  ASSERT_EQ(std::system((cmd + " > " + dir + ".log 2>&1").c_str()), 0) << slurp(dir + ".log");
+  for (const char* f : {"world.h5", "eval.h5", "cae.h5", "features.h5", "eval_features.h5", "model.h5",
+                        "recognized.h5", "generated.h5", "executed.h5", "report.json", "report.md", "placement.json",
+                        "figures/README.md"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
+  cslens::Dataset w = cslens::read_dataset(dir + "/world.h5");
+  EXPECT_EQ(w.N, 14);  // 2 tools x 2 objects x 4 actions, minus the tall box's low pull with each tool
+  cslens::Dataset ex = cslens::read_dataset(dir + "/executed.h5");
+  EXPECT_EQ(ex.kind, "execution");
+  EXPECT_EQ(ex.N, 4);  // A_X, A_Y, B_X, B_Y
+  auto report = nlohmann::json::parse(slurp(dir + "/report.json"));
+  EXPECT_FALSE(report.empty());
+  // A second run finds every output and skips every stage.
+  std::string log2 = dir + ".log2";
+  ASSERT_EQ(std::system((cmd + " > " + log2 + " 2>&1").c_str()), 0);
+  std::string second = slurp(log2);
+  EXPECT_NE(second.find("[train-cae] " + dir + "/cae.h5 exists: skipped"), std::string::npos) << second;
+  EXPECT_EQ(second.find("$ cslens train-cae"), std::string::npos) << second;
+}
