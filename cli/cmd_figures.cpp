@@ -70,6 +70,8 @@ void add_figures(CLI::App& app) {
   c->add_option("--scale", o->set.scale, "nearest-neighbour upscaling of the frames in Fig. 6")->capture_default_str();
   c->add_option("--transition-width", o->set.transition_width, "width in pixels of each render in Figs. 7 and 8")
       ->capture_default_str();
+  c->add_option("--altitude", o->set.altitude, "Fig. 9 3-D view: altitude in degrees (0..90)")->capture_default_str();
+  c->add_option("--azimuth", o->set.azimuth, "Fig. 9 3-D view: azimuth in degrees")->capture_default_str();
   c->add_flag("--all-tasks", o->all_tasks, "Fig. 9 on all training tasks instead of the 16 pull tasks");
   c->add_flag("--no-svg", o->no_svg, "PNG only (no SVG copies of the plots)");
   c->add_flag("--json", o->json, "print what was made as JSON");

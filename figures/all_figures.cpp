@@ -8,6 +8,7 @@
 #include "analysis/io.hpp"
 #include "analysis/pca.hpp"
 #include "core/atomic_file.hpp"
+#include "figures/csv.hpp"
 #include "figures/inputs.hpp"
 #include "world/simulate.hpp"
 
@@ -108,6 +109,9 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
   PcaFigureOptions po;
   po.components = o.components;
   po.pull_only = o.pull_only;
+  po.altitude = o.altitude, po.azimuth = o.azimuth;
+  if (!(o.altitude >= 0 && o.altitude <= 90))
+    throw std::invalid_argument("--altitude " + num(o.altitude) + " is outside the valid range 0..90 degrees");
   std::unique_ptr<LatentData> latent;
   if (run.has("model.h5")) {
     latent = std::make_unique<LatentData>(read_latent(run, false));

@@ -21,6 +21,7 @@ struct FigureSetOptions {
   int transition_width = 400;
   bool svg = true;
   bool pull_only = true;
+  double altitude = 24, azimuth = 38;                    // Fig. 9 3-D view (degrees)
 };
 
 struct FigureOutcome {

@@ -114,6 +114,9 @@ TEST(Figures, JointAnglesCsvHoldsTheRescaledTrainedAndGeneratedAngles) {
   const fs::path out = run_dir() / "fig5";
   fs::create_directories(out);
   figures::fig5_joint_angles(d, {out.string(), false});
+  const cv::Mat png = cv::imread((out / "fig5_joint_angles.png").string());
+  EXPECT_EQ(png.cols, 1100);  // the size the figure asks for
+  EXPECT_EQ(png.rows, 620);
   const auto rows = read_csv(out / "fig5_joint_angles.csv");
   ASSERT_EQ(rows.size(), size_t(kT) + 1);
   ASSERT_EQ(rows[0].size(), 13u);
