@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   cslens::figures::SyntheticRunOptions so;
   so.world = false;
   cslens::figures::write_synthetic_run(run.string(), so);
-  if (out.empty()) out = (run / "figures").string();
+  const bool keep = !out.empty();
+  if (!keep) out = (run / "figures").string();
   std::vector<double> secs;
   std::vector<cslens::figures::FigureOutcome> last;
   for (int r = 0; r < repeat; ++r) {
@@ -48,10 +49,9 @@ int main(int argc, char** argv) {
     std::printf("%-24s %6.2f s  %zu files%s%s\n", o.figure.c_str(), o.seconds, o.files.size(), o.skipped.empty() ? "" : "  SKIPPED: ",
                 o.skipped.c_str());
   std::sort(secs.begin(), secs.end());
-  std::printf("whole figure set: min %.2f s, median %.2f s over %d runs (target <= 10 s); figures in %s\n", secs.front(),
-              secs[secs.size() / 2], repeat, out.c_str());
+  std::printf("whole figure set: min %.2f s, median %.2f s over %d runs (target <= 10 s); %s\n", secs.front(),
+              secs[secs.size() / 2], repeat, keep ? ("figures in " + out).c_str() : "figures removed (--out DIR keeps them)");
   std::error_code ec;
-  for (const char* f : {"world.h5", "eval.h5", "model.h5", "recognized.h5", "generated.h5"}) fs::remove(run / f, ec);
-  if (out != (run / "figures").string()) fs::remove_all(run, ec);
+  fs::remove_all(run, ec);  // the symlinks, the synthetic files and (without --out) the figures
   return 0;
 }
