@@ -31,17 +31,26 @@ void run(const FiguresCli& o) {
   }
   const std::string out = o.out.empty() ? o.run + "/figures" : o.out;
   const auto res = figures::make_figures(figures::RunDir(o.run), out, set);
+  int n_failed = 0;
+  for (auto& r : res) n_failed += !r.failed.empty();
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (auto& r : res)
-      j.push_back({{"figure", r.figure}, {"files", r.files}, {"skipped", r.skipped}, {"note", r.note}, {"seconds", r.seconds}});
+      j.push_back({{"figure", r.figure}, {"files", r.files}, {"skipped", r.skipped}, {"failed", r.failed},
+                   {"note", r.note}, {"seconds", r.seconds}});
     std::printf("%s\n", nlohmann::json{{"out", out}, {"figures", j}}.dump(2).c_str());
+    if (n_failed) throw std::runtime_error(std::to_string(n_failed) + " figure(s) failed; the others were made");
     return;
   }
-  int made = 0;
+  int made = 0, failed = 0;
   double total = 0;
   for (auto& r : res) {
     total += r.seconds;
+    if (!r.failed.empty()) {
+      ++failed;
+      std::printf("FAILED  %-22s %s\n", r.figure.c_str(), r.failed.c_str());
+      continue;
+    }
     if (!r.skipped.empty()) {
       std::printf("skipped %-22s %s\n", r.figure.c_str(), r.skipped.c_str());
       continue;
@@ -51,6 +60,7 @@ void run(const FiguresCli& o) {
                 r.note.empty() ? "" : "; ", r.note.c_str());
   }
   std::printf("%d of %zu figures in %s (%.1f s)\n", made, res.size(), out.c_str(), total);
+  if (failed) throw std::runtime_error(std::to_string(failed) + " figure(s) failed (see above); the others were made");
 }
 
 }  // namespace

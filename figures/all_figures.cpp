@@ -66,8 +66,8 @@ void write_index(const std::string& out_dir, const std::string& run, const std::
                    "`. Each figure has a CSV beside it with the numbers it plots.\n";
   for (auto& r : res) {
     md += "\n## " + r.figure + "\n\n" + describe(r.figure) + "\n\n";
-    if (!r.skipped.empty()) {
-      md += "Not made: " + r.skipped + "\n";
+    if (!r.skipped.empty() || !r.failed.empty()) {
+      md += (r.failed.empty() ? "Not made: " + r.skipped : "Failed: " + r.failed) + "\n";
       continue;
     }
     if (!r.note.empty()) md += "Note: " + r.note + "\n\n";
@@ -127,7 +127,13 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
   std::filesystem::create_directories(out_dir);
   Output out{out_dir, o.svg};
   const GeneratedJoints* gen = data.generated();
-  const PredictedFrames* pred = data.predicted();
+  const PredictedFrames* pred_file = data.predicted();
+  std::string pred_mismatch;  // predicted frames of another shape than the world's are not used
+  if (pred_file && (pred_file->H != world.H || pred_file->W != world.W || pred_file->T != world.T))
+    pred_mismatch = run.path("generated.h5") + ": frames of " + std::to_string(pred_file->T) + " x " +
+                    std::to_string(pred_file->H) + " x " + std::to_string(pred_file->W) + " do not match world.h5 (" +
+                    std::to_string(world.T) + " x " + std::to_string(world.H) + " x " + std::to_string(world.W) + ")";
+  const PredictedFrames* pred = pred_mismatch.empty() ? pred_file : nullptr;
 
   std::vector<FigureOutcome> res;
   auto run_one = [&](const std::string& name, const std::function<std::vector<std::string>(FigureOutcome&)>& f) {
@@ -138,6 +144,9 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
       oc.files = f(oc);
     } catch (const MissingInput& e) {
       oc.skipped = e.what();
+    } catch (const std::exception& e) {
+      oc.failed = e.what();
+      oc.files.clear();
     }
     oc.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     res.push_back(oc);
@@ -187,10 +196,8 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
     return d;
   };
   run_one("fig6_image_grid", [&](FigureOutcome&) -> std::vector<std::string> {
+    if (!pred_mismatch.empty()) throw std::runtime_error(pred_mismatch);
     if (!pred) throw MissingInput(data.missing_predicted());
-    if (pred->H != world.H || pred->W != world.W || pred->T != world.T)
-      throw std::runtime_error(run.path("generated.h5") + ": frames of " + std::to_string(pred->T) + " x " +
-                               std::to_string(pred->H) + " x " + std::to_string(pred->W) + " do not match world.h5");
     ImageGridData d = grid_rows(true);
     d.title = "Given (blue) and predicted (red) images";
     if (d.rows.empty()) throw MissingInput(run.path("generated.h5") + " has none of the experiments " + rows[0] + "...");
@@ -272,7 +279,7 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
     OverlayData d;
     d.T = world.T, d.H = world.H, d.W = world.W, d.steps = steps;
     const int g = gen ? gen->index(exp) : -1, b = pred ? pred->index(exp) : -1;
-    if (g >= 0 && b >= 0 && gen->T == world.T && pred->T == world.T) {
+    if (g >= 0 && b >= 0 && gen->T == world.T && gen->D == 6) {
       d.frames = copy_frame(pred->frame(b, 0), world.frame_size() * world.T);
       d.joints.assign(gen->of(g), gen->of(g) + size_t(world.T) * 6);
       d.frames_label = "predicted by the model", d.joints_label = "the generated motion";
@@ -282,7 +289,8 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
       d.joints.assign(eval.joint(n, 0), eval.joint(n, 0) + size_t(eval.T) * 6);
       d.frames_label = "recorded head camera, '" + eval.labels.name[n] + "'";
       d.joints_label = "the same recording";
-      oc.note = "recorded frames and joints: " + (pred ? data.missing_generated() : data.missing_predicted());
+      oc.note = "recorded frames and joints: " + (!pred_mismatch.empty() ? pred_mismatch
+                                                   : pred ? data.missing_generated() : data.missing_predicted());
     }
     d.title = "Arm overlay through time, experiment " + exp;
     return fig_overlay_strip(config, d, out);

@@ -28,12 +28,14 @@ struct FigureOutcome {
   std::string figure;
   std::vector<std::string> files;  // empty when skipped
   std::string skipped;             // why, naming the missing file and its command
+  std::string failed;              // an error while making it (the other figures are still made)
   std::string note;                // e.g. "trained data only: <missing file> ..."
   double seconds = 0;
 };
 
 // Throws std::invalid_argument for out-of-range steps or components or unknown experiments (before
-// writing anything), std::runtime_error for unreadable files.
+// writing anything), std::runtime_error for unreadable world.h5 / eval.h5. An error inside one
+// figure (e.g. a file of the wrong shape) is reported in its outcome's `failed`.
 std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& out_dir, const FigureSetOptions& o);
 
 }  // namespace cslens::figures

@@ -13,6 +13,7 @@
 #include "analysis/io.hpp"
 #include "analysis/pca.hpp"
 #include "core/dataset.hpp"
+#include "core/h5.hpp"
 #include "figures/all_figures.hpp"
 #include "figures/figures.hpp"
 #include "figures/inputs.hpp"
@@ -83,6 +84,7 @@ TEST(Figures, WholeSetFromASyntheticRun) {
   ASSERT_GE(res.size(), 13u);
   for (auto& r : res) {
     EXPECT_TRUE(r.skipped.empty()) << r.figure << ": " << r.skipped;
+    EXPECT_TRUE(r.failed.empty()) << r.figure << ": " << r.failed;
     for (auto& f : r.files) {
       EXPECT_GT(fs::file_size(f), 100u) << f;
       if (fs::path(f).extension() == ".png") {
@@ -222,6 +224,30 @@ TEST(Figures, MissingStageIsSkippedNamingTheFileAndItsCommand) {
   }
   EXPECT_TRUE(saw_pca && saw_grid);
   fs::remove_all(bare);
+}
+
+TEST(Figures, AFigureThatFailsIsReportedAndTheOthersAreMade) {
+  const fs::path bad = fs::temp_directory_path() / ("cslens-figures-badgen-" + std::to_string(::getpid()));
+  figures::SyntheticRunOptions o;
+  o.T = kT;
+  figures::write_synthetic_run(bad.string(), o);
+  {  // frames of the wrong size: 4 x kT x 24 x 32 x 3
+    H5::H5File f = h5::create((bad / "generated.h5").string());
+    h5::write_strings(f, "names", {"A_X", "A_Y", "B_X", "B_Y"});
+    std::vector<uint8_t> frames(size_t(4) * kT * 24 * 32 * 3, 7);
+    h5::write(f, "frames", frames.data(), {4, hsize_t(kT), 24, 32, 3});
+  }
+  const auto res = figures::make_figures(figures::RunDir(bad.string()), (bad / "figs").string(), small());
+  int made = 0;
+  for (auto& r : res) {
+    if (r.figure == "fig6_image_grid") {
+      EXPECT_NE(r.failed.find("do not match world.h5"), std::string::npos) << r.failed;
+    }
+    made += r.failed.empty() && r.skipped.empty();
+  }
+  EXPECT_GE(made, 8);
+  EXPECT_TRUE(fs::exists(bad / "figs" / "README.md"));
+  fs::remove_all(bad);
 }
 
 TEST(Figures, OutOfRangeChoicesAreRefusedWithTheValidRange) {
