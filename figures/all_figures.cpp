@@ -96,7 +96,18 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
   // Caller's choices first: nothing is written when one is out of range.
   const std::vector<int> steps = parse_steps(o.steps, world.T);
   const std::vector<int> tsteps = parse_steps(o.transition_steps, world.T);
-  for (const std::string& e : {o.joints_experiment, o.fig7_experiment, o.fig8_experiment}) experiment_index(eval, e);
+  // The paper's experiments (A_X for Figs. 5 and 7, B_Y for Fig. 8) fall back to the first and the
+  // last experiment of an evaluation set that lacks them; a name the caller chose must exist.
+  auto resolve = [&](const std::string& name, const char* paper_default, bool last) {
+    const auto& names = eval.experiment_name;
+    if (name == paper_default && !names.empty() && std::find(names.begin(), names.end(), name) == names.end())
+      return last ? names.back() : names.front();
+    experiment_index(eval, name);  // throws, listing the valid names
+    return name;
+  };
+  const std::string joints_exp = resolve(o.joints_experiment, "A_X", false);
+  const std::string fig7_exp = resolve(o.fig7_experiment, "A_X", false);
+  const std::string fig8_exp = resolve(o.fig8_experiment, "B_Y", true);
   std::vector<std::string> rows = o.rows;
   if (rows.empty()) {
     for (const char* e : {"A_X", "B_X", "B_Y"})
@@ -155,18 +166,18 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
   std::vector<float> lo, hi;
   joint_bounds(world, lo, hi);
   run_one("fig5_joint_angles", [&](FigureOutcome& oc) {
-    const Expected ex = expected_for(eval, o.joints_experiment);
+    const Expected ex = expected_for(eval, joints_exp);
     const int n = target_sequence(world, ex);
     JointAnglesData d;
     d.T = world.T, d.D = world.D, d.dt = world.dt, d.lo = lo, d.hi = hi;
     d.trained.assign(world.joint(n, 0), world.joint(n, 0) + size_t(world.T) * world.D);
-    d.title = "Joint angles, experiment " + o.joints_experiment + " (trained: " + world.labels.name[n] + ")";
-    const int g = gen ? gen->index(o.joints_experiment) : -1;
+    d.title = "Joint angles, experiment " + joints_exp + " (trained: " + world.labels.name[n] + ")";
+    const int g = gen ? gen->index(joints_exp) : -1;
     if (g >= 0 && gen->T == world.T && gen->D == world.D) {
       d.generated.assign(gen->of(g), gen->of(g) + size_t(gen->T) * gen->D);
       d.generated_label = "generated";
     } else {
-      oc.note = "trained data only: " + (gen ? "no generated motion of " + o.joints_experiment : data.missing_generated());
+      oc.note = "trained data only: " + (gen ? "no generated motion of " + joints_exp : data.missing_generated());
     }
     return fig5_joint_angles(d, out);
   });
@@ -266,15 +277,15 @@ std::vector<FigureOutcome> make_figures(const RunDir& run, const std::string& ou
   TransitionOptions to;
   to.steps = tsteps, to.width = o.transition_width, to.height = o.transition_width * 3 / 4, to.dt = world.dt;
   run_one("fig7_transitions", [&](FigureOutcome& oc) {
-    return fig7_8_transitions(config, motion_for(o.fig7_experiment, oc), to, out, "fig7_transitions",
-                              "Transition of the robot's movement, experiment " + o.fig7_experiment);
+    return fig7_8_transitions(config, motion_for(fig7_exp, oc), to, out, "fig7_transitions",
+                              "Transition of the robot's movement, experiment " + fig7_exp);
   });
   run_one("fig8_transitions", [&](FigureOutcome& oc) {
-    return fig7_8_transitions(config, motion_for(o.fig8_experiment, oc), to, out, "fig8_transitions",
-                              "Transition of the robot's movement, experiment " + o.fig8_experiment);
+    return fig7_8_transitions(config, motion_for(fig8_exp, oc), to, out, "fig8_transitions",
+                              "Transition of the robot's movement, experiment " + fig8_exp);
   });
   run_one("fig_overlay_strip", [&](FigureOutcome& oc) {
-    const std::string& exp = o.fig7_experiment;
+    const std::string& exp = fig7_exp;
     const int e = experiment_index(eval, exp);
     OverlayData d;
     d.T = world.T, d.H = world.H, d.W = world.W, d.steps = steps;

@@ -226,6 +226,34 @@ TEST(Figures, MissingStageIsSkippedNamingTheFileAndItsCommand) {
   fs::remove_all(bare);
 }
 
+// A user's own evaluation set without B_Y: the paper's default experiments fall back to the set's
+// own (Fig. 8 to its last experiment), while a name the caller chose must exist.
+TEST(Figures, DefaultExperimentsFallBackToTheEvaluationSetsOwn) {
+  const fs::path dir = fs::temp_directory_path() / ("cslens-figures-onlyx-" + std::to_string(::getpid()));
+  figures::SyntheticRunOptions o;
+  o.T = kT, o.model = o.recognized = o.generated = false;
+  figures::write_synthetic_run(dir.string(), o);
+  Dataset ev = read_dataset((dir / "eval.h5").string());
+  ASSERT_EQ(ev.experiment_name.size(), 4u);
+  Dataset kept = ev;  // keep A_X and B_X only
+  kept.experiment_name = {ev.experiment_name[0], ev.experiment_name[2]};
+  kept.experiment_sequence = {ev.experiment_sequence[0], ev.experiment_sequence[2]};
+  kept.goal_images.assign(ev.goal_images.begin(), ev.goal_images.begin() + ev.frame_size());
+  kept.goal_images.insert(kept.goal_images.end(), ev.goal_images.begin() + 2 * ev.frame_size(),
+                          ev.goal_images.begin() + 3 * ev.frame_size());
+  write_dataset((dir / "eval.h5").string(), kept);
+  std::vector<figures::FigureOutcome> res;
+  ASSERT_NO_THROW(res = figures::make_figures(figures::RunDir(dir.string()), (dir / "figs").string(), small()));
+  bool fig8 = false;
+  for (auto& r : res) fig8 |= r.figure == "fig8_transitions" && r.skipped.empty() && r.failed.empty();
+  EXPECT_TRUE(fig8);
+  figures::FigureSetOptions chosen = small();
+  chosen.fig8_experiment = "B_Z";
+  EXPECT_THROW(figures::make_figures(figures::RunDir(dir.string()), (dir / "figs2").string(), chosen),
+               std::invalid_argument);
+  fs::remove_all(dir);
+}
+
 TEST(Figures, AFigureThatFailsIsReportedAndTheOthersAreMade) {
   const fs::path bad = fs::temp_directory_path() / ("cslens-figures-badgen-" + std::to_string(::getpid()));
   figures::SyntheticRunOptions o;
