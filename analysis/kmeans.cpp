@@ -66,17 +66,23 @@ Points kmeans_plus_plus(const Points& x, int k, uint64_t seed) {
       // First index with cum >= r (numpy searchsorted, side='left').
       cand[t] = std::min<Eigen::Index>(std::lower_bound(cum.begin(), cum.end(), r) - cum.begin(), N - 1);
     }
+    // Potential of each candidate: sum_i min(D(x_i)^2, ||x_i - c_t||^2), per-block sums in block order.
     std::vector<double> cand_pot(trials, 0.0);
-    for (int t = 0; t < trials; ++t) {
-      const double* ct = x.data() + cand[t] * D;
-      double s = 0;
-      for (Eigen::Index i = 0; i < N; ++i) {
-        double d2 = std::min(closest[i], dist2_row(x.data() + i * D, ct, D));
-        cand_d[t * N + i] = d2;
-        s += d2;
+    std::vector<double> part(n_blocks(N, kBlock) * trials);  // (blocks, trials)
+    parallel_blocks(N, kBlock, [&](size_t b, size_t s0, size_t e0) {
+      for (int t = 0; t < trials; ++t) {
+        const double* ct = x.data() + cand[t] * D;
+        double s = 0;
+        for (size_t i = s0; i < e0; ++i) {
+          double d2 = std::min(closest[i], dist2_row(x.data() + i * D, ct, D));
+          cand_d[t * N + i] = d2;
+          s += d2;
+        }
+        part[b * trials + t] = s;
       }
-      cand_pot[t] = s;
-    }
+    });
+    for (size_t b = 0; b < n_blocks(N, kBlock); ++b)
+      for (int t = 0; t < trials; ++t) cand_pot[t] += part[b * trials + t];
     int best = 0;
     for (int t = 1; t < trials; ++t)
       if (cand_pot[t] < cand_pot[best]) best = t;

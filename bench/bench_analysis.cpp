@@ -7,6 +7,8 @@
 //           the same run (OPENBLAS_CORETYPE and OPENBLAS_L2_SIZE unset for that command alone),
 //           ours >= 5x faster.
 // Usage: bench_analysis [--n 1000000] [--n-spectral 100000] [--n-init 1] [--no-sklearn] [--python PY]
+//                       [--sklearn-timeout 3600]   (seconds; scikit-learn is stopped after that, and
+//                                                   the speed-up is reported as a lower bound)
 #include <sys/resource.h>
 
 #include <chrono>
@@ -59,7 +61,7 @@ Points make_points(int n, uint64_t seed, std::vector<int>* blob) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int n = 1000000, n_spec = 100000, n_init = 1;
+  int n = 1000000, n_spec = 100000, n_init = 1, sk_timeout = 3600;
   bool sklearn = true;
   std::string py = "/usr/bin/python3";
   for (int i = 1; i < argc; ++i) {
@@ -69,8 +71,10 @@ int main(int argc, char** argv) {
     else if (a == "--n-init" && i + 1 < argc) n_init = std::atoi(argv[++i]);
     else if (a == "--no-sklearn") sklearn = false;
     else if (a == "--python" && i + 1 < argc) py = argv[++i];
+    else if (a == "--sklearn-timeout" && i + 1 < argc) sk_timeout = std::atoi(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_analysis [--n N] [--n-spectral N] [--n-init R] [--no-sklearn] [--python PY]\n");
+      std::fprintf(stderr, "usage: bench_analysis [--n N] [--n-spectral N] [--n-init R] [--no-sklearn] [--python PY] "
+                   "[--sklearn-timeout S]\n");
       return 2;
     }
   }
@@ -135,7 +139,8 @@ int main(int argc, char** argv) {
     const std::string dir = "/tmp/cslens-bench-analysis";
     std::system(("mkdir -p " + dir).c_str());
     cslens::npy::write_f64(dir + "/points.npy", y.data(), {size_t(y.rows()), size_t(y.cols())});
-    std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " + py + " " CSLENS_BENCH_DIR
+    std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE timeout " + std::to_string(sk_timeout) + " " + py +
+                      " " CSLENS_BENCH_DIR
                       "/bench_sklearn_spectral.py " + dir + "/points.npy 8 10 " + dir + "/labels.npy";
     std::printf("  running: %s\n", cmd.c_str());
     FILE* f = popen(cmd.c_str(), "r");
@@ -150,7 +155,8 @@ int main(int argc, char** argv) {
       std::printf("  speed-up                  %8.1fx     (CPU time %.1fx; target >= 5x; ours <= 60 s)\n", t_sk / t_spec,
                   cpu_sk / cpu_spec);
     } else {
-      std::printf("  scikit-learn run failed (is python3-sklearn installed?)\n");
+      std::printf("  scikit-learn did not finish within %d s (or failed: is python3-sklearn installed?);\n"
+                  "  speed-up > %.1fx if it was the time-out\n", sk_timeout, sk_timeout / t_spec);
     }
   }
   return 0;
