@@ -11,7 +11,7 @@ namespace {
 
 struct PcaArgs {
   PointsInput in;
-  std::string components, sign = "component";
+  std::string components, sign = "component", project;
   bool whiten = false, json = false;
 };
 
@@ -25,6 +25,13 @@ void run_pca(const PcaArgs& a) {
   else
     sel = analysis::parse_components(a.components, p.n_components());
   analysis::Points scores = analysis::select_columns(p.transform(lp.x), sel);  // (N, |sel|)
+  analysis::Points projected;  // (M, |sel|) new points, training mean and components
+  if (!a.project.empty()) {
+    analysis::Points nx = a.project.size() > 3 && a.project.substr(a.project.size() - 3) == ".h5"
+                              ? analysis::load_recognized(a.project).points
+                              : analysis::load_points(a.project);
+    projected = analysis::select_columns(p.transform(nx), sel);
+  }
   if (a.json) {
     nlohmann::json j;
     j["n"] = lp.x.rows();
@@ -45,6 +52,7 @@ void run_pca(const PcaArgs& a) {
     j["explained_variance"] = ev;
     j["explained_variance_ratio"] = evr;
     j["scores"] = to_json(scores);
+    if (!a.project.empty()) j["projected"] = to_json(projected);
     if (lp.has_labels()) j["labels"] = lp.labels.columns;
     std::printf("%s\n", j.dump().c_str());
     return;
@@ -57,6 +65,7 @@ void run_pca(const PcaArgs& a) {
     cum += p.explained_variance_ratio(c);
     std::printf("%4d %14.6g %10.4f %10.4f\n", c + 1, p.explained_variance(c), p.explained_variance_ratio(c), cum);
   }
+  if (!a.project.empty()) std::printf("%ld points of %s projected (see --json)\n", long(projected.rows()), a.project.c_str());
   std::printf("(--json prints the mean, components and scores)\n");
 }
 
@@ -69,6 +78,8 @@ void add_pca(CLI::App& app) {
   cmd->add_option("--components", a->components, "components to report, numbered from 1, e.g. 1,4,6");
   cmd->add_option("--sign", a->sign, "sign rule: component (scikit-learn >= 1.5) or legacy (< 1.5)")
       ->check(CLI::IsMember({"component", "legacy"}));
+  cmd->add_option("--project", a->project,
+                  "new points to project with the training mean and components (recognized.h5 or any points file)");
   cmd->add_flag("--whiten", a->whiten, "divide scores by the square root of the explained variance");
   cmd->add_flag("--json", a->json, "print one JSON object");
   cmd->callback([a] { run_pca(*a); });

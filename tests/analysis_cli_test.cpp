@@ -141,6 +141,13 @@ TEST(AnalysisCli, PcaJsonFieldsAndComponents) {
   EXPECT_EQ(j["component_numbers"], json({1, 4, 6}));
   CliRun legacy = run_cli("pca --model " + dir() + "/model.h5 --sign legacy --json");
   ASSERT_EQ(legacy.status, 0) << legacy.err;
+  // Training points projected as new points land on their own scores.
+  CliRun proj = run_cli("pca --model " + dir() + "/model.h5 --components 1,4,6 --project " + dir() + "/model.h5:/cs0 --json");
+  ASSERT_EQ(proj.status, 0) << proj.err;
+  json pj = json::parse(proj.out);
+  ASSERT_EQ(pj["projected"].size(), 36u);
+  for (int i = 0; i < 36; ++i)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(pj["projected"][i][c].get<double>(), j["scores"][i][c].get<double>(), 1e-12);
   expect_error("pca --model " + dir() + "/model.h5 --components 1,9", "component 9 requested but there are 8");
 }
 
@@ -153,7 +160,9 @@ TEST(AnalysisCli, ClusterScoreReportPlace) {
     json j = json::parse(r.out);
     EXPECT_EQ(j["labels"].size(), 36u);
     EXPECT_NEAR(j["scores"]["ari"].get<double>(), 1.0, 1e-12) << m;  // blobs far apart
-    if (std::string(m) == "ward") EXPECT_EQ(j["linkage"].size(), 35u);
+    if (std::string(m) == "ward") {
+      EXPECT_EQ(j["linkage"].size(), 35u);
+    }
   }
   CliRun s = run_cli("score --truth " + dir() + "/model.h5:/labels/action --pred " + dir() + "/cl_ward.csv:cluster --model " +
                  dir() + "/model.h5 --json");

@@ -194,8 +194,11 @@ TEST(Spectral, DisconnectedGraphNullSpaceIsDeflated) {
       Eigen::VectorXd u = e.embedding.col(j).cwiseProduct(sd);
       u.normalize();
       EXPECT_LT((l * u - e.eigenvalues(j) * u).norm(), 1e-7) << j;
-      if (j < 4) EXPECT_EQ(e.eigenvalues(j), 0.0);
-      else EXPECT_GT(e.eigenvalues(j), 1e-3);
+      if (j < 4) {
+        EXPECT_EQ(e.eigenvalues(j), 0.0);
+      } else {
+        EXPECT_GT(e.eigenvalues(j), 1e-3);
+      }
     }
   }
 }
