@@ -27,10 +27,18 @@ struct DecodeOptions {
   bool json = false;
 };
 
-// Colours of everything the world draws, from the dataset's config; objects indexed by name.
+// Colours the world draws, from the dataset's config: the table, the robot's greys, and tools and
+// objects by name. A sequence's scene holds the table, the robot, one tool and one object, so its
+// pixels are classified among those four colours alone (scene()).
 struct Palette {
-  std::vector<nn::Rgb> colours;
-  std::map<std::string, int> object;
+  nn::Rgb table{0, 0, 0};
+  std::map<std::string, nn::Rgb> tool, object;
+  std::vector<nn::Rgb> scene(const std::string& tool_name, const nn::Rgb& object_colour) const {
+    std::vector<nn::Rgb> s = {table, {128, 128, 128}, object_colour};  // the object is entry 2
+    auto t = tool.find(tool_name);
+    if (t != tool.end()) s.push_back(t->second);
+    return s;
+  }
 };
 
 nn::Rgb rgb_of(const nlohmann::json& j) {
@@ -42,19 +50,13 @@ Palette palette_from(const Dataset& d, const std::string& path) {
   Palette p;
   try {
     const auto cfg = nlohmann::json::parse(d.config_json);
-    p.colours.push_back(rgb_of(cfg.at("table").at("rgb")));
-    p.colours.push_back({128, 128, 128});  // the robot's greys
-    for (const auto& t : cfg.at("tools")) p.colours.push_back(rgb_of(t.at("rgb")));
-    auto add_objects = [&](const nlohmann::json& list) {
-      for (const auto& o : list) {
-        p.object[o.at("name").get<std::string>()] = int(p.colours.size());
-        p.colours.push_back(rgb_of(o.at("rgb")));
-      }
-    };
-    add_objects(cfg.at("objects"));
+    p.table = rgb_of(cfg.at("table").at("rgb"));
+    for (const auto& t : cfg.at("tools")) p.tool[t.at("name").get<std::string>()] = rgb_of(t.at("rgb"));
+    for (const auto& o : cfg.at("objects")) p.object[o.at("name").get<std::string>()] = rgb_of(o.at("rgb"));
     if (cfg.contains("evaluation")) {
-      p.colours.push_back(rgb_of(cfg["evaluation"].at("tool").at("rgb")));
-      add_objects(cfg["evaluation"].at("objects"));
+      const auto& ev = cfg["evaluation"];
+      p.tool[ev.at("tool").at("name").get<std::string>()] = rgb_of(ev.at("tool").at("rgb"));
+      for (const auto& o : ev.at("objects")) p.object[o.at("name").get<std::string>()] = rgb_of(o.at("rgb"));
     }
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read object colours from the config attribute: " + e.what());
@@ -84,11 +86,12 @@ nlohmann::json measure(const Dataset& d, const std::vector<uint8_t>& rec, const 
     const std::string& name = d.labels.object.at(n);
     auto it = pal.object.find(name);
     if (it == pal.object.end()) continue;
+    const std::vector<nn::Rgb> scene = pal.scene(d.labels.tool.at(n), it->second);
     for (int t = 0; t < d.T; ++t) {
       const long i = long(n) * d.T + t;
-      const auto a = nn::palette_centroid(d.images.data() + i * fs, d.H, d.W, pal.colours, it->second);
+      const auto a = nn::palette_centroid(d.images.data() + i * fs, d.H, d.W, scene, 2);
       if (a.pixels < o.min_pixels) continue;  // not visible in the original
-      const auto b = nn::palette_centroid(rec.data() + i * fs, d.H, d.W, pal.colours, it->second);
+      const auto b = nn::palette_centroid(rec.data() + i * fs, d.H, d.W, scene, 2);
       if (b.pixels == 0) {
         ++missing[name];
         err[name].push_back(INFINITY);  // lost: counts against the median
