@@ -19,7 +19,7 @@ namespace {
 
 struct TrainCaeOptions {
   std::string data, out, conv_channels = "32,64,128", init = "he";
-  int epochs = 30, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
+  int epochs = 40, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, holdout = 0.05, augment_hue = 0.5;
   uint64_t seed = 1;
