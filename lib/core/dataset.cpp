@@ -17,6 +17,21 @@ const std::vector<std::string>& Labels::column(const std::string& f) const {
                               "' (known: tool, object, action, effect, name)");
 }
 
+void write_labels(H5::Group& g, const Labels& l) {
+  for (const char* c : {"tool", "object", "action", "effect", "name"})
+    h5::write_strings(g, std::string("labels/") + c, l.column(c));
+}
+
+Labels read_labels(const H5::Group& g) {
+  Labels l;
+  l.tool = h5::read_strings(g, "labels/tool");
+  l.object = h5::read_strings(g, "labels/object");
+  l.action = h5::read_strings(g, "labels/action");
+  l.effect = h5::read_strings(g, "labels/effect");
+  l.name = h5::read_strings(g, "labels/name");
+  return l;
+}
+
 void Dataset::validate() const {
   auto need = [](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("dataset: " + what);
@@ -46,8 +61,7 @@ void write_dataset(const std::string& path, const Dataset& d) {
     h5::write(f, "images", d.images.data(), S{N, T, hsize_t(d.H), hsize_t(d.W), hsize_t(d.C)}, 1);
     h5::write(f, "joints", d.joints.data(), S{N, T, hsize_t(d.D)});
     h5::write(f, "object_pose", d.object_pose.data(), S{N, T, 7});
-    for (const char* c : {"tool", "object", "action", "effect", "name"})
-      h5::write_strings(f, std::string("labels/") + c, d.labels.column(c));
+    write_labels(f, d.labels);
     if (!d.experiment_name.empty()) {
       const hsize_t E = d.experiment_name.size();
       h5::write_strings(f, "experiments/name", d.experiment_name);
@@ -87,11 +101,7 @@ Dataset read_dataset(const std::string& path) {
     d.object_pose = h5::read<float>(f, "object_pose", &s);
     if (s != h5::Shape{hsize_t(d.N), hsize_t(d.T), 7})
       throw std::runtime_error("/object_pose has shape " + h5::shape_str(s) + ", expected [N, T, 7]");
-    d.labels.tool = h5::read_strings(f, "labels/tool");
-    d.labels.object = h5::read_strings(f, "labels/object");
-    d.labels.action = h5::read_strings(f, "labels/action");
-    d.labels.effect = h5::read_strings(f, "labels/effect");
-    d.labels.name = h5::read_strings(f, "labels/name");
+    d.labels = read_labels(f);
     if (h5::exists(f, "experiments/name")) {
       d.experiment_name = h5::read_strings(f, "experiments/name");
       d.experiment_sequence = h5::read<int32_t>(f, "experiments/sequence");

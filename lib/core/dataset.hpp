@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "core/h5.hpp"
+
 namespace cslens {
 
 inline constexpr const char* kDatasetFormat = "cslens-dataset";
@@ -27,6 +29,10 @@ struct Labels {
   std::vector<std::string> tool, object, action, effect, name;  // each [N]
   const std::vector<std::string>& column(const std::string& factor) const;  // throws on unknown
 };
+
+// /labels/{tool,object,action,effect,name} under `g`, as every cslens file with sequences stores them.
+void write_labels(H5::Group& g, const Labels& l);
+Labels read_labels(const H5::Group& g);  // throws std::runtime_error naming a missing column
 
 struct Expected {  // one acceptable combination of the four factors for an experiment
   std::string experiment, tool, object, action, effect;

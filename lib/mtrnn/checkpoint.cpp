@@ -45,14 +45,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck) {
     if (ck.io0.rows() != long(S) || ck.io0.cols() != long(IO))
       throw std::invalid_argument("checkpoint: io0 must be (S, IO)");
     h5::write<double>(f, "io0", ck.io0.data(), {S, IO});
-    const Labels& l = ck.labels;
-    if (!l.name.empty()) {
-      h5::write_strings(f, "labels/tool", l.tool);
-      h5::write_strings(f, "labels/object", l.object);
-      h5::write_strings(f, "labels/action", l.action);
-      h5::write_strings(f, "labels/effect", l.effect);
-      h5::write_strings(f, "labels/name", l.name);
-    }
+    if (!ck.labels.name.empty()) write_labels(f, ck.labels);
     const Normalisation& n = ck.norm;
     h5::write<float>(f, "bounds/features_min", n.features_min.data(), {n.features_min.size()});
     h5::write<float>(f, "bounds/features_max", n.features_max.data(), {n.features_max.size()});
@@ -129,11 +122,7 @@ Checkpoint load_checkpoint(const std::string& path) {
     if (s != h5::Shape{S, IO}) throw std::runtime_error("/io0 has shape " + h5::shape_str(s) + ", expected [S, IO]");
     ck.io0 = Eigen::Map<MatR<double>>(io0.data(), long(S), long(IO));
     if (h5::exists(f, "labels/name")) {
-      ck.labels.tool = h5::read_strings(f, "labels/tool");
-      ck.labels.object = h5::read_strings(f, "labels/object");
-      ck.labels.action = h5::read_strings(f, "labels/action");
-      ck.labels.effect = h5::read_strings(f, "labels/effect");
-      ck.labels.name = h5::read_strings(f, "labels/name");
+      ck.labels = read_labels(f);
     }
     Normalisation& n = ck.norm;
     n.features_min = h5::read<float>(f, "bounds/features_min");

@@ -129,11 +129,7 @@ TrainingData read_training_data(const std::string& path, const Normalisation* bo
     if (h5::has_attr(f, "cae")) d.cae = h5::attr_string(f, "cae");
     if (h5::has_attr(f, "dataset")) d.dataset = h5::attr_string(f, "dataset");
     if (h5::exists(f, "labels/name")) {
-      d.labels.tool = h5::read_strings(f, "labels/tool");
-      d.labels.object = h5::read_strings(f, "labels/object");
-      d.labels.action = h5::read_strings(f, "labels/action");
-      d.labels.effect = h5::read_strings(f, "labels/effect");
-      d.labels.name = h5::read_strings(f, "labels/name");
+      d.labels = read_labels(f);
     }
     if (h5::exists(f, "experiments/name")) {
       d.experiment_name = h5::read_strings(f, "experiments/name");

@@ -62,8 +62,7 @@ void write_features(const std::string& path, const FeaturesFile& ff) {
     h5::write(f, "bounds/features_max", ff.bounds.features_max.data(), S{F});
     h5::write(f, "bounds/joints_min", ff.bounds.joints_min.data(), S{D});
     h5::write(f, "bounds/joints_max", ff.bounds.joints_max.data(), S{D});
-    for (const char* c : {"tool", "object", "action", "effect", "name"})
-      h5::write_strings(f, std::string("labels/") + c, ff.labels.column(c));
+    write_labels(f, ff.labels);
     if (!ff.experiment_name.empty()) {
       const hsize_t E = ff.experiment_name.size();
       h5::write_strings(f, "experiments/name", ff.experiment_name);
@@ -116,11 +115,7 @@ FeaturesFile read_features(const std::string& path) {
     ff.joint_range = {h5::attr_double(f, "joint_range_lo"), h5::attr_double(f, "joint_range_hi")};
     ff.cae = h5::attr_string(f, "cae");
     ff.dataset = h5::attr_string(f, "dataset");
-    ff.labels.tool = h5::read_strings(f, "labels/tool");
-    ff.labels.object = h5::read_strings(f, "labels/object");
-    ff.labels.action = h5::read_strings(f, "labels/action");
-    ff.labels.effect = h5::read_strings(f, "labels/effect");
-    ff.labels.name = h5::read_strings(f, "labels/name");
+    ff.labels = read_labels(f);
     if (h5::exists(f, "experiments/name")) {
       ff.experiment_name = h5::read_strings(f, "experiments/name");
       ff.experiment_sequence = h5::read<int32_t>(f, "experiments/sequence");
