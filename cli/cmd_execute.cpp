@@ -69,16 +69,9 @@ void run(const ExecuteOptions& o) {
       pick.push_back(int(it - m.names.begin()));
     }
   }
-  Dataset d;
-  d.kind = "execution";
-  d.T = m.T;
-  d.H = c.camera.height;
-  d.W = c.camera.width;
-  d.dt = c.dt;
-  d.seed = c.seed;
-  d.config_json = c.json;
-  nlohmann::json results = nlohmann::json::array();
   c.steps = m.T;
+  Dataset d = world::empty_dataset(c, "execution");
+  nlohmann::json results = nlohmann::json::array();
   for (int b : pick) {
     // The tool and object: given, or those of the evaluation experiment of that name.
     std::string tool = o.tool, object = o.object;
@@ -93,15 +86,7 @@ void run(const ExecuteOptions& o) {
     for (int t = 0; t < m.T; ++t)
       for (int j = 0; j < 6; ++j) frames[t][j] = m.joints[(size_t(b) * m.T + t) * 6 + j];
     world::Recording r = world::execute_frames(c, tool, object, frames);
-    d.images.insert(d.images.end(), r.images.begin(), r.images.end());
-    d.joints.insert(d.joints.end(), r.joints.begin(), r.joints.end());
-    d.object_pose.insert(d.object_pose.end(), r.pose.begin(), r.pose.end());
-    d.labels.tool.push_back(tool);
-    d.labels.object.push_back(object);
-    d.labels.action.push_back("executed");
-    d.labels.effect.push_back(r.effect.effect);
-    d.labels.name.push_back(m.names[b]);
-    ++d.N;
+    world::append_recording(d, r, m.names[b]);  // labels: tool, object, action "executed", effect
     results.push_back({{"name", m.names[b]}, {"tool", tool}, {"object", object}, {"effect", r.effect.effect},
                        {"dx_m", r.effect.dx}, {"dy_m", r.effect.dy}, {"tilt_deg", r.effect.tilt_deg}});
     if (!o.json)

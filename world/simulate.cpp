@@ -109,34 +109,41 @@ std::vector<Recording> record_all(const WorldConfig& c, const std::vector<TaskSp
   return out;
 }
 
-Dataset to_dataset(const WorldConfig& c, const std::vector<Recording>& recs) {
+Dataset to_dataset(const WorldConfig& c, const std::vector<Recording>& recs, const std::string& kind) {
+  Dataset d = empty_dataset(c, kind);
+  for (const auto& r : recs) append_recording(d, r);
+  return d;
+}
+
+}  // namespace
+
+Dataset empty_dataset(const WorldConfig& c, const std::string& kind) {
   Dataset d;
-  d.N = int(recs.size());
+  d.kind = kind;
   d.T = c.steps;
   d.H = c.camera.height;
   d.W = c.camera.width;
   d.dt = c.dt;
   d.seed = c.seed;
   d.config_json = c.json;
-  for (const auto& r : recs) {
-    d.images.insert(d.images.end(), r.images.begin(), r.images.end());
-    d.joints.insert(d.joints.end(), r.joints.begin(), r.joints.end());
-    d.object_pose.insert(d.object_pose.end(), r.pose.begin(), r.pose.end());
-    d.labels.tool.push_back(r.task.tool);
-    d.labels.object.push_back(r.task.object);
-    d.labels.action.push_back(r.task.action);
-    d.labels.effect.push_back(r.effect.effect);
-    d.labels.name.push_back(task_name(r.task));
-  }
   return d;
 }
 
-}  // namespace
+void append_recording(Dataset& d, const Recording& r, const std::string& name) {
+  d.images.insert(d.images.end(), r.images.begin(), r.images.end());
+  d.joints.insert(d.joints.end(), r.joints.begin(), r.joints.end());
+  d.object_pose.insert(d.object_pose.end(), r.pose.begin(), r.pose.end());
+  d.labels.tool.push_back(r.task.tool);
+  d.labels.object.push_back(r.task.object);
+  d.labels.action.push_back(r.task.action);
+  d.labels.effect.push_back(r.effect.effect);
+  d.labels.name.push_back(name.empty() ? task_name(r.task) : name);
+  ++d.N;
+}
 
 Dataset simulate_training(const WorldConfig& c, int threads, std::vector<Recording>* recs) {
   auto r = record_all(c, c.training_tasks(), threads);
-  Dataset d = to_dataset(c, r);
-  d.kind = "training";
+  Dataset d = to_dataset(c, r, "training");
   if (recs) *recs = std::move(r);
   return d;
 }
@@ -144,8 +151,7 @@ Dataset simulate_training(const WorldConfig& c, int threads, std::vector<Recordi
 Dataset simulate_evaluation(const WorldConfig& c, int threads, std::vector<Recording>* recs) {
   auto tasks = c.evaluation_tasks();
   auto r = record_all(c, tasks, threads);
-  Dataset d = to_dataset(c, r);
-  d.kind = "evaluation";
+  Dataset d = to_dataset(c, r, "evaluation");
   Robot robot = Robot::nextage();
   render::Renderer cam(c.camera.width, c.camera.height, c.camera.supersample);
   const size_t F = d.frame_size();

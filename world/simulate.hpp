@@ -41,6 +41,11 @@ Recording record_task(const WorldConfig& c, const Robot& robot, render::Renderer
 Dataset simulate_training(const WorldConfig& c, int threads, std::vector<Recording>* recs = nullptr);
 Dataset simulate_evaluation(const WorldConfig& c, int threads, std::vector<Recording>* recs = nullptr);
 
+// An empty dataset for recordings of this world (sizes, dt, seed, config), and appending one
+// recording as a sequence labelled by its task and effect (`name` default: task_name).
+Dataset empty_dataset(const WorldConfig& c, const std::string& kind);
+void append_recording(Dataset& d, const Recording& r, const std::string& name = "");
+
 // Plays joint angles given per frame (T, 6), linearly interpolated between frames, as `cslens
 // execute` does for a generated motion.
 Recording execute_frames(const WorldConfig& c, const std::string& tool, const std::string& object,
