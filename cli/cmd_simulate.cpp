@@ -8,6 +8,7 @@
 #include "core/npy.hpp"
 #include "render/composite.hpp"
 #include "world/config.hpp"
+#include "world/play.hpp"
 #include "world/simulate.hpp"
 
 namespace cslens::cli {
@@ -19,7 +20,7 @@ struct SimulateOptions {
   std::string config;
   std::string preview;
   std::string format = "hdf5";
-  int threads = 0;
+  int threads = 0, play = 72, play_stride = 4;
   long seed = -1;
   bool quiet = false;
 };
@@ -89,7 +90,10 @@ void run(const SimulateOptions& o) {
   std::vector<world::Recording> train_recs, eval_recs;
   Dataset train = world::simulate_training(c, threads, &train_recs);
   Dataset eval = world::simulate_evaluation(c, threads, &eval_recs);
+  Dataset play;
+  if (o.play > 0) play = world::simulate_play(c, {o.play, o.play_stride, c.seed}, threads);
   std::filesystem::create_directories(o.out);
+  if (o.play > 0) write_dataset(o.out + "/play.h5", play);
   if (o.format == "hdf5" || o.format == "both" || o.format == "eipl") {
     write_dataset(o.out + "/world.h5", train);
     write_dataset(o.out + "/eval.h5", eval);
@@ -110,8 +114,10 @@ void run(const SimulateOptions& o) {
     write_preview(o.preview + "/eval_preview.png", eval);
     std::printf("\npreview: %s/world_preview.png, %s/eval_preview.png\n", o.preview.c_str(), o.preview.c_str());
   }
-  std::printf("\nwrote %s/world.h5 (%d tasks) and %s/eval.h5 (%d tasks, %zu experiments) in %.1f s\n",
-              o.out.c_str(), train.N, o.out.c_str(), eval.N, eval.experiment_name.size(), secs);
+  std::printf("\nwrote %s/world.h5 (%d tasks) and %s/eval.h5 (%d tasks, %zu experiments)", o.out.c_str(), train.N,
+              o.out.c_str(), eval.N, eval.experiment_name.size());
+  if (o.play > 0) std::printf(", %s/play.h5 (%d play episodes, %d frames each)", o.out.c_str(), play.N, play.T);
+  std::printf(" in %.1f s\n", secs);
 }
 
 }  // namespace
@@ -126,6 +132,10 @@ void add_simulate(CLI::App& app) {
       ->check(CLI::IsMember({"hdf5", "eipl", "both"}))->capture_default_str();
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   sub->add_option("--seed", o->seed, "Override the config's seed");
+  sub->add_option("--play", o->play, "Play episodes with random tools and objects for the CAE (play.h5; 0: none)")
+      ->capture_default_str()->check(CLI::Range(0, 100000));
+  sub->add_option("--play-stride", o->play_stride, "Keep every n-th frame of a play episode")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
   sub->add_flag("--quiet", o->quiet, "Do not print the task tables");
   sub->callback([o] { run(*o); });
 }

@@ -19,6 +19,7 @@ namespace {
 
 struct TrainCaeOptions {
   std::string data, out, conv_channels = "32,64,128", init = "he";
+  std::vector<std::string> extra;  // more frames, e.g. play.h5
   int epochs = 40, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, holdout = 0.05, augment_hue = 0.5;
@@ -75,15 +76,24 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
   }
   ck.dataset = o.data;
   const nn::CaeConfig& c = ck.config;
-  try {
-    nn::check_frame_shape(c, d.H, d.W, d.C, o.data);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string(e.what()) + "; set --height/--width for another frame size");
+  auto check_shape = [&](const Dataset& x, const std::string& path) {
+    try {
+      nn::check_frame_shape(c, x.H, x.W, x.C, path);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(e.what()) + "; set --height/--width for another frame size");
+    }
+  };
+  check_shape(d, o.data);
+  for (const std::string& path : o.extra) {  // the extra frames follow the dataset's
+    Dataset x = read_dataset(path);
+    check_shape(x, path);
+    d.images.insert(d.images.end(), x.images.begin(), x.images.end());
+    ck.dataset += " + " + path;
   }
-  const long M = long(d.N) * d.T;
+  const long M = long(d.images.size() / d.frame_size());
   if (!o.quiet)
     std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d), batch %d, lr %g, seed %llu, %d thread(s)%s\n",
-                 resuming ? "resuming" : "training", M, o.data.c_str(), c.height, c.width, c.channels, ck.batch,
+                 resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels, ck.batch,
                  ck.lr, (unsigned long long)ck.seed, o.threads,
                  resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
   std::unique_ptr<Progress> bar;
@@ -128,6 +138,7 @@ void add_train_cae(CLI::App& app) {
   CLI::App* c = app.add_subcommand("train-cae", "Train the convolutional auto-encoder on a dataset's frames");
   c->add_option("--data", o->data, "dataset (cslens-dataset HDF5), e.g. world.h5")->required();
   c->add_option("--out", o->out, "checkpoint to write after every epoch, e.g. cae.h5")->required();
+  c->add_option("--extra", o->extra, "more datasets whose frames join the training frames, e.g. play.h5 from simulate");
   c->add_option("--epochs", o->epochs, "total epochs (a resumed run continues up to this count)")->capture_default_str();
   c->add_option("--batch", o->batch, "minibatch size")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--lr", o->lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);

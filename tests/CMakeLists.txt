@@ -31,6 +31,7 @@ cslens_test(test_analysis SOURCES analysis_core_test.cpp analysis_place_test.cpp
 cslens_test(test_analysis_sklearn SOURCES analysis_sklearn_test.cpp LIBS cslens_analysis)
 cslens_test(test_world_robot SOURCES world_robot_test.cpp LIBS cslens_world cslens_render)
 cslens_test(test_world_sim SOURCES world_sim_test.cpp LIBS cslens_world cslens_render)
+cslens_test(test_world_play SOURCES world_play_test.cpp LIBS cslens_world cslens_render)
 cslens_test(test_world_determinism SOURCES world_determinism_test.cpp LIBS cslens_world cslens_render LABEL slow)
 cslens_test(test_mtrnn_training SOURCES mtrnn_training_test.cpp LIBS cslens_mtrnn)
 cslens_test(test_analysis_cli SOURCES analysis_cli_test.cpp LIBS cslens_analysis)

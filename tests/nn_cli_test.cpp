@@ -151,3 +151,16 @@ TEST_F(CaeCli, EncodeDecodeAndNumpyReproducesTheEncoding) {
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("README snippet"), std::string::npos) << r.out;
 }
+
+TEST_F(CaeCli, ExtraDatasetsJoinTheTrainingFramesAndAreShapeChecked) {
+  CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --extra " + path("world.h5") + " --out " +
+                   path("extra.h5") + " --epochs 1 --threads 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("on 48 frames of " + path("world.h5") + " + " + path("world.h5")), std::string::npos) << r.out;
+  r = sh(cli() + " train-cae --data " + path("world.h5") + " --extra " + path("small.h5") + " --out " +
+         path("never.h5") + " --epochs 1 --quiet");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find(path("small.h5")), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("frames are 40x64x3"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("never.h5")));
+}

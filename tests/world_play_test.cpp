@@ -1,0 +1,70 @@
+// Tests of the play episodes (world/play.hpp): the frames kept, the labels, determinism across
+// thread counts, variety of the drawn tools and objects, and refusals of bad specs.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "world/config.hpp"
+#include "world/play.hpp"
+
+using namespace cslens;
+using namespace cslens::world;
+
+namespace {
+
+WorldConfig small_world() {
+  WorldConfig c = default_config();
+  c.camera.supersample = 1;  // faster; the play logic does not depend on it
+  return c;
+}
+
+}  // namespace
+
+TEST(Play, KeepsEveryStrideThFrameAndLabelsTheDraw) {
+  const WorldConfig c = small_world();
+  const Dataset d = simulate_play(c, {3, 12, 5}, 2);
+  EXPECT_EQ(d.kind, "play");
+  EXPECT_EQ(d.N, 3);
+  EXPECT_EQ(d.T, 12);  // 144 / 12
+  EXPECT_DOUBLE_EQ(d.dt, 1.2);
+  ASSERT_EQ(d.images.size(), size_t(3) * 12 * 48 * 64 * 3);
+  ASSERT_EQ(d.joints.size(), size_t(3) * 12 * 6);
+  for (int n = 0; n < d.N; ++n) {
+    EXPECT_EQ(d.labels.name[n].rfind("play " + std::to_string(n) + ": ", 0), 0u) << d.labels.name[n];
+    EXPECT_EQ(d.labels.tool[n].rfind("play ", 0), 0u);
+    EXPECT_FALSE(d.labels.effect[n].empty());
+    // The arm moves between the kept frames: the first and last joint vectors differ.
+    double moved = 0;
+    for (int j = 0; j < 6; ++j) moved += std::abs(d.joint(n, 0)[j] - d.joint(n, d.T - 1)[j]);
+    EXPECT_GT(moved, 0.05) << d.labels.name[n];
+  }
+  EXPECT_NO_THROW(d.validate());
+}
+
+TEST(Play, SameSeedSameFramesOnAnyThreadCountAndSeedsDiffer) {
+  const WorldConfig c = small_world();
+  const Dataset a = simulate_play(c, {4, 36, 1}, 1), b = simulate_play(c, {4, 36, 1}, 2);
+  EXPECT_EQ(a.images, b.images);
+  EXPECT_EQ(a.labels.name, b.labels.name);
+  const Dataset other = simulate_play(c, {4, 36, 2}, 2);
+  EXPECT_NE(a.labels.name, other.labels.name);
+}
+
+TEST(Play, DrawsVariedToolsAndObjects) {
+  const WorldConfig c = small_world();
+  const Dataset d = simulate_play(c, {12, 144, 3}, 2);  // one frame per episode: cheap
+  std::set<std::string> tools(d.labels.tool.begin(), d.labels.tool.end()),
+      objects(d.labels.object.begin(), d.labels.object.end()), names(d.labels.name.begin(), d.labels.name.end());
+  EXPECT_EQ(tools.size(), 2u);    // play stick and play rake
+  EXPECT_EQ(objects.size(), 3u);  // box, cylinder, ball
+  EXPECT_EQ(names.size(), 12u);
+}
+
+TEST(Play, RefusesBadSpecs) {
+  const WorldConfig c = small_world();
+  EXPECT_THROW(simulate_play(c, {-1, 4, 0}, 1), std::invalid_argument);
+  EXPECT_THROW(simulate_play(c, {2, 0, 0}, 1), std::invalid_argument);
+  EXPECT_THROW(simulate_play(c, {2, 145, 0}, 1), std::invalid_argument);
+  const Dataset none = simulate_play(c, {0, 4, 0}, 1);
+  EXPECT_EQ(none.N, 0);
+}
