@@ -4,7 +4,8 @@
 # The GEMMs dominate; Debian's default x86-64 target has only SSE2, which halves Eigen's speed. With
 # CSLENS_NN_NATIVE (default ON) gemm.cpp alone is compiled for the building machine's CPU. Its header
 # includes no Eigen and it instantiates Eigen's GEMM with its own index type (see gemm.hpp), so the
-# program never merges two Eigen configurations of one template.
+# program never merges two Eigen configurations of one template. winograd.cpp (plain loops, no
+# Eigen) is compiled the same way.
 option(CSLENS_NN_NATIVE "Compile the CAE's GEMM (lib/nn/gemm.cpp) for the build machine's CPU" ON)
 
 add_library(cslens_nn
@@ -23,11 +24,12 @@ add_library(cslens_nn
   quality.cpp
   runner.cpp
   trainer.cpp
+  winograd.cpp
 )
 target_link_libraries(cslens_nn PUBLIC cslens_core Threads::Threads PRIVATE cslens_warnings)
 if(CSLENS_NN_NATIVE)
   # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsic headers.
-  set_source_files_properties(gemm.cpp PROPERTIES
+  set_source_files_properties(gemm.cpp winograd.cpp PROPERTIES
     COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized"
     COMPILE_DEFINITIONS CSLENS_NN_NATIVE_GEMM)
 endif()

@@ -12,9 +12,13 @@ template <class Scalar>
 using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 template <class Scalar>
-Conv2d<Scalar>::Conv2d(const PatchGeometry& g, int out_channels) : g_(g), cout_(out_channels) {
+Conv2d<Scalar>::Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo) : g_(g), cout_(out_channels) {
   g_.validate("Conv2d");
   if (out_channels <= 0) throw std::invalid_argument("Conv2d: out_channels must be positive");
+  if (algo == ConvAlgorithm::Winograd && !winograd_fits(g))
+    throw std::invalid_argument("Conv2d: Winograd needs kernel 4, stride 2, padding 1 and at least 8 channels");
+  if (algo == ConvAlgorithm::Winograd || (algo == ConvAlgorithm::Auto && winograd_fits(g)))
+    wino_.emplace(g, out_channels);
 }
 
 template <class Scalar>
@@ -25,9 +29,19 @@ std::vector<ParamView> Conv2d<Scalar>::params() const {
 
 template <class Scalar>
 void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
-                             std::vector<Scalar>&) const {
+                             std::vector<Scalar>& scratch) const {
   const long K = g_.patch_size(), N = B * g_.patches();
   const Scalar* Wt = p;                                       // [K, Cout]
+  if (wino_) {  // y = AT [(G w G') (.) (BT z B)] A + b, see winograd.hpp
+    cache.filter.resize(size_t(wino_->filter_size()));       // U (a*a, Cout, 4 Cin)
+    cache.cols.resize(size_t(wino_->input_size(B)));         // V (a*a, T, 4 Cin)
+    if (scratch.size() < size_t(wino_->output_size(B))) scratch.resize(size_t(wino_->output_size(B)));
+    wino_->filter(Wt, cache.filter.data());
+    wino_->input(x, B, cache.cols.data());
+    wino_->multiply(cache.filter.data(), cache.cols.data(), B, scratch.data());  // M (a*a, T, Cout)
+    wino_->output(scratch.data(), B, p + K * cout_, y);
+    return;
+  }
   Eigen::Map<const Vec<Scalar>> bias(p + K * cout_, cout_);   // [Cout]
   cache.cols.resize(size_t(K * N));                           // [K, B*P]
   im2col(g_, B, x, cache.cols.data());
@@ -45,8 +59,20 @@ void Conv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
   const Scalar* cols = cache.cols.data();                   // [K, B*P]
   Eigen::Map<const Mat<Scalar>> dY(dy, cout_, N);           // [Cout, B*P]
   Eigen::Map<Vec<Scalar>> dbias(dp + K * cout_, cout_);     // [Cout]
+  dbias += dY.rowwise().sum();                              // dL/db += sum over pixels of dy
+  if (wino_) {  // the transposes of forward's maps, see winograd.hpp
+    const long nM = wino_->output_size(B), nU = wino_->filter_size(), nV = dx ? wino_->input_size(B) : 0;
+    if (scratch.size() < size_t(nM + nU + nV)) scratch.resize(size_t(nM + nU + nV));
+    Scalar *dM = scratch.data(), *dU = dM + nM, *dV = dU + nU;
+    wino_->output_adjoint(dy, B, dM);                        // dM = A dy AT
+    wino_->multiply_filter_grad(cols, dM, B, dU);            // dU = V dM'
+    wino_->filter_adjoint(dU, dp);                           // dL/dW += G' dU G
+    if (!dx) return;
+    wino_->multiply_input_grad(cache.filter.data(), dM, B, dV);  // dV = U dM
+    wino_->input_adjoint(dV, B, nullptr, dx);                    // dL/dx = sum_t scatter(B dV BT)
+    return;
+  }
   gemm(Op::N, Op::T, K, cout_, N, cols, K, dy, cout_, dp, K, true);  // dL/dW' += cols dy'
-  dbias += dY.rowwise().sum();                                       // dL/db += sum over pixels of dy
   if (!dx) return;
   if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
   Scalar* dcols = scratch.data();                                    // [K, B*P]

@@ -6,17 +6,23 @@
 // with x = 0 outside the image; Ho = floor((H + 2p - k)/s) + 1.
 // Parameters (flat, row-major): weight [Cout, k, k, Cin], then bias [Cout].
 // As a column-major Eigen view the weight is Wt [K, Cout], so y [Cout, B*P] = Wt' cols + bias.
+// Kernel 4, stride 2, padding 1 runs Winograd (winograd.hpp) unless the algorithm says Im2col.
 #pragma once
+#include <optional>
+
 #include "nn/layer.hpp"
 #include "nn/patches.hpp"
+#include "nn/winograd.hpp"
 
 namespace cslens::nn {
 
 template <class Scalar>
 class Conv2d final : public Layer<Scalar> {
  public:
-  Conv2d(const PatchGeometry& g, int out_channels);  // throws std::invalid_argument on bad sizes
+  // Throws std::invalid_argument on bad sizes, or for Winograd on a geometry it does not fit.
+  Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo = conv_algorithm_from_env());
   std::string kind() const override { return "conv"; }
+  ConvAlgorithm algorithm() const { return wino_ ? ConvAlgorithm::Winograd : ConvAlgorithm::Im2col; }
   Shape3 in_shape() const override { return {g_.height, g_.width, g_.channels}; }
   Shape3 out_shape() const override { return {g_.out_height(), g_.out_width(), cout_}; }
   std::vector<ParamView> params() const override;
@@ -29,6 +35,7 @@ class Conv2d final : public Layer<Scalar> {
  private:
   PatchGeometry g_;
   int cout_;
+  std::optional<StridedWinograd<Scalar>> wino_;  // set when the layer runs Winograd
 };
 
 // Reference: the formula above as plain loops. weight row-major [Cout, k, k, Cin].

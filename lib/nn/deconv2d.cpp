@@ -12,7 +12,8 @@ template <class Scalar>
 using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 template <class Scalar>
-Deconv2d<Scalar>::Deconv2d(Shape3 in, int cout, int kernel, int stride, int padding) : in_(in) {
+Deconv2d<Scalar>::Deconv2d(Shape3 in, int cout, int kernel, int stride, int padding, ConvAlgorithm algo)
+    : in_(in) {
   if (in.h <= 0 || in.w <= 0 || in.c <= 0) throw std::invalid_argument("Deconv2d: input shape must be positive");
   if (cout <= 0) throw std::invalid_argument("Deconv2d: out_channels must be positive");
   if (kernel <= 0 || stride <= 0 || padding < 0 || padding >= kernel)
@@ -28,6 +29,10 @@ Deconv2d<Scalar>::Deconv2d(Shape3 in, int cout, int kernel, int stride, int padd
   g_.validate("Deconv2d");
   if (g_.out_height() != in.h || g_.out_width() != in.w)
     throw std::logic_error("Deconv2d: output geometry does not invert to the input grid");
+  if (algo == ConvAlgorithm::Winograd && !winograd_fits(g_))
+    throw std::invalid_argument("Deconv2d: Winograd needs kernel 4, stride 2, padding 1 and at least 8 output channels");
+  if (algo == ConvAlgorithm::Winograd || (algo == ConvAlgorithm::Auto && winograd_fits(g_)))
+    wino_.emplace(g_, in.c);
 }
 
 template <class Scalar>
@@ -37,10 +42,20 @@ std::vector<ParamView> Deconv2d<Scalar>::params() const {
 }
 
 template <class Scalar>
-void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>&,
+void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
                                std::vector<Scalar>& scratch) const {
   const long K = g_.patch_size(), N = B * g_.patches(), cout = g_.channels;
   const Scalar* Wm = p;                                       // [K, Cin]
+  if (wino_) {  // y = conv'(x) + b: the convolution's dx chain with x as its dy, see winograd.hpp
+    cache.filter.resize(size_t(wino_->filter_size()));       // U (a*a, Cin, 4 Cout)
+    cache.cols.resize(size_t(wino_->output_size(B)));        // A x AT (a*a, T, Cin)
+    if (scratch.size() < size_t(wino_->input_size(B))) scratch.resize(size_t(wino_->input_size(B)));
+    wino_->filter(Wm, cache.filter.data());
+    wino_->output_adjoint(x, B, cache.cols.data());
+    wino_->multiply_input_grad(cache.filter.data(), cache.cols.data(), B, scratch.data());  // (a*a, T, 4 Cout)
+    wino_->input_adjoint(scratch.data(), B, p + K * in_.c, y);  // y = sum_t scatter(B (.) BT) + b
+    return;
+  }
   Eigen::Map<const Vec<Scalar>> bias(p + K * in_.c, cout);    // [Cout]
   if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
   Scalar* cols = scratch.data();                              // [K, B*P]
@@ -53,12 +68,25 @@ void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* 
 
 template <class Scalar>
 void Deconv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
-                                const LayerCache<Scalar>&, Scalar* dx, Scalar* dp,
+                                const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp,
                                 std::vector<Scalar>& scratch) const {
   const long K = g_.patch_size(), N = B * g_.patches(), cout = g_.channels;
   const Scalar* Wm = p;                                      // [K, Cin]
   Eigen::Map<const Mat<Scalar>> dY(dy, cout, long(B) * g_.height * g_.width);  // [Cout, B*Ho*Wo]
   Eigen::Map<Vec<Scalar>> dbias(dp + K * in_.c, cout);       // [Cout]
+  if (wino_) {  // the convolution's forward chain on dy, and its dW with x as its output gradient
+    dbias += dY.rowwise().sum();                             // dL/db += sum over pixels of dy
+    const long nV = wino_->input_size(B), nU = wino_->filter_size(), nM = dx ? wino_->output_size(B) : 0;
+    if (scratch.size() < size_t(nV + nU + nM)) scratch.resize(size_t(nV + nU + nM));
+    Scalar *V = scratch.data(), *dU = V + nV, *M = dU + nU;
+    wino_->input(dy, B, V);                                  // V = BT dy B
+    wino_->multiply_filter_grad(V, cache.cols.data(), B, dU); // dU = V (A x AT)'
+    wino_->filter_adjoint(dU, dp);                           // dL/dW += G' dU G
+    if (!dx) return;
+    wino_->multiply(cache.filter.data(), V, B, M);           // M = U' V
+    wino_->output(M, B, nullptr, dx);                        // dL/dx = AT M A
+    return;
+  }
   if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
   Scalar* dcols = scratch.data();                            // [K, B*P]
   im2col(g_, B, dy, dcols);                                        // dL/dcols = im2col(dy)

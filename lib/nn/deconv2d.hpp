@@ -8,18 +8,26 @@
 // cols [K, B*P] = Wm x, then col2im into y (the image being the OUTPUT, its patch grid the input).
 // Parameters (flat, row-major): weight [Cin, k, k, Cout], then bias [Cout]; as a column-major Eigen
 // view the weight is Wm [K, Cin].
+// Kernel 4, stride 2, padding 1 runs Winograd (winograd.hpp: the adjoint of its convolution, whose
+// weight [Cin, k, k, Cout] is exactly this layer's) unless the algorithm says Im2col.
 #pragma once
+#include <optional>
+
 #include "nn/layer.hpp"
 #include "nn/patches.hpp"
+#include "nn/winograd.hpp"
 
 namespace cslens::nn {
 
 template <class Scalar>
 class Deconv2d final : public Layer<Scalar> {
  public:
-  // in = (H, W, Cin); throws std::invalid_argument on bad sizes
-  Deconv2d(Shape3 in, int out_channels, int kernel, int stride, int padding);
+  // in = (H, W, Cin); throws std::invalid_argument on bad sizes, or for Winograd on a geometry it
+  // does not fit
+  Deconv2d(Shape3 in, int out_channels, int kernel, int stride, int padding,
+           ConvAlgorithm algo = conv_algorithm_from_env());
   std::string kind() const override { return "deconv"; }
+  ConvAlgorithm algorithm() const { return wino_ ? ConvAlgorithm::Winograd : ConvAlgorithm::Im2col; }
   Shape3 in_shape() const override { return in_; }
   Shape3 out_shape() const override { return {g_.height, g_.width, g_.channels}; }
   std::vector<ParamView> params() const override;
@@ -32,6 +40,7 @@ class Deconv2d final : public Layer<Scalar> {
  private:
   Shape3 in_;
   PatchGeometry g_;  // geometry of the OUTPUT image; its patch grid is the input (H, W)
+  std::optional<StridedWinograd<Scalar>> wino_;  // the convolution g_ -> in_, when running Winograd
 };
 
 // Reference: the scatter formula above as plain loops. weight row-major [Cin, k, k, Cout].

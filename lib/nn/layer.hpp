@@ -37,7 +37,8 @@ struct ParamView {
 
 template <class Scalar>
 struct LayerCache {
-  std::vector<Scalar> cols;  // convolutions: the patch matrix (K, B*P)
+  std::vector<Scalar> cols;    // convolutions: the patch matrix (K, B*P), or Winograd's V / dM
+  std::vector<Scalar> filter;  // Winograd convolutions: the transformed weights U
 };
 
 template <class Scalar>
