@@ -6,6 +6,7 @@
 // Identity leaves both passes unchanged.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <string>
 
 namespace cslens::nn {
@@ -27,16 +28,26 @@ void activation_forward(Activation a, Scalar* y, long n) {
   }
 }
 
-// dz (n) = dy * act'(z), from the forward output y; dz may alias dy but not y.
+// dz (n) = dy * act'(z), from the forward output y; dz may alias dy but not y. Plain loops: the
+// compiler vectorises them, where Eigen's select() ran one element at a time.
 template <class Scalar>
 void activation_backward(Activation a, const Scalar* y, const Scalar* dy, Scalar* dz, long n) {
-  Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>> Y(y, n), dY(dy, n);
-  Eigen::Map<Eigen::Array<Scalar, Eigen::Dynamic, 1>> dZ(dz, n);
   switch (a) {
-    case Activation::Identity: dZ = dY; break;
-    case Activation::Relu: dZ = (Y > Scalar(0)).select(dY, Scalar(0)); break;  // dy [y > 0]
-    case Activation::Tanh: dZ = dY * (Scalar(1) - Y * Y); break;               // dy (1 - y^2)
-    case Activation::Sigmoid: dZ = dY * Y * (Scalar(1) - Y); break;            // dy y (1 - y)
+    case Activation::Identity:
+      if (dz != dy) std::copy(dy, dy + n, dz);
+      break;
+    case Activation::Relu:  // dy [y > 0]
+      for (long i = 0; i < n; ++i) {
+        const Scalar d = dy[i];  // loaded unconditionally, so that the select has no branch
+        dz[i] = y[i] > Scalar(0) ? d : Scalar(0);
+      }
+      break;
+    case Activation::Tanh:  // dy (1 - y^2)
+      for (long i = 0; i < n; ++i) dz[i] = dy[i] * (Scalar(1) - y[i] * y[i]);
+      break;
+    case Activation::Sigmoid:  // dy y (1 - y)
+      for (long i = 0; i < n; ++i) dz[i] = dy[i] * y[i] * (Scalar(1) - y[i]);
+      break;
   }
 }
 
