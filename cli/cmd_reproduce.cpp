@@ -26,6 +26,7 @@ struct ReproduceOptions {
   long seed = 0;
   bool force = false;
   int cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0;  // 0: the command's default
+  int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   std::vector<std::string> skip;
 };
 
@@ -71,13 +72,17 @@ void run(const ReproduceOptions& o) {
   const std::string threads = std::to_string(o.threads), seed = std::to_string(o.seed);
   std::vector<Stage> stages;
   {
-    Stage s{"simulate", {"simulate", "--out", d, "--preview", d + "/preview", "--threads", threads, "--seed", seed}, d + "/eval.h5", ""};
+    // simulate writes play.h5 last (when it writes it at all), so it is the file that says it finished
+    Stage s{"simulate", {"simulate", "--out", d, "--preview", d + "/preview", "--threads", threads, "--seed", seed},
+            o.play == 0 ? d + "/eval.h5" : d + "/play.h5", ""};
     if (!o.config.empty()) { s.args.push_back("--config"); s.args.push_back(o.config); }
+    if (o.play >= 0) { s.args.push_back("--play"); s.args.push_back(std::to_string(o.play)); }
     stages.push_back(s);
   }
   {
     Stage s{"train-cae", {"train-cae", "--data", d + "/world.h5", "--out", d + "/cae.h5", "--seed", seed, "--threads", threads, "--resume"}, d + "/cae.h5", ""};
     if (o.cae_epochs > 0) { s.args.push_back("--epochs"); s.args.push_back(std::to_string(o.cae_epochs)); }
+    if (o.play != 0) { s.args.push_back("--extra"); s.args.push_back(d + "/play.h5"); }
     stages.push_back(s);
   }
   stages.push_back({"encode", {"encode", "--cae", d + "/cae.h5", "--data", d + "/world.h5", "--out", d + "/features.h5", "--threads", threads}, d + "/features.h5", ""});
@@ -145,6 +150,8 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--threads", o->threads, "threads for the stages that use them")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--seed", o->seed, "seed of every stage")->capture_default_str();
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's)");
+  c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
+      ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
   c->add_option("--recognition-iterations", o->recognition_iterations, "recognition iterations (default: recognize's)");
   c->add_option("--skip", o->skip, "stages to skip (repeatable), e.g. figures");

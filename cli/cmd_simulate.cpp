@@ -93,7 +93,6 @@ void run(const SimulateOptions& o) {
   Dataset play;
   if (o.play > 0) play = world::simulate_play(c, {o.play, o.play_stride, c.seed}, threads);
   std::filesystem::create_directories(o.out);
-  if (o.play > 0) write_dataset(o.out + "/play.h5", play);
   if (o.format == "hdf5" || o.format == "both" || o.format == "eipl") {
     write_dataset(o.out + "/world.h5", train);
     write_dataset(o.out + "/eval.h5", eval);
@@ -103,6 +102,7 @@ void run(const SimulateOptions& o) {
     write_eipl(o.out + "/eipl/train", train, bounds);
     write_eipl(o.out + "/eipl/test", eval, bounds);
   }
+  if (o.play > 0) write_dataset(o.out + "/play.h5", play);  // last: its presence means the job finished
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet) {
     print_table("Training tasks (effects measured from the simulation):", train_recs);

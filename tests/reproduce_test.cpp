@@ -22,9 +22,9 @@ static std::string slurp(const std::string& p) {
 TEST(Reproduce, SmallWorldEndToEnd) {
   std::string dir = (fs::temp_directory_path() / ("cslens-reproduce-" + std::to_string(::getpid()))).string();
   std::string cmd = std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
-                    "/tests/data/small_world.json --cae-epochs 1 --mtrnn-iterations 200 --recognition-iterations 30";
+                    "/tests/data/small_world.json --cae-epochs 1 --mtrnn-iterations 200 --recognition-iterations 30 --play 3";
   ASSERT_EQ(std::system((cmd + " > " + dir + ".log 2>&1").c_str()), 0) << slurp(dir + ".log");
-  for (const char* f : {"world.h5", "eval.h5", "cae.h5", "features.h5", "eval_features.h5", "model.h5",
+  for (const char* f : {"world.h5", "eval.h5", "play.h5", "cae.h5", "features.h5", "eval_features.h5", "model.h5",
                         "recognized.h5", "generated.h5", "executed.h5", "report.json", "report.md", "placement.json",
                         "figures/README.md"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
@@ -33,6 +33,8 @@ TEST(Reproduce, SmallWorldEndToEnd) {
   cslens::Dataset ex = cslens::read_dataset(dir + "/executed.h5");
   EXPECT_EQ(ex.kind, "execution");
   EXPECT_EQ(ex.N, 4);  // A_X, A_Y, B_X, B_Y
+  EXPECT_EQ(cslens::read_dataset(dir + "/play.h5").N, 3);  // the CAE also learned these frames
+  EXPECT_NE(slurp(dir + ".log").find("--extra " + dir + "/play.h5"), std::string::npos);
   auto report = nlohmann::json::parse(slurp(dir + "/report.json"));
   EXPECT_FALSE(report.empty());
   // A second run finds every output and skips every stage.

@@ -48,12 +48,12 @@ TEST(Simulation, TrainingSetIsDeterministicAcrossThreadCounts) {
 
 TEST(Cli, SimulateWritesBitIdenticalFilesAndReadsBack) {
   std::string a = tmpdir("a"), b = tmpdir("b");
-  ASSERT_EQ(run_cli("simulate --quiet --threads 2 --out " + a), 0);
-  ASSERT_EQ(run_cli("simulate --quiet --threads 1 --format both --out " + b), 0);
-  for (const char* f : {"/world.h5", "/eval.h5"}) {
+  ASSERT_EQ(run_cli("simulate --quiet --threads 2 --play 6 --out " + a), 0);
+  ASSERT_EQ(run_cli("simulate --quiet --threads 1 --play 6 --format both --out " + b), 0);
+  for (const char* f : {"/world.h5", "/eval.h5", "/play.h5"}) {
     std::ifstream fa(a + f, std::ios::binary), fb(b + f, std::ios::binary);
     std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
-    EXPECT_GT(sa.size(), 100000u);
+    EXPECT_GT(sa.size(), 50000u);
     EXPECT_TRUE(sa == sb) << f << " differs between two runs";
   }
   Dataset d = read_dataset(a + "/world.h5");
@@ -62,5 +62,6 @@ TEST(Cli, SimulateWritesBitIdenticalFilesAndReadsBack) {
   EXPECT_NE(d.config_json.find("cslens-world-config"), std::string::npos);
   EXPECT_TRUE(fs::exists(b + "/eipl/train/images.npy"));
   EXPECT_TRUE(fs::exists(b + "/eipl/test/joint_bounds.npy"));
+  EXPECT_EQ(read_dataset(a + "/play.h5").N, 6);
 }
 
