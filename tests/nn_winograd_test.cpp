@@ -154,8 +154,9 @@ TEST(Winograd, Deconv2dMatchesNaiveAndIm2col) {
   }
 }
 
-// Finite differences on the Winograd layers themselves (loss sum r * y).
-void gradcheck(const Layer<double>& l, int B, unsigned seed) {
+// Finite differences on the layers themselves (loss sum r * y). The loss is linear in p and in x,
+// so central differences have no truncation error and a large step h only lowers rounding noise.
+void gradcheck(const Layer<double>& l, int B, unsigned seed, double h = 1e-6) {
   const long P = l.num_params(), nin = B * l.in_shape().size(), nout = B * l.out_shape().size();
   auto p0 = random_vec<double>(size_t(P), seed), x0 = random_vec<double>(size_t(nin), seed + 1);
   auto r = random_vec<double>(size_t(nout), seed + 2);
@@ -171,10 +172,10 @@ void gradcheck(const Layer<double>& l, int B, unsigned seed) {
   l.backward(p0.data(), x0.data(), r.data(), B, cache, dx.data(), dp.data(), s);
   Eigen::VectorXd pv = Eigen::Map<Eigen::VectorXd>(p0.data(), P), xv = Eigen::Map<Eigen::VectorXd>(x0.data(), nin);
   auto rp = check_gradient([&](const Eigen::VectorXd& q) { return loss(q.data(), x0.data()); }, pv,
-                           Eigen::Map<Eigen::VectorXd>(dp.data(), P), 1e-6, 300);
-  EXPECT_LT(rp.max_rel_error, 1e-7) << l.kind() << " dL/dp";
+                           Eigen::Map<Eigen::VectorXd>(dp.data(), P), h, 300);
+  EXPECT_LT(rp.max_rel_error, 1e-7) << l.kind() << " dL/dp at " << rp.worst << ": " << rp.analytic << " vs " << rp.numeric;
   auto rx = check_gradient([&](const Eigen::VectorXd& q) { return loss(p0.data(), q.data()); }, xv,
-                           Eigen::Map<Eigen::VectorXd>(dx.data(), nin), 1e-6, 300);
+                           Eigen::Map<Eigen::VectorXd>(dx.data(), nin), h, 300);
   EXPECT_LT(rx.max_rel_error, 1e-7) << l.kind() << " dL/dx";
 }
 
@@ -183,6 +184,35 @@ TEST(Winograd, FiniteDifferenceGradients) {
   gradcheck(Conv2d<double>({10, 6, 11, 4, 2, 1}, 4, ConvAlgorithm::Winograd), 1, 33);
   gradcheck(Deconv2d<double>({3, 5, 4}, 8, 4, 2, 1, ConvAlgorithm::Winograd), 2, 36);
   gradcheck(Deconv2d<double>({4, 3, 2}, 10, 4, 2, 1, ConvAlgorithm::Winograd), 1, 39);
+}
+
+TEST(Winograd, Im2colChunksOfImagesMatch) {
+  // The im2col path runs a few images at a time (images_per_chunk): batches of several chunks,
+  // the last one shorter, against the naive loops, finite differences and the Winograd path.
+  ASSERT_EQ(images_per_chunk(48 * 400, 7), 3);  // 40x40x3 input, k 4: chunks of 3, 3, 1 (of 4: 3, 1)
+  const PatchGeometry g3{40, 40, 3, 4, 2, 1};
+  Conv2d<double> conv(g3, 4, ConvAlgorithm::Im2col);
+  auto p = random_vec<double>(size_t(conv.num_params()), 60), x = random_vec<double>(size_t(7 * g3.image_size()), 61);
+  std::vector<double> y(size_t(7 * conv.out_shape().size())), ref(y.size()), s;
+  LayerCache<double> cache;
+  conv.forward(p.data(), x.data(), 7, y.data(), cache, s);
+  conv2d_naive(g3, 4, 7, x.data(), p.data(), p.data() + 4 * g3.patch_size(), ref.data());
+  EXPECT_LT(max_abs_diff(y, ref), 1e-12);
+  gradcheck(conv, 4, 62, 1e-3);  // sums of thousands of terms: see gradcheck
+  gradcheck(Deconv2d<double>({20, 20, 3}, 3, 4, 2, 1, ConvAlgorithm::Im2col), 4, 65, 1e-3);
+  // chunks of one image (K*P = 51200 per image), against Winograd for both gradients
+  const PatchGeometry g8{40, 40, 8, 4, 2, 1};
+  std::vector<double> y1, dp1, dx1, y2, dp2, dx2;
+  run_layer<double>(Conv2d<double>(g8, 5, ConvAlgorithm::Im2col), 3, 68, y1, dp1, dx1);
+  run_layer<double>(Conv2d<double>(g8, 5, ConvAlgorithm::Winograd), 3, 68, y2, dp2, dx2);
+  EXPECT_LT(max_abs_diff(y1, y2), 1e-10);
+  EXPECT_LT(max_abs_diff(dp1, dp2), 1e-9);
+  EXPECT_LT(max_abs_diff(dx1, dx2), 1e-10);
+  run_layer<double>(Deconv2d<double>({20, 20, 5}, 8, 4, 2, 1, ConvAlgorithm::Im2col), 3, 70, y1, dp1, dx1);
+  run_layer<double>(Deconv2d<double>({20, 20, 5}, 8, 4, 2, 1, ConvAlgorithm::Winograd), 3, 70, y2, dp2, dx2);
+  EXPECT_LT(max_abs_diff(y1, y2), 1e-10);
+  EXPECT_LT(max_abs_diff(dp1, dp2), 1e-9);
+  EXPECT_LT(max_abs_diff(dx1, dx2), 1e-10);
 }
 
 TEST(Winograd, FloatAccuracyAtTheCaeSizes) {

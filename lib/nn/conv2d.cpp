@@ -1,5 +1,6 @@
 #include "nn/conv2d.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "nn/gemm.hpp"
@@ -30,7 +31,7 @@ std::vector<ParamView> Conv2d<Scalar>::params() const {
 template <class Scalar>
 void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
                              std::vector<Scalar>& scratch) const {
-  const long K = g_.patch_size(), N = B * g_.patches();
+  const long K = g_.patch_size();
   const Scalar* Wt = p;                                       // [K, Cout]
   if (wino_) {  // y = AT [(G w G') (.) (BT z B)] A + b, see winograd.hpp
     cache.filter.resize(size_t(wino_->filter_size()));       // U (a*a, Cout, 4 Cin)
@@ -42,12 +43,20 @@ void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y,
     wino_->output(scratch.data(), B, p + K * cout_, y);
     return;
   }
+  // im2col + GEMM a few images at a time, the patch matrix staying in the cache; backward rebuilds it
   Eigen::Map<const Vec<Scalar>> bias(p + K * cout_, cout_);   // [Cout]
-  cache.cols.resize(size_t(K * N));                           // [K, B*P]
-  im2col(g_, B, x, cache.cols.data());
-  gemm(Op::T, Op::N, cout_, N, K, Wt, K, cache.cols.data(), K, y, cout_, false);  // y = W cols
-  Eigen::Map<Mat<Scalar>> Y(y, cout_, N);                     // [Cout, B*P]
-  Y.colwise() += bias;                                        // y += b
+  const long P = g_.patches();
+  const int chunk = images_per_chunk(K * P, B);
+  if (scratch.size() < size_t(K * chunk * P)) scratch.resize(size_t(K * chunk * P));
+  for (int b0 = 0; b0 < B; b0 += chunk) {
+    const int nb = std::min(chunk, B - b0);
+    const long n = nb * P;
+    Scalar* cols = scratch.data();                            // [K, nb*P]
+    Scalar* yc = y + b0 * P * cout_;                          // [Cout, nb*P]
+    im2col(g_, nb, x + b0 * g_.image_size(), cols);
+    gemm(Op::T, Op::N, cout_, n, K, Wt, K, cols, K, yc, cout_, false);  // y = W cols
+    Eigen::Map<Mat<Scalar>>(yc, cout_, n).colwise() += bias;            // y += b
+  }
 }
 
 template <class Scalar>
@@ -56,7 +65,6 @@ void Conv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
                               std::vector<Scalar>& scratch) const {
   const long K = g_.patch_size(), N = B * g_.patches();
   const Scalar* Wt = p;                                     // [K, Cout]
-  const Scalar* cols = cache.cols.data();                   // [K, B*P]
   Eigen::Map<const Mat<Scalar>> dY(dy, cout_, N);           // [Cout, B*P]
   Eigen::Map<Vec<Scalar>> dbias(dp + K * cout_, cout_);     // [Cout]
   dbias += dY.rowwise().sum();                              // dL/db += sum over pixels of dy
@@ -65,20 +73,30 @@ void Conv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
     if (scratch.size() < size_t(nM + nU + nV)) scratch.resize(size_t(nM + nU + nV));
     Scalar *dM = scratch.data(), *dU = dM + nM, *dV = dU + nU;
     wino_->output_adjoint(dy, B, dM);                        // dM = A dy AT
-    wino_->multiply_filter_grad(cols, dM, B, dU);            // dU = V dM'
+    wino_->multiply_filter_grad(cache.cols.data(), dM, B, dU);  // dU = V dM'
     wino_->filter_adjoint(dU, dp);                           // dL/dW += G' dU G
     if (!dx) return;
     wino_->multiply_input_grad(cache.filter.data(), dM, B, dV);  // dV = U dM
     wino_->input_adjoint(dV, B, nullptr, dx);                    // dL/dx = sum_t scatter(B dV BT)
     return;
   }
-  gemm(Op::N, Op::T, K, cout_, N, cols, K, dy, cout_, dp, K, true);  // dL/dW' += cols dy'
-  if (!dx) return;
-  if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
-  Scalar* dcols = scratch.data();                                    // [K, B*P]
-  gemm(Op::N, Op::N, K, N, cout_, Wt, K, dy, cout_, dcols, K, false);  // dL/dcols = W' dy
-  std::fill(dx, dx + B * g_.image_size(), Scalar(0));
-  col2im(g_, B, dcols, dx);  // dL/dx = col2im(dL/dcols)
+  const long P = g_.patches();
+  const int chunk = images_per_chunk(K * P, B);
+  const long nc = K * chunk * P;
+  if (scratch.size() < size_t(2 * nc)) scratch.resize(size_t(2 * nc));
+  for (int b0 = 0; b0 < B; b0 += chunk) {
+    const int nb = std::min(chunk, B - b0);
+    const long n = nb * P;
+    Scalar *pc = scratch.data(), *dcols = pc + nc;           // [K, nb*P] each
+    const Scalar* dyc = dy + b0 * P * cout_;                 // [Cout, nb*P]
+    im2col(g_, nb, x + b0 * g_.image_size(), pc);            // the patches forward used
+    gemm(Op::N, Op::T, K, cout_, n, pc, K, dyc, cout_, dp, K, true);  // dL/dW' += cols dy'
+    if (!dx) continue;
+    gemm(Op::N, Op::N, K, n, cout_, Wt, K, dyc, cout_, dcols, K, false);  // dL/dcols = W' dy
+    Scalar* dxc = dx + b0 * g_.image_size();
+    std::fill(dxc, dxc + nb * g_.image_size(), Scalar(0));
+    col2im(g_, nb, dcols, dxc);  // dL/dx = col2im(dL/dcols)
+  }
 }
 
 template <class Scalar>

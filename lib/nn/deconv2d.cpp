@@ -1,5 +1,6 @@
 #include "nn/deconv2d.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "nn/gemm.hpp"
@@ -44,7 +45,7 @@ std::vector<ParamView> Deconv2d<Scalar>::params() const {
 template <class Scalar>
 void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
                                std::vector<Scalar>& scratch) const {
-  const long K = g_.patch_size(), N = B * g_.patches(), cout = g_.channels;
+  const long K = g_.patch_size(), cout = g_.channels;
   const Scalar* Wm = p;                                       // [K, Cin]
   if (wino_) {  // y = conv'(x) + b: the convolution's dx chain with x as its dy, see winograd.hpp
     cache.filter.resize(size_t(wino_->filter_size()));       // U (a*a, Cin, 4 Cout)
@@ -56,26 +57,32 @@ void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* 
     wino_->input_adjoint(scratch.data(), B, p + K * in_.c, y);  // y = sum_t scatter(B (.) BT) + b
     return;
   }
+  // GEMM + col2im a few images at a time, so that the patch matrix stays in the cache
   Eigen::Map<const Vec<Scalar>> bias(p + K * in_.c, cout);    // [Cout]
-  if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
-  Scalar* cols = scratch.data();                              // [K, B*P]
-  gemm(Op::N, Op::N, K, N, in_.c, Wm, K, x, in_.c, cols, K, false);  // cols = W x
-  std::fill(y, y + B * g_.image_size(), Scalar(0));
-  col2im(g_, B, cols, y);  // y = col2im(cols)
-  Eigen::Map<Mat<Scalar>> Y(y, cout, long(B) * g_.height * g_.width);
-  Y.colwise() += bias;  // y += b
+  const long P = g_.patches(), img = g_.image_size();
+  const int chunk = images_per_chunk(K * P, B);
+  if (scratch.size() < size_t(K * chunk * P)) scratch.resize(size_t(K * chunk * P));
+  for (int b0 = 0; b0 < B; b0 += chunk) {
+    const int nb = std::min(chunk, B - b0);
+    Scalar* cols = scratch.data();                            // [K, nb*P]
+    Scalar* yc = y + b0 * img;                                // (nb, Ho, Wo, Cout)
+    gemm(Op::N, Op::N, K, nb * P, in_.c, Wm, K, x + b0 * P * in_.c, in_.c, cols, K, false);  // cols = W x
+    std::fill(yc, yc + nb * img, Scalar(0));
+    col2im(g_, nb, cols, yc);                                 // y = col2im(cols)
+    Eigen::Map<Mat<Scalar>>(yc, cout, long(nb) * g_.height * g_.width).colwise() += bias;  // y += b
+  }
 }
 
 template <class Scalar>
 void Deconv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
                                 const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp,
                                 std::vector<Scalar>& scratch) const {
-  const long K = g_.patch_size(), N = B * g_.patches(), cout = g_.channels;
+  const long K = g_.patch_size(), cout = g_.channels;
   const Scalar* Wm = p;                                      // [K, Cin]
   Eigen::Map<const Mat<Scalar>> dY(dy, cout, long(B) * g_.height * g_.width);  // [Cout, B*Ho*Wo]
   Eigen::Map<Vec<Scalar>> dbias(dp + K * in_.c, cout);       // [Cout]
+  dbias += dY.rowwise().sum();                               // dL/db += sum over pixels of dy
   if (wino_) {  // the convolution's forward chain on dy, and its dW with x as its output gradient
-    dbias += dY.rowwise().sum();                             // dL/db += sum over pixels of dy
     const long nV = wino_->input_size(B), nU = wino_->filter_size(), nM = dx ? wino_->output_size(B) : 0;
     if (scratch.size() < size_t(nV + nU + nM)) scratch.resize(size_t(nV + nU + nM));
     Scalar *V = scratch.data(), *dU = V + nV, *M = dU + nU;
@@ -87,13 +94,18 @@ void Deconv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* 
     wino_->output(M, B, nullptr, dx);                        // dL/dx = AT M A
     return;
   }
-  if (scratch.size() < size_t(K * N)) scratch.resize(size_t(K * N));
-  Scalar* dcols = scratch.data();                            // [K, B*P]
-  im2col(g_, B, dy, dcols);                                        // dL/dcols = im2col(dy)
-  gemm(Op::N, Op::T, K, in_.c, N, dcols, K, x, in_.c, dp, K, true);  // dL/dW += dcols x'
-  dbias += dY.rowwise().sum();                                            // dL/db += sum over pixels of dy
-  if (!dx) return;
-  gemm(Op::T, Op::N, in_.c, N, K, Wm, K, dcols, K, dx, in_.c, false);  // dL/dx = W' dcols
+  const long P = g_.patches(), img = g_.image_size();
+  const int chunk = images_per_chunk(K * P, B);
+  if (scratch.size() < size_t(K * chunk * P)) scratch.resize(size_t(K * chunk * P));
+  for (int b0 = 0; b0 < B; b0 += chunk) {
+    const int nb = std::min(chunk, B - b0);
+    const long n = nb * P;
+    Scalar* dcols = scratch.data();                                     // [K, nb*P]
+    const Scalar* xc = x + b0 * P * in_.c;                              // [Cin, nb*P]
+    im2col(g_, nb, dy + b0 * img, dcols);                               // dL/dcols = im2col(dy)
+    gemm(Op::N, Op::T, K, in_.c, n, dcols, K, xc, in_.c, dp, K, true);  // dL/dW += dcols x'
+    if (dx) gemm(Op::T, Op::N, in_.c, n, K, Wm, K, dcols, K, dx + b0 * P * in_.c, in_.c, false);  // dL/dx = W' dcols
+  }
 }
 
 template <class Scalar>

@@ -3,7 +3,7 @@
 // A layer owns no numbers. Its parameters live in the model's one flat vector and it reads them
 // through named views at `p` (its slice); its gradient is the matching slice `dp` of the flat
 // gradient, into which backward ACCUMULATES (+=) so that the caller zeroes it once per step.
-// Per-run state (the patch matrix of a convolution) lives in a LayerCache the caller owns;
+// Per-run state (a convolution's transformed input) lives in a LayerCache the caller owns;
 // backward reads that cache as const and writes only dx and dp.
 //
 // Dimension legend: B = batch, (H, W, C) = one image or feature map, channels last; a vector is
@@ -37,7 +37,7 @@ struct ParamView {
 
 template <class Scalar>
 struct LayerCache {
-  std::vector<Scalar> cols;    // convolutions: the patch matrix (K, B*P), or Winograd's V / dM
+  std::vector<Scalar> cols;    // Winograd convolutions: V (Conv2d) or A x AT (Deconv2d)
   std::vector<Scalar> filter;  // Winograd convolutions: the transformed weights U
 };
 

@@ -20,6 +20,11 @@ void PatchGeometry::validate(const std::string& who) const {
            "x" + std::to_string(width));
 }
 
+int images_per_chunk(long values_per_image, int batch) {
+  const long budget = 1L << 16;  // values: 256 KB in float, a quarter of a Zen 5 core's L2
+  return int(std::clamp<long>(budget / std::max(1L, values_per_image), 1, std::max(1, batch)));
+}
+
 // Fast path: for each patch row i and column j, one run of C contiguous channels is copied
 // (channels are last in both x and cols), and out-of-image runs are zero-filled.
 template <class Scalar>

@@ -26,6 +26,10 @@ struct PatchGeometry {
   void validate(const std::string& who) const;  // throws std::invalid_argument naming the field
 };
 
+// Images per chunk for layers that run im2col + GEMM a few images at a time, so that the patch
+// matrix of a chunk (values_per_image each) stays in the core's cache: about 64K values, at least 1.
+int images_per_chunk(long values_per_image, int batch);
+
 // cols (K, B*P) = patches of x (B, H, W, C); every entry of cols is written.
 template <class Scalar>
 void im2col(const PatchGeometry& g, int batch, const Scalar* x, Scalar* cols);
