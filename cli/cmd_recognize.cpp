@@ -32,6 +32,7 @@ void write_recognized(const RecognizeOptions& o, const mtrnn::TrainingData& ev, 
     const hsize_t E = r.cs0.rows(), Cs = r.cs0.cols(), R = r.restart_loss.cols();
     h5::write<double>(f, "cs0", r.cs0.data(), {E, Cs});
     h5::write<double>(f, "loss", r.loss.data(), {E});
+    h5::write<double>(f, "prior", r.prior.data(), {E});
     h5::write_strings(f, "experiments/name", ev.experiment_name);
     std::vector<int32_t> seq(ev.experiment_sequence.begin(), ev.experiment_sequence.end());
     h5::write<int32_t>(f, "experiments/sequence", seq.data(), {E});
@@ -48,6 +49,9 @@ void write_recognized(const RecognizeOptions& o, const mtrnn::TrainingData& ev, 
     h5::set_attr(f, "eval", o.eval);
     h5::set_attr(f, "iterations", int64_t(o.cfg.iterations));
     h5::set_attr(f, "lr", o.cfg.lr);
+    h5::set_attr(f, "lr_end", o.cfg.lr_end);
+    h5::set_attr(f, "prior_weight", o.cfg.prior);
+    h5::set_attr(f, "prior_sigma", r.sigma);
     h5::set_attr(f, "steps", int64_t(g.T));
   }
   af.commit();
@@ -83,23 +87,30 @@ void run(const RecognizeOptions& o) {
   const mtrnn::Generated g = mtrnn::generate_unscaled(ck, r.cs0, task.io0.cast<double>(), ck.T, ev.experiment_name);
   write_recognized(o, ev, r, g, task.io0);
   // Nearest trained Cs(0) for each recognised one: a first reading of what was detected.
+  // Distances also relative to the trained points' spacing (median nearest-neighbour distance), so
+  // models whose Cs(0) spaces differ in scale compare.
   const mtrnn::MatR<double> trained = ck.cs0().cast<double>();
+  const double spacing = mtrnn::candidate_spacing(ck.cs0());
   nlohmann::json rows = nlohmann::json::array();
   for (long e = 0; e < E; ++e) {
     Eigen::Index k = 0;
     const double d = (trained.rowwise() - r.cs0.row(e)).rowwise().norm().minCoeff(&k);
     const std::string nearest = ck.labels.name.empty() ? std::to_string(k) : ck.labels.name[k];
-    rows.push_back({{"experiment", ev.experiment_name[e]}, {"loss", r.loss[e]}, {"best_restart", r.best_restart[e]},
-                    {"nearest_trained", nearest}, {"distance", d}});
+    rows.push_back({{"experiment", ev.experiment_name[e]}, {"loss", r.loss[e]}, {"prior", r.prior[e]},
+                    {"best_restart", r.best_restart[e]}, {"nearest_trained", nearest}, {"distance", d},
+                    {"distance_relative", d / spacing}});
     if (!o.json)
-      std::printf("%-6s error %.5g (restart %d)  nearest trained Cs(0): %s (distance %.3f)\n",
-                  ev.experiment_name[e].c_str(), r.loss[e], r.best_restart[e], nearest.c_str(), d);
+      std::printf("%-6s error %.5g (restart %d)  nearest trained Cs(0): %s (distance %.3f = %.2f x the trained spacing)\n",
+                  ev.experiment_name[e].c_str(), r.loss[e], r.best_restart[e], nearest.c_str(), d, d / spacing);
   }
   if (o.json)
-    std::printf("%s\n", nlohmann::json({{"out", o.out}, {"seconds", seconds}, {"experiments", rows}}).dump().c_str());
+    std::printf("%s\n", nlohmann::json({{"out", o.out}, {"seconds", seconds}, {"restarts", r.restart_loss.cols()},
+                                        {"trained_spacing", spacing}, {"prior_sigma", r.sigma}, {"experiments", rows}})
+                           .dump()
+                           .c_str());
   else
-    std::printf("recognised %ld experiments x %d restarts in %.1f s; wrote %s\n", E, o.cfg.restarts, seconds,
-                o.out.c_str());
+    std::printf("recognised %ld experiments x %ld restarts in %.1f s; wrote %s\n", E, long(r.restart_loss.cols()),
+                seconds, o.out.c_str());
 }
 
 }  // namespace
@@ -112,7 +123,14 @@ void add_recognize(CLI::App& app) {
   c->add_option("--out", o->out, "recognized.h5 to write")->required();
   c->add_option("--iterations", o->cfg.iterations, "Adam steps on Cs(0) (paper: 150000)")->capture_default_str();
   c->add_option("--lr", o->cfg.lr, "Adam step size on Cs(0)")->capture_default_str();
-  c->add_option("--restarts", o->cfg.restarts, "starts per experiment: zero + best-fitting trained Cs(0) values")
+  c->add_option("--lr-end", o->cfg.lr_end, "final step size as a fraction of --lr (half-cosine decay)")
+      ->capture_default_str();
+  c->add_option("--restarts", o->cfg.restarts,
+                "starts per experiment: zero + best-fitting trained Cs(0) values (0: zero + every trained one)")
+      ->capture_default_str();
+  c->add_option("--prior", o->cfg.prior, "weight of the prior keeping Cs(0) among the trained ones (0: eq. (7) alone)")
+      ->capture_default_str();
+  c->add_option("--prior-sigma", o->cfg.prior_sigma, "width of that prior (0: the trained Cs(0) spacing)")
       ->capture_default_str();
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--json", o->json, "print the results as one JSON object");

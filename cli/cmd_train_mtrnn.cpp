@@ -1,6 +1,7 @@
 // cslens train-mtrnn: learn the training sequences of a features file with the MTRNN (BPTT, Adam or
 // SGD, per-sequence Cs(0)); atomic periodic checkpoints, --resume, closed-loop quality at the end.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -18,6 +19,7 @@ struct TrainMtrnnOptions {
   long iterations = 20000, checkpoint_every = 1000, log_every = 50;
   int cf = 50, cs = 6;
   double tau_io = 1, tau_cf = 5, tau_cs = 40;
+  double decay = 0;  // fraction of the iterations that forms the final phase
   mtrnn::TrainConfig cfg;
   bool resume = false, quiet = false, json = false;
 };
@@ -35,6 +37,9 @@ void run(const TrainMtrnnOptions& o) {
   apply_mask(arch, o.mask);
   mtrnn::TrainConfig cfg = o.cfg;
   cfg.optimizer = mtrnn::optimizer_from_string(o.optimizer);
+  if (!(o.decay >= 0 && o.decay <= 1)) throw std::invalid_argument("--decay must lie in [0, 1]");
+  cfg.decay_end = o.decay > 0 ? o.iterations : 0;  // the final phase: the last `decay` of the run
+  cfg.decay_begin = o.decay > 0 ? o.iterations - std::lround(o.decay * double(o.iterations)) : 0;
   mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T);
   std::vector<double> log;
   if (o.resume && std::filesystem::exists(o.out)) {
@@ -46,6 +51,9 @@ void run(const TrainMtrnnOptions& o) {
   if (!o.quiet)
     std::fprintf(stderr, "MTRNN %s, %d sequences x %d steps, %s lr %g, a = %g, %ld iterations\n",
                  arch.describe().c_str(), data.N, data.T, o.optimizer.c_str(), cfg.lr, cfg.mixing, o.iterations);
+  if (!o.quiet && cfg.decay_end > cfg.decay_begin)
+    std::fprintf(stderr, "final phase from iteration %ld: lr to %g, a to %g\n", cfg.decay_begin, cfg.lr * cfg.lr_end,
+                 cfg.mixing_at(cfg.decay_end));
   mtrnn::SessionOptions so;
   so.iterations = o.iterations;
   so.checkpoint_every = o.checkpoint_every;
@@ -103,6 +111,16 @@ void add_train_mtrnn(CLI::App& app) {
   c->add_option("--mixing", o->cfg.mixing, "input mixing a: x_io = a T + (1-a) y_io; 1 open loop, 0 closed loop")
       ->capture_default_str();
   c->add_option("--clip", o->cfg.clip_norm, "gradient L2-norm clip (0 = off)")->capture_default_str();
+  c->add_option("--decay", o->decay, "fraction of the run forming the final phase (lr cosine decay, a to --mixing-end)")
+      ->capture_default_str();
+  c->add_option("--lr-end", o->cfg.lr_end, "step size at the end of the final phase, as a fraction of --lr")
+      ->capture_default_str();
+  c->add_option("--mixing-end", o->cfg.mixing_end, "input mixing at the end of the final phase (< 0: --mixing)")
+      ->capture_default_str();
+  c->add_option("--final-weight", o->cfg.final_weight, "error weight of the last frame's image nodes (eq. (4): 1)")
+      ->capture_default_str();
+  c->add_option("--cs0-l2", o->cfg.cs0_l2, "L2 prior weight on each Cs(0) (keeps the space compact; 0 = off)")
+      ->capture_default_str();
   c->add_option("--seed", o->cfg.seed, "seed of the initial weights")->capture_default_str();
   c->add_option("--init-scale", o->cfg.init_scale, "initial weights ~ N(0, s^2)")->capture_default_str();
   c->add_option("--cf", o->cf, "fast context nodes")->capture_default_str();

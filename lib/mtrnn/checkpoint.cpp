@@ -73,6 +73,12 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck) {
     h5::set_attr(f, "clip_norm", t.clip_norm);
     h5::set_attr(f, "init_scale", t.init_scale);
     h5::set_attr(f, "seed", int64_t(t.seed));
+    h5::set_attr(f, "decay_begin", int64_t(t.decay_begin));
+    h5::set_attr(f, "decay_end", int64_t(t.decay_end));
+    h5::set_attr(f, "lr_end", t.lr_end);
+    h5::set_attr(f, "mixing_end", t.mixing_end);
+    h5::set_attr(f, "final_weight", t.final_weight);
+    h5::set_attr(f, "cs0_l2", t.cs0_l2);
     H5::Group tg = h5::require_group(f, "train");
     const hsize_t Pt = ck.theta.size();
     Vec<float> m = ck.adam.m.size() == long(Pt) ? ck.adam.m : Vec<float>::Zero(Pt);
@@ -153,6 +159,15 @@ Checkpoint load_checkpoint(const std::string& path) {
     t.clip_norm = h5::attr_double(f, "clip_norm");
     t.init_scale = h5::attr_double(f, "init_scale");
     t.seed = uint64_t(h5::attr_int(f, "seed"));
+    // Settings added after the first models: absent means the constant schedule and plain eq. (4).
+    auto opt_int = [&](const char* k, long dflt) { return h5::has_attr(f, k) ? long(h5::attr_int(f, k)) : dflt; };
+    auto opt_dbl = [&](const char* k, double dflt) { return h5::has_attr(f, k) ? h5::attr_double(f, k) : dflt; };
+    t.decay_begin = opt_int("decay_begin", 0);
+    t.decay_end = opt_int("decay_end", 0);
+    t.lr_end = opt_dbl("lr_end", 1.0);
+    t.mixing_end = opt_dbl("mixing_end", -1.0);
+    t.final_weight = opt_dbl("final_weight", 1.0);
+    t.cs0_l2 = opt_dbl("cs0_l2", 0.0);
     H5::Group tg = f.openGroup("train");
     const hsize_t Pt = hsize_t(ck.theta.size());
     auto m = read_as_float(tg, "adam_m", {Pt});

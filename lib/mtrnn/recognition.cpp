@@ -36,10 +36,49 @@ MatR<S> repeat_rows(const MatR<S>& m, int R) {  // (E, d) -> (E*R, d), row e*R +
 
 }  // namespace
 
+Vec<double> soft_min_prior(const Eigen::Ref<const MatR<float>>& cs, const Eigen::Ref<const MatR<float>>& cand,
+                           double sigma, double rho, MatR<float>* grad) {
+  const long B = cs.rows(), K = cand.rows();
+  Vec<double> P = Vec<double>::Zero(B);
+  if (grad && (grad->rows() != B || grad->cols() != cs.cols()))
+    throw std::invalid_argument("soft_min_prior: the gradient must have the shape of Cs(0)");
+  if (K == 0) return P;
+  if (cand.cols() != cs.cols()) throw std::invalid_argument("soft_min_prior: candidates and Cs(0) differ in width");
+  const double s2 = sigma * sigma;
+  Vec<double> d2(K), w(K);
+  for (long b = 0; b < B; ++b) {
+    for (long k = 0; k < K; ++k) d2[k] = (cs.row(b) - cand.row(k)).cast<double>().squaredNorm();
+    const double m = d2.minCoeff();
+    w = (-(d2.array() - m) / s2).exp();                    // exp(-(d_k^2 - min d^2) / sigma^2)
+    const double z = w.sum();
+    P[b] = m - s2 * std::log(z);                           // -sigma^2 log sum_k exp(-d_k^2 / sigma^2)
+    if (!grad) continue;
+    w /= z;                                                // softmax weights
+    for (long k = 0; k < K; ++k)                           // += rho sum_k w_k 2 (c - c_k)
+      grad->row(b) += float(2 * rho * w[k]) * (cs.row(b) - cand.row(k));
+  }
+  return P;
+}
+
+double candidate_spacing(const Eigen::Ref<const MatR<float>>& c) {
+  const long K = c.rows();
+  if (K < 2) return 1.0;
+  std::vector<double> nn(K, std::numeric_limits<double>::infinity());
+  for (long i = 0; i < K; ++i)
+    for (long j = 0; j < K; ++j)
+      if (i != j) nn[i] = std::min(nn[i], double((c.row(i) - c.row(j)).template cast<double>().norm()));
+  std::nth_element(nn.begin(), nn.begin() + K / 2, nn.end());
+  const double med = nn[K / 2];
+  return med > 0 && std::isfinite(med) ? med : 1.0;
+}
+
 void RecognitionConfig::validate() const {
   if (iterations < 0) throw std::invalid_argument("recognition iterations must be >= 0");
   if (!(lr > 0)) throw std::invalid_argument("recognition learning rate must be > 0");
-  if (restarts < 1) throw std::invalid_argument("recognition needs at least one restart");
+  if (!(lr_end > 0 && lr_end <= 1)) throw std::invalid_argument("recognition lr_end must lie in (0, 1]");
+  if (restarts < 0) throw std::invalid_argument("recognition restarts must be >= 0 (0: zero plus every candidate)");
+  if (!(prior >= 0)) throw std::invalid_argument("recognition prior weight must be >= 0");
+  if (!(prior_sigma >= 0)) throw std::invalid_argument("recognition prior width must be >= 0 (0: automatic)");
 }
 
 RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p, const RecognitionTask& task,
@@ -47,7 +86,7 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
                             const std::function<void(int, double)>& progress) {
   cfg.validate();
   const long E = task.io0.rows(), Cs = arch.n_cs;
-  const int R = cfg.restarts, T = task.T;
+  const int R = cfg.restarts > 0 ? cfg.restarts : int(candidates.rows()) + 1, T = task.T;
   if (E < 1) throw std::invalid_argument("recognition needs at least one task");
   if (task.io0.cols() != arch.n_io || task.first.rows() != E || task.first.cols() != arch.n_io)
     throw std::invalid_argument("recognition: IO(0) and first-frame targets must be (E, " +
@@ -89,9 +128,12 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
   Vec<S> cs = Eigen::Map<const Vec<S>>(start.data(), B * Cs);  // flat (B*Cs), row-major rows
   Vec<S> grad(B * Cs);
   MatR<S> best_cs = start;                       // (B, Cs)
-  Vec<double> best = Vec<double>::Constant(B, std::numeric_limits<double>::infinity()), per;
+  const double inf = std::numeric_limits<double>::infinity();
+  Vec<double> best = Vec<double>::Constant(B, inf), best7 = best, bestP = Vec<double>::Zero(B), per;
+  const bool with_prior = cfg.prior > 0 && K > 0;
+  const double sigma = cfg.prior_sigma > 0 ? cfg.prior_sigma : candidate_spacing(candidates);
+  MatR<S> prior_grad;  // (B, Cs) prior * dP/dCs(0)
   Adam<S> adam;
-  adam.lr = cfg.lr;
   Trajectory<S> tr;
   BackwardWorkspace<S> ws;
   const int every = std::max(1, cfg.iterations / 100);
@@ -99,32 +141,44 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
     Eigen::Map<const MatR<S>> csm(cs.data(), B, Cs);
     forward<S>(arch, p, csm, io0, 0.0, T, tr);     // closed loop from IO(0), Cs(0)
     loss<S>(tr, spec, arch.n_io, &per);            // eq. (7) per row
-    for (long b = 0; b < B; ++b)
-      if (per[b] < best[b]) { best[b] = per[b]; best_cs.row(b) = csm.row(b); }
-    if (progress && (it % every == 0 || it == cfg.iterations)) progress(it, best.mean());
-    if (it == cfg.iterations) break;
     grad.setZero();
     Eigen::Map<MatR<S>> dcs(grad.data(), B, Cs);
-    backward<S>(arch, p, tr, spec, nullptr, dcs, ws);  // dE/dCs(0) only; weights frozen
+    const bool last = it == cfg.iterations;
+    if (with_prior) prior_grad.setZero(B, Cs);
+    const Vec<double> P = with_prior ? soft_min_prior(csm, candidates, sigma, cfg.prior, last ? nullptr : &prior_grad)
+                                     : Vec<double>::Zero(B);
+    if (with_prior && !last) dcs += prior_grad;
+    for (long b = 0; b < B; ++b) {
+      const double obj = per[b] + cfg.prior * P[b];  // eq. (7) + prior P
+      if (obj < best[b]) { best[b] = obj; best7[b] = per[b]; bestP[b] = P[b]; best_cs.row(b) = csm.row(b); }
+    }
+    if (progress && (it % every == 0 || last)) progress(it, best7.mean());
+    if (last) break;
+    backward<S>(arch, p, tr, spec, nullptr, dcs, ws);  // += dE/dCs(0) only; weights frozen
     for (long k = 0; k < grad.size(); ++k)
       if (!std::isfinite(grad[k])) grad[k] = 0;        // a diverged restart stops moving
+    const double q = cfg.iterations > 1 ? double(it) / double(cfg.iterations - 1) : 0.0;
+    adam.lr = cfg.lr * (cfg.lr_end + (1.0 - cfg.lr_end) * 0.5 * (1.0 + std::cos(M_PI * q)));
     adam.step(cs, grad);                               // Cs(0) -= Adam(dE/dCs(0))
   }
 
   RecognitionResult res;
+  res.sigma = with_prior ? sigma : 0.0;
   res.cs0.resize(E, Cs);
   res.loss.resize(E);
+  res.prior.resize(E);
   res.restart_loss.resize(E, R);
   res.restart_cs0 = start.cast<double>();
   res.best_restart.assign(E, 0);
   for (long e = 0; e < E; ++e) {
     int rb = 0;
     for (int r = 0; r < R; ++r) {
-      res.restart_loss(e, r) = best[e * R + r];
+      res.restart_loss(e, r) = best7[e * R + r];
       if (best[e * R + r] < best[e * R + rb]) rb = r;
     }
     res.best_restart[e] = rb;
-    res.loss[e] = best[e * R + rb];
+    res.loss[e] = best7[e * R + rb];
+    res.prior[e] = bestP[e * R + rb];
     res.cs0.row(e) = best_cs.row(e * R + rb).cast<double>();
   }
   return res;

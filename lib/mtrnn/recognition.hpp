@@ -21,20 +21,41 @@ struct RecognitionTask {
   int T = 144;
 };
 
+// Beyond the paper, a prior that keeps the recognised Cs(0) among the trained ones (the candidates):
+// the minimised objective is  eq. (7) + prior * P(Cs(0)), with the soft minimum of the squared
+// distances to the K candidates c_k,
+//   P(c) = -sigma^2 log sum_k exp(-|c - c_k|^2 / sigma^2),   dP/dc = sum_k w_k 2 (c - c_k),
+//   w = softmax_k(-|c - c_k|^2 / sigma^2),
+// sigma = prior_sigma, or (0) the median distance of a candidate to its nearest other candidate.
+// The step size falls along a half cosine from lr to lr * lr_end over the iterations.
 struct RecognitionConfig {
   int iterations = 3000;
   double lr = 0.02;       // Adam step size on Cs(0)
-  int restarts = 8;       // per task: zero plus the (restarts - 1) best-fitting candidates
+  double lr_end = 1.0;    // final step size as a fraction of lr
+  int restarts = 8;       // per task: zero plus the (restarts - 1) best-fitting candidates; 0: all K + 1
+  double prior = 0.0;     // weight of P (0: plain eq. (7), as the paper)
+  double prior_sigma = 0; // width of P; 0: the candidates' median nearest-neighbour distance
   void validate() const;  // throws std::invalid_argument
 };
 
 struct RecognitionResult {
-  MatR<double> cs0;           // (E, Cs) best Cs(0) per task
+  MatR<double> cs0;           // (E, Cs) best Cs(0) per task (lowest objective)
   Vec<double> loss;           // (E) its eq. (7) error
-  MatR<double> restart_loss;  // (E, R) best error reached by each restart
+  Vec<double> prior;          // (E) its P (0 without candidates or with prior = 0)
+  double sigma = 0;           // the prior's width used
+  MatR<double> restart_loss;  // (E, R) eq. (7) error at each restart's best objective
   MatR<double> restart_cs0;   // (E*R, Cs) each restart's starting point
   std::vector<int> best_restart;  // (E)
 };
+
+// P of each row of cs (B, Cs) against the candidates (K, Cs) (zeros when K = 0); adds
+// rho dP/dCs(0) to grad (B, Cs) when given.
+Vec<double> soft_min_prior(const Eigen::Ref<const MatR<float>>& cs, const Eigen::Ref<const MatR<float>>& candidates,
+                           double sigma, double rho, MatR<float>* grad = nullptr);
+
+// sigma of P for these candidates: the median distance to the nearest other candidate (1 if K < 2
+// or all coincide).
+double candidate_spacing(const Eigen::Ref<const MatR<float>>& candidates);
 
 // candidates: (K, Cs) trained Cs(0) values (K may be 0: then every restart starts from zero
 // jittered by a fixed pattern). progress(iteration, mean best error) is called every ~1 %.

@@ -1,6 +1,8 @@
 #include "mtrnn/session.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "mtrnn/generation.hpp"
@@ -10,6 +12,11 @@ namespace {
 
 void same(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("cannot resume: the checkpoint's " + what + " differs from this run's");
+}
+
+// First iteration whose step size or mixing differs from the constant ones (none: the largest long).
+long phase_begin(const TrainConfig& c) {
+  return c.decay_end > c.decay_begin ? c.decay_begin : std::numeric_limits<long>::max();
 }
 
 }  // namespace
@@ -26,6 +33,14 @@ void restore(Trainer& tr, const Checkpoint& ck) {
   same(x.beta1 == y.beta1 && x.beta2 == y.beta2 && x.eps == y.eps, "Adam beta1/beta2/eps");
   same(x.mixing == y.mixing, "input mixing a");
   same(x.clip_norm == y.clip_norm, "gradient clip norm");
+  // The final phase may differ (a longer run) as long as the checkpoint has not entered either one.
+  if (ck.iteration > std::min(phase_begin(x), phase_begin(y))) {
+    same(x.decay_begin == y.decay_begin && x.decay_end == y.decay_end && x.lr_end == y.lr_end,
+         "final phase (decay_begin, decay_end, lr_end; they follow from --iterations and --decay)");
+    same(x.mixing_at(x.decay_end) == y.mixing_at(y.decay_end), "final input mixing");
+  }
+  same(x.final_weight == y.final_weight, "final-frame image weight");
+  same(x.cs0_l2 == y.cs0_l2, "Cs(0) L2 prior weight");
   same(tr.theta().size() == ck.theta.size(), "parameter count");
   tr.theta() = ck.theta;
   tr.adam_state() = ck.adam;

@@ -21,6 +21,30 @@ void TrainConfig::validate() const {
   if (!(beta1 >= 0 && beta1 < 1 && beta2 >= 0 && beta2 < 1 && eps > 0))
     throw std::invalid_argument("Adam needs 0 <= beta1, beta2 < 1 and eps > 0");
   if (!(init_scale >= 0)) throw std::invalid_argument("init scale must be >= 0");
+  if (decay_begin < 0 || decay_end < 0) throw std::invalid_argument("final-phase iterations must be >= 0");
+  if (!(lr_end > 0 && lr_end <= 1)) throw std::invalid_argument("final step-size fraction lr_end must lie in (0, 1]");
+  if (std::isnan(mixing_end) || mixing_end > 1)
+    throw std::invalid_argument("final input mixing must lie in [0, 1] (or be negative: unchanged)");
+  if (!(final_weight >= 0)) throw std::invalid_argument("final-frame image weight must be >= 0");
+  if (!(cs0_l2 >= 0)) throw std::invalid_argument("Cs(0) L2 prior weight must be >= 0");
+}
+
+namespace {
+double phase(const TrainConfig& c, long it) {  // p of the final phase, in [0, 1]
+  if (c.decay_end <= c.decay_begin || it <= c.decay_begin) return 0.0;
+  if (it >= c.decay_end) return 1.0;
+  return double(it - c.decay_begin) / double(c.decay_end - c.decay_begin);
+}
+}  // namespace
+
+double TrainConfig::lr_at(long it) const {
+  const double p = phase(*this, it);
+  return p == 0.0 ? lr : lr * (lr_end + (1.0 - lr_end) * 0.5 * (1.0 + std::cos(M_PI * p)));
+}
+
+double TrainConfig::mixing_at(long it) const {
+  const double p = phase(*this, it);
+  return mixing_end < 0 || p == 0.0 ? mixing : mixing + (mixing_end - mixing) * p;
 }
 
 Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T)
@@ -33,6 +57,10 @@ Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int
                                 std::to_string(teacher_.cols()) + "), expected (T*B, IO) = (" +
                                 std::to_string(long(T) * B) + ", " + std::to_string(arch_.n_io) + ")");
   spec_ = LossSpec<S>::training(teacher_, T, arch_.n_io);
+  if (cfg_.final_weight != 1.0) {  // w(T-1, image nodes) = final_weight
+    spec_.uniform = false;
+    spec_.weight.row(T - 1).head(arch_.n_image).setConstant(S(cfg_.final_weight));
+  }
   const long P = param_count(arch_), N = arch_.N();
   theta_ = Vec<S>::Zero(P + long(B) * arch_.n_cs);
   grad_ = Vec<S>::Zero(theta_.size());
@@ -47,30 +75,38 @@ Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int
   sgd_.lr = cfg_.lr;
 }
 
+double Trainer::prior() const {  // cs0_l2 sum_n |Cs_n(0)|^2
+  return cfg_.cs0_l2 == 0.0 ? 0.0 : cfg_.cs0_l2 * double(cs0().template cast<double>().squaredNorm());
+}
+
 double Trainer::loss() const {
   Trajectory<S> tr;
-  forward<S>(arch_, params(), cs0(), teacher_, cfg_.mixing, T_, tr);
-  return mtrnn::loss<S>(tr, spec_, arch_.n_io);
+  forward<S>(arch_, params(), cs0(), teacher_, cfg_.mixing_at(iteration_), T_, tr);
+  return mtrnn::loss<S>(tr, spec_, arch_.n_io) + prior();
 }
 
 StepResult Trainer::step() {
   StepResult r;
   const long P = param_count(arch_);
   const ParamsView<S> p = params();
-  forward<S>(arch_, p, cs0(), teacher_, cfg_.mixing, T_, traj_);
-  r.loss = mtrnn::loss<S>(traj_, spec_, arch_.n_io);                 // eq. (4)
+  forward<S>(arch_, p, cs0(), teacher_, cfg_.mixing_at(iteration_), T_, traj_);
+  r.loss = mtrnn::loss<S>(traj_, spec_, arch_.n_io) + prior();       // eq. (4) (+ weighting, prior)
   grad_.setZero();                                                   // zero_grad
   Eigen::Map<MatR<S>> dcs0(grad_.data() + P, B_, arch_.n_cs);
   backward<S>(arch_, p, traj_, spec_, grad_.data(), dcs0, ws_);      // dE/dtheta
+  if (cfg_.cs0_l2 != 0.0) dcs0 += S(2 * cfg_.cs0_l2) * cs0();        // d/dCs(0) cs0_l2 |Cs(0)|^2
   r.grad_norm = double(grad_.template cast<double>().norm());
   r.finite = std::isfinite(r.loss) && std::isfinite(r.grad_norm);
   if (!r.finite) return r;  // keep theta as it was: the caller decides what to do
   if (cfg_.clip_norm > 0 && r.grad_norm > cfg_.clip_norm)
     grad_ *= S(cfg_.clip_norm / r.grad_norm);                        // g <- g * c / |g|
-  if (cfg_.optimizer == OptimizerKind::Adam)
+  if (cfg_.optimizer == OptimizerKind::Adam) {
+    adam_.lr = cfg_.lr_at(iteration_);
     adam_.step(theta_, grad_);
-  else
+  } else {
+    sgd_.lr = cfg_.lr_at(iteration_);
     sgd_.step(theta_, grad_);                                        // eq. (5), (6)
+  }
   ++iteration_;
   return r;
 }

@@ -19,6 +19,16 @@ enum class OptimizerKind { Adam, Sgd };
 std::string to_string(OptimizerKind k);
 OptimizerKind optimizer_from_string(const std::string& s);  // "adam" | "sgd"; throws otherwise
 
+// Beyond the paper's constant settings, a final phase [decay_begin, decay_end) of the run in which
+// the step size falls along a half cosine from lr to lr * lr_end and the input mixing a moves
+// linearly from `mixing` to `mixing_end`; from decay_end on both keep their final values. Both are
+// functions of the iteration alone, so a resumed run takes exactly the same steps.
+//   lr(it) = lr * (lr_end + (1 - lr_end) (1 + cos(pi p)) / 2),  a(it) = mixing + (mixing_end - mixing) p,
+//   p = clamp((it - decay_begin) / (decay_end - decay_begin), 0, 1)
+// The training error adds to eq. (4) a weight on the image nodes of the last frame (the goal that
+// recognition matches) and an L2 prior on each Cs(0) that keeps the space of initial states compact:
+//   E = sum_{s, n, i} w(s, i) (y_io - T)^2 + cs0_l2 sum_n |Cs_n(0)|^2,
+//   w(s, i) = 1, except w(T-1, image node) = final_weight.
 struct TrainConfig {
   OptimizerKind optimizer = OptimizerKind::Adam;
   double lr = 1e-3;          // alpha of eq. (5)/(6) for SGD; Adam's step size
@@ -27,11 +37,19 @@ struct TrainConfig {
   double clip_norm = 0.0;    // > 0: rescale the whole gradient to at most this L2 norm
   double init_scale = 0.05;  // W ~ N(0, init_scale^2); b = 0; Cs(0) = 0
   uint64_t seed = 1;
+  long decay_begin = 0, decay_end = 0;  // final phase; decay_end <= decay_begin: none
+  double lr_end = 1.0;       // step size at the end of the final phase, as a fraction of lr
+  double mixing_end = -1;    // a at the end of the final phase; < 0: the same as `mixing`
+  double final_weight = 1.0; // w of the last frame's image nodes
+  double cs0_l2 = 0.0;       // L2 prior weight on Cs(0)
   void validate() const;     // throws std::invalid_argument naming the field
+  double lr_at(long it) const;
+  double mixing_at(long it) const;
+  bool plain() const { return final_weight == 1.0 && cs0_l2 == 0.0; }  // exactly eq. (4)
 };
 
 struct StepResult {
-  double loss = 0;       // E of eq. (4) before the update
+  double loss = 0;       // E (eq. (4) with the config's weighting and prior) before the update
   double grad_norm = 0;  // before clipping
   bool finite = true;    // false: loss or gradient was NaN/inf and nothing was updated
 };
@@ -57,7 +75,8 @@ class Trainer {
 
   ParamsView<S> params() const { return ParamsView<S>(theta_.data(), arch_.N()); }
   Eigen::Map<const MatR<S>> cs0() const { return {theta_.data() + param_count(arch_), B_, arch_.n_cs}; }
-  double loss() const;  // E at the current theta (a forward pass)
+  double loss() const;   // E at the current theta (a forward pass)
+  double prior() const;  // the Cs(0) prior's share of E
 
  private:
   Architecture arch_;
