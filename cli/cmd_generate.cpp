@@ -1,6 +1,7 @@
 // cslens generate: closed-loop generation from (IO(0), Cs(0)) with a trained MTRNN: of training
 // sequences from their learned Cs(0), or of recognised experiments. Writes joint angles in radians
 // and image features in raw CAE units, and frames decoded by the CAE when one is available.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -36,11 +37,20 @@ void decode_frames(const std::string& cae, mtrnn::Generated& g) {
   g.W = codec.config().width;
 }
 
-// Colours the world draws, from the dataset's config (the same palette `cslens decode` uses): the
-// object of each sequence is found by chromaticity against all of them.
+// Colours the world draws, from the dataset's config. A sequence's scene holds the table, the
+// robot, one tool and one object, so (as `cslens decode` does) its pixels are classified among those
+// four colours alone: with every tool and object of the world in the palette, the blurred colours of
+// a decoded object would often be taken for another object that is not even on the table.
 struct Palette {
-  std::vector<nn::Rgb> colours;
-  std::map<std::string, int> object;
+  nn::Rgb table{0, 0, 0};
+  std::map<std::string, nn::Rgb> tool, object;
+  // table, robot grey, the object (entry 2), the tool when known
+  std::vector<nn::Rgb> scene(const std::string& tool_name, const nn::Rgb& object_colour) const {
+    std::vector<nn::Rgb> s = {table, {128, 128, 128}, object_colour};
+    auto t = tool.find(tool_name);
+    if (t != tool.end()) s.push_back(t->second);
+    return s;
+  }
 };
 
 Palette palette_of(const Dataset& d) {
@@ -50,21 +60,37 @@ Palette palette_of(const Dataset& d) {
   };
   Palette p;
   const auto cfg = nlohmann::json::parse(d.config_json);
-  p.colours.push_back(rgb(cfg.at("table").at("rgb")));
-  p.colours.push_back({128, 128, 128});  // the robot's greys
-  for (const auto& t : cfg.at("tools")) p.colours.push_back(rgb(t.at("rgb")));
-  for (const auto& ob : cfg.at("objects")) {
-    p.object[ob.at("name").get<std::string>()] = int(p.colours.size());
-    p.colours.push_back(rgb(ob.at("rgb")));
-  }
+  p.table = rgb(cfg.at("table").at("rgb"));
+  for (const auto& t : cfg.at("tools")) p.tool[t.at("name").get<std::string>()] = rgb(t.at("rgb"));
+  for (const auto& ob : cfg.at("objects")) p.object[ob.at("name").get<std::string>()] = rgb(ob.at("rgb"));
   return p;
+}
+
+constexpr long kMinObjectPixels = 3;  // fewer in the recording: the object counts as not visible
+
+// Mean colour of frame within 1.5 px of (cx, cy): the object's colour as that frame draws it.
+nn::Rgb colour_around(const uint8_t* frame, int H, int W, double cx, double cy) {
+  double sum[3] = {0, 0, 0};
+  int count = 0;
+  for (int y = std::max(0, int(cy) - 2); y <= std::min(H - 1, int(cy) + 2); ++y)
+    for (int x = std::max(0, int(cx) - 2); x <= std::min(W - 1, int(cx) + 2); ++x) {
+      if (std::hypot(x - cx, y - cy) > 1.5) continue;
+      for (int c = 0; c < 3; ++c) sum[c] += frame[(long(y) * W + x) * 3 + c];
+      ++count;
+    }
+  nn::Rgb out{0, 0, 0};
+  for (int c = 0; c < 3; ++c) out[c] = uint8_t(std::lround(count ? sum[c] / count : 0));
+  return out;
 }
 
 // Distance (px) between the object's centroid in the recorded final frame of training sequence
 // seq[k] and in finals (K, H, W, 3); NaN where the object is not visible in the recording, +inf
-// where the other frame lost it.
+// where the other frame lost it. With cae_colour (K, H, W, 3) the object is looked for in finals by
+// the colour it has in cae_colour (the CAE's reconstruction of the recorded frame) around the
+// recorded centroid instead of its true colour: a CAE that shifts an object's hue then no longer
+// makes it "lost", and what remains is the position error.
 std::vector<double> final_centroid_errors(const Dataset& d, const std::string& dataset, const uint8_t* finals,
-                                          const std::vector<int>& seq) {
+                                          const std::vector<int>& seq, const uint8_t* cae_colour = nullptr) {
   Palette pal;
   try {
     pal = palette_of(d);
@@ -77,9 +103,12 @@ std::vector<double> final_centroid_errors(const Dataset& d, const std::string& d
     const int n = seq[k];
     auto it = pal.object.find(d.labels.object.at(n));
     if (it == pal.object.end()) { err.push_back(NAN); continue; }
-    const auto a = nn::palette_centroid(d.frame(n, d.T - 1), d.H, d.W, pal.colours, it->second);
-    const auto b = nn::palette_centroid(finals + long(k) * fs, d.H, d.W, pal.colours, it->second);
-    err.push_back(a.pixels == 0 ? NAN : b.pixels == 0 ? INFINITY : std::hypot(a.x - b.x, a.y - b.y));
+    std::vector<nn::Rgb> scene = pal.scene(d.labels.tool.at(n), it->second);
+    const auto a = nn::palette_centroid(d.frame(n, d.T - 1), d.H, d.W, scene, 2);
+    if (a.pixels < kMinObjectPixels) { err.push_back(NAN); continue; }
+    if (cae_colour) scene[2] = colour_around(cae_colour + long(k) * fs, d.H, d.W, a.x, a.y);
+    const auto b = nn::palette_centroid(finals + long(k) * fs, d.H, d.W, scene, 2);
+    err.push_back(b.pixels == 0 ? INFINITY : std::hypot(a.x - b.x, a.y - b.y));
   }
   return err;
 }
@@ -146,12 +175,16 @@ void run(const GenerateOptions& o) {
       std::copy(img.begin(), img.end(), rec_frames.begin() + long(k) * fs);
     }
     const std::vector<double> base = final_centroid_errors(d, o.dataset, rec_frames.data(), seq);
+    // The same with the object's colour as the CAE draws it (see final_centroid_errors).
+    const std::vector<double> ec = final_centroid_errors(d, o.dataset, finals.data(), seq, rec_frames.data());
+    const std::vector<double> bc = final_centroid_errors(d, o.dataset, rec_frames.data(), seq, rec_frames.data());
     double worst = 0;
     for (size_t k = 0; k < e.size(); ++k) {
       if (!std::isnan(e[k])) worst = std::max(worst, e[k]);
       if (!o.json)
-        std::printf("%-32s final-frame object centroid error %.2f px (CAE reconstruction alone %.2f px)\n",
-                    g.names[k].c_str(), e[k], base[k]);
+        std::printf("%-32s final-frame object centroid error %.2f px (CAE reconstruction alone %.2f px); "
+                    "by the CAE's object colour %.2f px (CAE alone %.2f px)\n",
+                    g.names[k].c_str(), e[k], base[k], ec[k], bc[k]);
     }
     // JSON has no inf/NaN: errors are null where unmeasurable, with the reason in a status array.
     auto js = [](const std::vector<double>& v) {
@@ -168,6 +201,12 @@ void run(const GenerateOptions& o) {
     j["final_centroid_status"] = gs;
     j["cae_reconstruction_final_centroid_error_px"] = be;
     j["cae_reconstruction_final_centroid_status"] = bs;
+    auto [gce, gcs] = js(ec);
+    auto [bce, bcs] = js(bc);
+    j["final_centroid_error_cae_colour_px"] = gce;
+    j["final_centroid_cae_colour_status"] = gcs;
+    j["cae_reconstruction_final_centroid_error_cae_colour_px"] = bce;
+    j["cae_reconstruction_final_centroid_cae_colour_status"] = bcs;
     j["max_final_centroid_error_px"] = worst;  // over the measured ones, +inf (null) if one was lost
   }
   if (!o.features.empty()) {  // compare with the recorded sequences (training sequences only)
