@@ -40,18 +40,23 @@ double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec
   const long P = model_.num_params(), N = long(B) * model_.frame_size();
   const int T = std::min(threads_, B);
   std::vector<double> sse(T, 0.0);
-  grad.assign(size_t(P), Scalar(0));
+  grad.resize(size_t(P));
   run(B, [&](int t, long b0, long b1) {
     Vec& g = t == 0 ? grad : grads_[t];
-    if (t > 0) g.assign(size_t(P), Scalar(0));
+    g.assign(size_t(P), Scalar(0));
     sse[t] = model_.loss_grad(p, x + b0 * model_.frame_size(), int(b1 - b0), N, ws_[t], g.data());
   });
-  double total = sse[0];
-  for (int t = 1; t < T; ++t) {
-    const Scalar* gt = grads_[t].data();  // dL/dp = sum over thread parts, in thread order
-    for (long i = 0; i < P; ++i) grad[i] += gt[i];
-    total += sse[t];
-  }
+  // dL/dp = sum over thread parts in thread order; each thread adds up one slice of the
+  // parameters, so every element sees the same additions in the same order for any scheduling
+  if (T > 1)
+    run(P, [&](int, long i0, long i1) {
+      for (int t = 1; t < T; ++t) {
+        const Scalar* gt = grads_[t].data();
+        for (long i = i0; i < i1; ++i) grad[i] += gt[i];
+      }
+    });
+  double total = 0;
+  for (int t = 0; t < T; ++t) total += sse[t];
   return total;
 }
 
