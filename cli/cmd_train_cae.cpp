@@ -20,9 +20,9 @@ namespace {
 struct TrainCaeOptions {
   std::string data, out, conv_channels = "32,64,128", init = "he";
   std::vector<std::string> extra;  // more frames, e.g. play.h5
-  int epochs = 40, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
+  int epochs = 60, lr_step_epoch = 50, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
-  double lr = 1e-3, holdout = 0.05, augment_hue = 0.5;
+  double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };
@@ -54,7 +54,9 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
                              {"--padding", o.padding, c.padding}, {"--hidden", o.hidden, c.hidden},
                              {"--features", o.features, c.features}})
       check_same(app, opt, std::to_string(v), std::to_string(s), o.out);
-    if (app.count("--lr")) ck.lr = o.lr;  // a new learning rate is allowed
+    if (app.count("--lr")) ck.lr = o.lr;  // a new learning rate (and step) is allowed
+    if (app.count("--lr-step-epoch")) ck.lr_step_epoch = o.lr_step_epoch;
+    if (app.count("--lr-step-factor")) ck.lr_step_factor = o.lr_step_factor;
   } else {
     nn::CaeConfig& c = ck.config;
     c.height = o.height;
@@ -69,6 +71,8 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     if (o.init != "he" && o.init != "torch") throw std::invalid_argument("--init must be 'he' or 'torch', got '" + o.init + "'");
     ck.params = model.init_params(o.seed, o.init == "he" ? nn::Cae<float>::Init::He : nn::Cae<float>::Init::Torch);
     ck.lr = o.lr;
+    ck.lr_step_epoch = o.lr_step_epoch;
+    ck.lr_step_factor = o.lr_step_factor;
     ck.batch = o.batch;
     ck.seed = o.seed;
     ck.holdout = o.holdout;
@@ -91,10 +95,13 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     ck.dataset += " + " + path;
   }
   const long M = long(d.images.size() / d.frame_size());
+  char step[80] = "";
+  if (ck.lr_step_epoch > 0)
+    std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
   if (!o.quiet)
-    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d), batch %d, lr %g, seed %llu, %d thread(s)%s\n",
+    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d), batch %d, lr %g%s, seed %llu, %d thread(s)%s\n",
                  resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels, ck.batch,
-                 ck.lr, (unsigned long long)ck.seed, o.threads,
+                 ck.lr, step, (unsigned long long)ck.seed, o.threads,
                  resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
   std::unique_ptr<Progress> bar;
   nn::TrainHooks hooks;
@@ -142,6 +149,10 @@ void add_train_cae(CLI::App& app) {
   c->add_option("--epochs", o->epochs, "total epochs (a resumed run continues up to this count)")->capture_default_str();
   c->add_option("--batch", o->batch, "minibatch size")->capture_default_str()->check(CLI::PositiveNumber);
   c->add_option("--lr", o->lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--lr-step-epoch", o->lr_step_epoch, "after this many epochs the rate is lr * --lr-step-factor (0: never)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  c->add_option("--lr-step-factor", o->lr_step_factor, "factor of the learning rate after --lr-step-epoch")
+      ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   c->add_option("--seed", o->seed, "seed of the initial weights, the split and the shuffles")->capture_default_str();
   c->add_option("--threads", o->threads, "threads (results depend on seed and thread count)")
       ->capture_default_str()->check(CLI::Range(1, 256));

@@ -161,6 +161,27 @@ TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
   EXPECT_NE(other.params, a.params);
 }
 
+TEST(Training, LearningRateStepsAfterItsEpochAndSurvivesTheCheckpoint) {
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(2, 10, c.height, c.width);
+  CaeCheckpoint ck = fresh(c, 11, 3, 1e-3);
+  ck.lr_step_epoch = 2;
+  ck.lr_step_factor = 0;  // a zero rate from the third epoch on leaves the weights where they are
+  EXPECT_EQ(learning_rate(ck, 1), 1e-3);
+  EXPECT_EQ(learning_rate(ck, 2), 0.0);
+  train_cae(ck, d.images.data(), 20, 2, 1);
+  const std::vector<float> after2 = ck.params;
+  save_checkpoint(tmp("step.h5"), ck);
+  CaeCheckpoint loaded = load_checkpoint(tmp("step.h5"));
+  EXPECT_EQ(loaded.lr_step_epoch, 2);
+  EXPECT_EQ(loaded.lr_step_factor, 0.0);
+  train_cae(loaded, d.images.data(), 20, 3, 1);
+  EXPECT_EQ(loaded.params, after2);
+  ck.lr_step_factor = 1;  // no step: the third epoch moves them
+  train_cae(ck, d.images.data(), 20, 3, 1);
+  EXPECT_NE(ck.params, after2);
+}
+
 TEST(Training, NonFiniteLossStopsAndKeepsTheLastGoodState) {
   const CaeConfig c = tiny_config();
   auto d = nntest::synthetic_dataset(2, 6, c.height, c.width);

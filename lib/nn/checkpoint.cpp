@@ -65,6 +65,8 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck) {
   h5::set_attr(t, "seed", int64_t(ck.seed));
   h5::set_attr(t, "batch", ck.batch);
   h5::set_attr(t, "lr", ck.lr);
+  h5::set_attr(t, "lr_step_epoch", ck.lr_step_epoch);
+  h5::set_attr(t, "lr_step_factor", ck.lr_step_factor);
   h5::set_attr(t, "holdout", ck.holdout);
   h5::set_attr(t, "augment_hue", ck.augment_hue);
   h5::set_attr(t, "frames", int64_t(ck.frames));
@@ -134,6 +136,8 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     ck.seed = uint64_t(h5::attr_int(t, "seed"));
     ck.batch = int(h5::attr_int(t, "batch"));
     ck.lr = h5::attr_double(t, "lr");
+    ck.lr_step_epoch = h5::has_attr(t, "lr_step_epoch") ? int(h5::attr_int(t, "lr_step_epoch")) : 0;
+    ck.lr_step_factor = h5::has_attr(t, "lr_step_factor") ? h5::attr_double(t, "lr_step_factor") : 1.0;
     ck.holdout = h5::attr_double(t, "holdout");
     ck.augment_hue = h5::has_attr(t, "augment_hue") ? h5::attr_double(t, "augment_hue") : 0.0;
     ck.frames = long(h5::attr_int(t, "frames"));

@@ -7,7 +7,7 @@
 //       conv   weight [Cout, k, k, Cin]    linear weight [out, in]    deconv weight [Cin, k, k, Cout]
 //       each group has attributes kind, activation, in_shape, out_shape (and kernel/stride/padding)
 //   /history/train_loss, /history/holdout_loss, /history/seconds   float64 [epochs]
-//   /training  attributes seed, batch, lr, holdout, augment_hue, frames, dataset, epochs_done, adam_step;
+//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, holdout, augment_hue, frames, dataset, epochs_done, adam_step;
 //              datasets adam_m, adam_v float32 [parameters]
 #pragma once
 #include <cstdint>
@@ -33,6 +33,8 @@ struct CaeCheckpoint {
   std::vector<float> adam_m, adam_v;  // Adam's moment estimates (P each; empty before training)
   long adam_step = 0;              // Adam steps taken
   double lr = 1e-3;
+  int lr_step_epoch = 0;           // after this many epochs the rate is lr * lr_step_factor (0: never)
+  double lr_step_factor = 1;
   int batch = 64;
   uint64_t seed = 1;
   double holdout = 0.05;           // fraction of frames held out

@@ -34,6 +34,10 @@ void split_frames(long M, double holdout, uint64_t seed, std::vector<long>& trai
   held.assign(all.end() - nh, all.end());
 }
 
+double learning_rate(const CaeCheckpoint& ck, int e) {
+  return ck.lr_step_epoch > 0 && e >= ck.lr_step_epoch ? ck.lr * ck.lr_step_factor : ck.lr;
+}
+
 TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epochs, int threads,
                       const TrainHooks& hooks) {
   Cae<float> model(ck.config);
@@ -71,6 +75,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   const long nb = (long(train.size()) + ck.batch - 1) / ck.batch;
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
+    adam.lr = learning_rate(ck, e);
     std::vector<long> order = train;
     shuffle(order, ck.seed + 1000003ull * uint64_t(e + 1));
     std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state

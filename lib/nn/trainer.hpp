@@ -6,6 +6,8 @@
 //   split    : frames shuffled with seed; the last round(holdout * M) are held out
 //   epoch e  : the training frames shuffled with seed + 1000003 (e + 1); minibatches of B in
 //              that order, the last one smaller when B does not divide the count
+//   rate     : Adam's learning rate in epoch e (0-based) is ck.lr, times ck.lr_step_factor from
+//              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none)
 //   augment  : the j-th frame of epoch e gets its hues rotated (augment.hpp) with probability
 //              ck.augment_hue, angle uniform in [0, 2 pi), from mt19937_64(seed ^ (e << 32) ^ j)
 #pragma once
@@ -33,6 +35,9 @@ struct TrainHooks {
   // After every finished epoch, with the state to store (the CLI writes the checkpoint here).
   std::function<void(const CaeCheckpoint&)> on_epoch;
 };
+
+// Adam's learning rate in epoch e (0-based; see above).
+double learning_rate(const CaeCheckpoint& ck, int e);
 
 // The split of frame indices [0, M) into training and held-out frames (see above).
 void split_frames(long M, double holdout, uint64_t seed, std::vector<long>& train, std::vector<long>& held);
