@@ -3,8 +3,11 @@
 // Adam at lr 1e-3; one warm-up of 4 minibatches, then one timed epoch. Prints one JSON object last.
 // With --torch SCRIPT it then runs that PyTorch reference with the same arguments (OPENBLAS_CORETYPE
 // and OPENBLAS_L2_SIZE unset, as its README asks) and prints both figures and their ratio.
+// --conv im2col runs every convolution on the im2col reference path (as CSLENS_NN_CONV=im2col);
+// the default, auto, runs the kernel-4 stride-2 layers with >= 8 channels on Winograd.
 //
-//   bench_cae --threads 2 --images 5184 --batch 64 [--torch ../shared/bench/torch_cae.py] [--python /usr/bin/python3]
+//   bench_cae --threads 2 --images 5184 --batch 64 [--conv auto|im2col] [--torch ../shared/bench/torch_cae.py]
+//             [--python /usr/bin/python3]
 #include <chrono>
 #include <ctime>
 #include <cstdio>
@@ -15,6 +18,8 @@
 
 #include "core/optim.hpp"
 #include "nn/cae.hpp"
+#include "nn/conv2d.hpp"
+#include "nn/deconv2d.hpp"
 #include "nn/runner.hpp"
 
 using namespace cslens;
@@ -23,7 +28,7 @@ using namespace cslens::nn;
 int main(int argc, char** argv) {
   int threads = 2, images = 5184, batch = 64;
   bool json_only = false;
-  std::string torch, python = "/usr/bin/python3";
+  std::string torch, python = "/usr/bin/python3", conv = "auto";
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() { return i + 1 < argc ? std::atoi(argv[++i]) : 0; };
     if (!std::strcmp(argv[i], "--threads")) threads = next();
@@ -32,9 +37,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--json-only")) json_only = true;
     else if (!std::strcmp(argv[i], "--torch") && i + 1 < argc) torch = argv[++i];
     else if (!std::strcmp(argv[i], "--python") && i + 1 < argc) python = argv[++i];
+    else if (!std::strcmp(argv[i], "--conv") && i + 1 < argc) conv = argv[++i];
     else {
-      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only] [--torch SCRIPT] "
-                           "[--python PYTHON]\n");
+      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only] [--conv auto|im2col] "
+                           "[--torch SCRIPT] [--python PYTHON]\n");
       return 2;
     }
   }
@@ -42,7 +48,18 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_cae: --threads, --images and --batch must be positive\n");
     return 2;
   }
+  if (conv != "auto" && conv != "im2col") {
+    std::fprintf(stderr, "bench_cae: --conv must be auto or im2col\n");
+    return 2;
+  }
+  ::setenv("CSLENS_NN_CONV", conv.c_str(), 1);  // read by the layers' constructors
   Cae<float> model(CaeConfig{});
+  int winograd_layers = 0;  // convolutions the model runs on Winograd
+  for (int i = 0; i < model.num_layers(); ++i) {
+    const auto* c = dynamic_cast<const Conv2d<float>*>(&model.layer(i));
+    const auto* d = dynamic_cast<const Deconv2d<float>*>(&model.layer(i));
+    winograd_layers += (c && c->algorithm() == ConvAlgorithm::Winograd) || (d && d->algorithm() == ConvAlgorithm::Winograd);
+  }
   CaeRunner<float> runner(model, threads);
   const std::vector<float> p0 = model.init_params(0);
   Eigen::VectorXf p = Eigen::Map<const Eigen::VectorXf>(p0.data(), long(p0.size()));
@@ -76,8 +93,8 @@ int main(int argc, char** argv) {
   runner.encode(p.data(), X.data(), images, f.data());
   const double de = std::chrono::duration<double>(clock::now() - t0).count();
   if (!json_only)
-    std::printf("cslens, %d thread(s): %.2f s/epoch, %.0f images/s training, %.0f images/s encoding\n", threads, dt,
-                images / dt, images / de);
+    std::printf("cslens, %d thread(s), conv %s (%d layers on Winograd): %.2f s/epoch, %.0f images/s training, "
+                "%.0f images/s encoding\n", threads, conv.c_str(), winograd_layers, dt, images / dt, images / de);
   double torch_ips = 0;
   if (!torch.empty()) {
     const std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " + python + " " + torch + " --threads " +
@@ -100,9 +117,11 @@ int main(int argc, char** argv) {
                   images / dt / torch_ips);
   }
   std::printf("{\"impl\": \"cslens\", \"threads\": %d, \"images\": %d, \"batch\": %d, \"parameters\": %ld, "
+              "\"conv\": \"%s\", \"winograd_layers\": %d, "
               "\"seconds_per_epoch\": %.4f, \"cpu_seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, "
               "\"encode_images_per_second\": %.2f",
-              threads, images, batch, model.num_params(), dt, dcpu, images / dt, images / de);
+              threads, images, batch, model.num_params(), conv.c_str(), winograd_layers, dt, dcpu, images / dt,
+              images / de);
   if (torch_ips > 0)
     std::printf(", \"pytorch_images_per_second\": %.2f, \"ratio\": %.3f", torch_ips, images / dt / torch_ips);
   std::printf("}\n");
