@@ -16,10 +16,10 @@ namespace {
 
 struct TrainMtrnnOptions {
   std::string features, out, optimizer = "adam", mask = "full";
-  long iterations = 20000, checkpoint_every = 1000, log_every = 50;
+  long iterations = 50000, checkpoint_every = 1000, log_every = 50;
   int cf = 50, cs = 6;
   double tau_io = 1, tau_cf = 5, tau_cs = 40;
-  double decay = 0;  // fraction of the iterations that forms the final phase
+  double decay = 0.3;  // fraction of the iterations that forms the final phase
   mtrnn::TrainConfig cfg;
   bool resume = false, quiet = false, json = false;
 };
@@ -102,6 +102,11 @@ void add_train_mtrnn(CLI::App& app) {
   auto o = std::make_shared<TrainMtrnnOptions>();
   o->cfg.mixing = 0.1;  // mostly closed loop: what generation and recognition run
   o->cfg.clip_norm = 100.0;
+  // Measured on the world (bench/RESULTS.md): the last 30 % with the step size falling to 5 % and a
+  // small prior on Cs(0) bring the decoded final frames within 2 px where the CAE allows it, and keep
+  // the recognised Cs(0) among the trained ones.
+  o->cfg.lr_end = 0.05;
+  o->cfg.cs0_l2 = 0.1;
   CLI::App* c = app.add_subcommand("train-mtrnn", "Train the MTRNN on a features file (BPTT, per-sequence Cs(0))");
   c->add_option("--features", o->features, "features.h5 written by `cslens encode`")->required();
   c->add_option("--out", o->out, "model.h5 to write (checkpointed atomically)")->required();
