@@ -6,7 +6,7 @@
 # includes no Eigen and it instantiates Eigen's GEMM with its own index type (see gemm.hpp), so the
 # program never merges two Eigen configurations of one template. winograd.cpp (plain loops, no
 # Eigen) is compiled the same way.
-option(CSLENS_NN_NATIVE "Compile the CAE's GEMM (lib/nn/gemm.cpp) for the build machine's CPU" ON)
+option(CSLENS_NN_NATIVE "Compile the CAE's GEMM and Winograd kernels (lib/nn/gemm.cpp, winograd.cpp) for the build machine's CPU" ON)
 
 add_library(cslens_nn
   activation.cpp

@@ -6,7 +6,8 @@
 // with x = 0 outside the image; Ho = floor((H + 2p - k)/s) + 1.
 // Parameters (flat, row-major): weight [Cout, k, k, Cin], then bias [Cout].
 // As a column-major Eigen view the weight is Wt [K, Cout], so y [Cout, B*P] = Wt' cols + bias.
-// Kernel 4, stride 2, padding 1 runs Winograd (winograd.hpp) unless the algorithm says Im2col.
+// Kernel 4, stride 2, padding 1 with >= 8 input channels runs Winograd (winograd.hpp) unless the
+// algorithm says Im2col; the im2col path is the reference and the fallback for other geometries.
 #pragma once
 #include <optional>
 

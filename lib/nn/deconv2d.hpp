@@ -8,8 +8,9 @@
 // cols [K, B*P] = Wm x, then col2im into y (the image being the OUTPUT, its patch grid the input).
 // Parameters (flat, row-major): weight [Cin, k, k, Cout], then bias [Cout]; as a column-major Eigen
 // view the weight is Wm [K, Cin].
-// Kernel 4, stride 2, padding 1 runs Winograd (winograd.hpp: the adjoint of its convolution, whose
-// weight [Cin, k, k, Cout] is exactly this layer's) unless the algorithm says Im2col.
+// Kernel 4, stride 2, padding 1 with >= 8 output channels runs Winograd (winograd.hpp: the adjoint of
+// its convolution, whose weight [Cin, k, k, Cout] is exactly this layer's) unless the algorithm says
+// Im2col; the im2col path is the reference and the fallback for other geometries.
 #pragma once
 #include <optional>
 
