@@ -86,7 +86,11 @@ void run(const TrainMtrnnOptions& o) {
                         {"mse", r.loss / per_value}, {"seconds", seconds},
                         {"iterations_per_second", double(r.iteration - start) / std::max(seconds, 1e-9)},
                         {"closed_loop_joint_rmse_rad", q.joint_rmse}, {"max_joint_rmse_rad", q.max_joint_rmse},
-                        {"mean_joint_rmse_rad", q.mean_joint_rmse}, {"closed_loop_feature_rmse", q.feature_rmse}};
+                        {"mean_joint_rmse_rad", q.mean_joint_rmse}, {"closed_loop_feature_rmse", q.feature_rmse},
+                        {"settings", {{"lr", cfg.lr}, {"mixing", cfg.mixing}, {"decay_begin", cfg.decay_begin},
+                                      {"decay_end", cfg.decay_end}, {"lr_end", cfg.lr_end},
+                                      {"mixing_end", cfg.mixing_at(cfg.decay_end)}, {"cs0_l2", cfg.cs0_l2},
+                                      {"final_weight", cfg.final_weight}}}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("trained %ld iterations in %.1f s: loss %.5g (mse %.4g); wrote %s\n", r.iteration, seconds, r.loss,
