@@ -5,8 +5,8 @@
 // CAE's own sizes; the whole CAE's gradient on both paths; the switch (CSLENS_NN_CONV).
 //
 // Tolerances: double 1e-10 absolute (the transforms' entries are exact binary fractions except
-// 1/3 at m = 4); float 2e-5 relative to the largest output (sums of up to 25 transformed terms of
-// 4*C channels, against 1e-6 for im2col; measured about 3e-6).
+// 1/3 at m = 4); float 2e-5 relative to the largest value (measured at the CAE's sizes, batch 4:
+// at most 5.4e-6 with m = 4 and 8.5e-7 with m = 3, against at most 9.6e-7 on the im2col path).
 #include <gtest/gtest.h>
 
 #include <cstdlib>

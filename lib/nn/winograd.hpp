@@ -23,8 +23,9 @@
 // Buffers (column-major slabs, one per xi, as the GEMMs read them):
 //   U (a*a, Co, C4)  = [C4, Co] per xi     V, dV (a*a, T, C4) = [C4, T] per xi
 //   M, dM (a*a, T, Co) = [Co, T] per xi
-// Accuracy: exact in exact arithmetic; in float the transforms' sums of up to a*a terms (entries
-// up to 2^(m-1)) cost a few ulps more than im2col (tests: relative 1e-5, m = 4).
+// Accuracy: exact in exact arithmetic; in float the transforms' sums of up to a*a terms cost a few
+// ulps more than im2col: at the CAE's sizes at most 5.4e-6 of the largest value with m = 4 and
+// 8.5e-7 with m = 3 (im2col: 9.6e-7); the tests allow 2e-5.
 #pragma once
 #include <string>
 #include <vector>
