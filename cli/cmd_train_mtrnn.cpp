@@ -106,10 +106,11 @@ void add_train_mtrnn(CLI::App& app) {
   auto o = std::make_shared<TrainMtrnnOptions>();
   o->cfg.mixing = 0.1;  // mostly closed loop: what generation and recognition run
   o->cfg.clip_norm = 100.0;
-  // Measured on the world (bench/RESULTS.md): the last 30 % with the step size falling to 5 % and a
-  // small prior on Cs(0) bring the decoded final frames within 2 px where the CAE allows it, and keep
-  // the recognised Cs(0) among the trained ones.
+  // Measured on the world with two CAEs (bench/RESULTS.md): the last 30 % with the step size falling
+  // to 5 % and a moving to 0 (what generation runs), and a small prior on Cs(0), bring the decoded
+  // final frames within 2 px where the CAE allows it and keep the trained Cs(0) space compact.
   o->cfg.lr_end = 0.05;
+  o->cfg.mixing_end = 0.0;
   o->cfg.cs0_l2 = 0.1;
   CLI::App* c = app.add_subcommand("train-mtrnn", "Train the MTRNN on a features file (BPTT, per-sequence Cs(0))");
   c->add_option("--features", o->features, "features.h5 written by `cslens encode`")->required();
@@ -124,7 +125,7 @@ void add_train_mtrnn(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--lr-end", o->cfg.lr_end, "step size at the end of the final phase, as a fraction of --lr")
       ->capture_default_str();
-  c->add_option("--mixing-end", o->cfg.mixing_end, "input mixing at the end of the final phase (< 0: --mixing)")
+  c->add_option("--mixing-end", o->cfg.mixing_end, "input mixing at the end of the final phase (-1: keep --mixing)")
       ->capture_default_str();
   c->add_option("--final-weight", o->cfg.final_weight, "error weight of the last frame's image nodes (eq. (4): 1)")
       ->capture_default_str();
