@@ -20,7 +20,7 @@ namespace {
 struct TrainCaeOptions {
   std::string data, out, conv_channels = "32,64,128", init = "he";
   std::vector<std::string> extra;  // more frames, e.g. play.h5
-  int epochs = 70, lr_step_epoch = 60, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
+  int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5;
   uint64_t seed = 1;
