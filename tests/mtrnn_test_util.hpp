@@ -2,7 +2,9 @@
 // whose sequences are smooth, distinct curves, written with the core HDF5 helpers.
 #pragma once
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,22 @@ inline std::string tmp(const std::string& name) {
   auto dir = std::filesystem::temp_directory_path() / ("cslens-mtrnn-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return (dir / name).string();
+}
+
+// Same length and the same bits (a float vector of any Eigen type with size() and data()).
+template <class V>
+bool bit_equal(const V& a, const V& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(*a.data()) * size_t(a.size())) == 0;
+}
+
+// The message of the exception f throws, "" when it throws none.
+inline std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
 }
 
 struct SyntheticFeatures {

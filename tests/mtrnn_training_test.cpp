@@ -16,22 +16,8 @@ using namespace cslens;
 using namespace cslens::mtrnn;
 using mtrnn_test::tmp;
 
-namespace {
-
-bool bit_equal(const Vec<float>& a, const Vec<float>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), sizeof(float) * size_t(a.size())) == 0;
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
-}  // namespace
+using mtrnn_test::bit_equal;
+using mtrnn_test::message_of;
 
 TEST(MtrnnTraining, SineAndItsPhaseThroughCs0) {
   // Two sequences start at the same value 0 and run in opposite directions: IO(0) is identical,
