@@ -17,6 +17,7 @@
 #include "nn/codec.hpp"
 #include "nn/features.hpp"
 #include "nn/quality.hpp"
+#include "scene_palette.hpp"
 
 namespace cslens::cli {
 namespace {
@@ -26,43 +27,6 @@ struct DecodeOptions {
   int threads = 2, grid_rows = 12, min_pixels = 3;
   bool json = false;
 };
-
-// Colours the world draws, from the dataset's config: the table, the robot's greys, and tools and
-// objects by name. A sequence's scene holds the table, the robot, one tool and one object, so its
-// pixels are classified among those four colours alone (scene()).
-struct Palette {
-  nn::Rgb table{0, 0, 0};
-  std::map<std::string, nn::Rgb> tool, object;
-  std::vector<nn::Rgb> scene(const std::string& tool_name, const nn::Rgb& object_colour) const {
-    std::vector<nn::Rgb> s = {table, {128, 128, 128}, object_colour};  // the object is entry 2
-    auto t = tool.find(tool_name);
-    if (t != tool.end()) s.push_back(t->second);
-    return s;
-  }
-};
-
-nn::Rgb rgb_of(const nlohmann::json& j) {
-  return {uint8_t(std::lround(255 * j.at(0).get<double>())), uint8_t(std::lround(255 * j.at(1).get<double>())),
-          uint8_t(std::lround(255 * j.at(2).get<double>()))};
-}
-
-Palette palette_from(const Dataset& d, const std::string& path) {
-  Palette p;
-  try {
-    const auto cfg = nlohmann::json::parse(d.config_json);
-    p.table = rgb_of(cfg.at("table").at("rgb"));
-    for (const auto& t : cfg.at("tools")) p.tool[t.at("name").get<std::string>()] = rgb_of(t.at("rgb"));
-    for (const auto& o : cfg.at("objects")) p.object[o.at("name").get<std::string>()] = rgb_of(o.at("rgb"));
-    if (cfg.contains("evaluation")) {
-      const auto& ev = cfg["evaluation"];
-      p.tool[ev.at("tool").at("name").get<std::string>()] = rgb_of(ev.at("tool").at("rgb"));
-      for (const auto& o : ev.at("objects")) p.object[o.at("name").get<std::string>()] = rgb_of(o.at("rgb"));
-    }
-  } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": cannot read object colours from the config attribute: " + e.what());
-  }
-  return p;
-}
 
 nlohmann::json measure(const Dataset& d, const std::vector<uint8_t>& rec, const DecodeOptions& o,
                        const std::string& path) {

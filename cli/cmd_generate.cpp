@@ -15,6 +15,7 @@
 #include "mtrnn/results_io.hpp"
 #include "nn/codec.hpp"
 #include "nn/quality.hpp"
+#include "scene_palette.hpp"
 
 namespace cslens::cli {
 namespace {
@@ -35,35 +36,6 @@ void decode_frames(const std::string& cae, mtrnn::Generated& g) {
   g.frames = codec.decode_u8(g.features.data(), long(g.B) * g.T);
   g.H = codec.config().height;
   g.W = codec.config().width;
-}
-
-// Colours the world draws, from the dataset's config. A sequence's scene holds the table, the
-// robot, one tool and one object, so (as `cslens decode` does) its pixels are classified among those
-// four colours alone: with every tool and object of the world in the palette, the blurred colours of
-// a decoded object would often be taken for another object that is not even on the table.
-struct Palette {
-  nn::Rgb table{0, 0, 0};
-  std::map<std::string, nn::Rgb> tool, object;
-  // table, robot grey, the object (entry 2), the tool when known
-  std::vector<nn::Rgb> scene(const std::string& tool_name, const nn::Rgb& object_colour) const {
-    std::vector<nn::Rgb> s = {table, {128, 128, 128}, object_colour};
-    auto t = tool.find(tool_name);
-    if (t != tool.end()) s.push_back(t->second);
-    return s;
-  }
-};
-
-Palette palette_of(const Dataset& d) {
-  auto rgb = [](const nlohmann::json& j) {
-    return nn::Rgb{uint8_t(std::lround(255 * j.at(0).get<double>())), uint8_t(std::lround(255 * j.at(1).get<double>())),
-                   uint8_t(std::lround(255 * j.at(2).get<double>()))};
-  };
-  Palette p;
-  const auto cfg = nlohmann::json::parse(d.config_json);
-  p.table = rgb(cfg.at("table").at("rgb"));
-  for (const auto& t : cfg.at("tools")) p.tool[t.at("name").get<std::string>()] = rgb(t.at("rgb"));
-  for (const auto& ob : cfg.at("objects")) p.object[ob.at("name").get<std::string>()] = rgb(ob.at("rgb"));
-  return p;
 }
 
 constexpr long kMinObjectPixels = 3;  // fewer in the recording: the object counts as not visible
@@ -89,14 +61,8 @@ nn::Rgb colour_around(const uint8_t* frame, int H, int W, double cx, double cy) 
 // the colour it has in cae_colour (the CAE's reconstruction of the recorded frame) around the
 // recorded centroid instead of its true colour: a CAE that shifts an object's hue then no longer
 // makes it "lost", and what remains is the position error.
-std::vector<double> final_centroid_errors(const Dataset& d, const std::string& dataset, const uint8_t* finals,
+std::vector<double> final_centroid_errors(const Dataset& d, const Palette& pal, const uint8_t* finals,
                                           const std::vector<int>& seq, const uint8_t* cae_colour = nullptr) {
-  Palette pal;
-  try {
-    pal = palette_of(d);
-  } catch (const std::exception& e) {
-    throw std::runtime_error(dataset + ": cannot read object colours from the config attribute: " + e.what());
-  }
   std::vector<double> err;
   const long fs = long(d.H) * d.W * 3;
   for (size_t k = 0; k < seq.size(); ++k) {
@@ -165,19 +131,18 @@ void run(const GenerateOptions& o) {
     std::vector<uint8_t> finals(size_t(g.B) * fs);  // generated final frames (B, H, W, 3)
     for (int k = 0; k < g.B; ++k)
       std::copy_n(g.frames.data() + (long(k) * g.T + g.T - 1) * fs, fs, finals.data() + long(k) * fs);
-    const std::vector<double> e = final_centroid_errors(d, o.dataset, finals.data(), seq);
-    // The CAE's own share: its reconstruction of each recorded final frame.
+    const Palette pal = palette_from(d, o.dataset);
+    const std::vector<double> e = final_centroid_errors(d, pal, finals.data(), seq);
+    // The CAE's own share: its reconstruction of each recorded final frame, all in one batch.
     const nn::CaeCodec codec = nn::CaeCodec::load(cae);
-    std::vector<uint8_t> rec_frames(size_t(g.B) * fs);
-    for (int k = 0; k < g.B; ++k) {
-      const std::vector<float> code = codec.encode(d.frame(seq[k], d.T - 1), 1);
-      const std::vector<uint8_t> img = codec.decode_u8(code.data(), 1);
-      std::copy(img.begin(), img.end(), rec_frames.begin() + long(k) * fs);
-    }
-    const std::vector<double> base = final_centroid_errors(d, o.dataset, rec_frames.data(), seq);
+    std::vector<uint8_t> recorded(size_t(g.B) * fs);  // recorded final frames (B, H, W, 3)
+    for (int k = 0; k < g.B; ++k) std::copy_n(d.frame(seq[k], d.T - 1), fs, recorded.data() + long(k) * fs);
+    const std::vector<float> code = codec.encode(recorded.data(), g.B);
+    const std::vector<uint8_t> rec_frames = codec.decode_u8(code.data(), g.B);
+    const std::vector<double> base = final_centroid_errors(d, pal, rec_frames.data(), seq);
     // The same with the object's colour as the CAE draws it (see final_centroid_errors).
-    const std::vector<double> ec = final_centroid_errors(d, o.dataset, finals.data(), seq, rec_frames.data());
-    const std::vector<double> bc = final_centroid_errors(d, o.dataset, rec_frames.data(), seq, rec_frames.data());
+    const std::vector<double> ec = final_centroid_errors(d, pal, finals.data(), seq, rec_frames.data());
+    const std::vector<double> bc = final_centroid_errors(d, pal, rec_frames.data(), seq, rec_frames.data());
     double worst = 0;
     for (size_t k = 0; k < e.size(); ++k) {
       if (!std::isnan(e[k])) worst = std::max(worst, e[k]);
@@ -195,18 +160,13 @@ void run(const GenerateOptions& o) {
       }
       return std::make_pair(err, st);
     };
-    auto [ge, gs] = js(e);
-    auto [be, bs] = js(base);
-    j["final_centroid_error_px"] = ge;
-    j["final_centroid_status"] = gs;
-    j["cae_reconstruction_final_centroid_error_px"] = be;
-    j["cae_reconstruction_final_centroid_status"] = bs;
-    auto [gce, gcs] = js(ec);
-    auto [bce, bcs] = js(bc);
-    j["final_centroid_error_cae_colour_px"] = gce;
-    j["final_centroid_cae_colour_status"] = gcs;
-    j["cae_reconstruction_final_centroid_error_cae_colour_px"] = bce;
-    j["cae_reconstruction_final_centroid_cae_colour_status"] = bcs;
+    // (key prefix, suffix after "error"/"status", distances)
+    for (const auto& [prefix, suffix, v] : {std::tuple{"", "", &e}, {"cae_reconstruction_", "", &base},
+                                            {"", "_cae_colour", &ec}, {"cae_reconstruction_", "_cae_colour", &bc}}) {
+      auto [err, st] = js(*v);
+      j[std::string(prefix) + "final_centroid_error" + suffix + "_px"] = err;
+      j[std::string(prefix) + "final_centroid" + suffix + "_status"] = st;
+    }
     j["max_final_centroid_error_px"] = worst;  // over the measured ones, +inf (null) if one was lost
   }
   if (!o.features.empty()) {  // compare with the recorded sequences (training sequences only)
