@@ -193,23 +193,10 @@ TEST(MtrnnSchedule, ResumeAcrossTheFinalPhaseIsBitExact) {
 TEST(MtrnnRecognitionPrior, KeepsTheRecognisedPointAmongTheCandidates) {
   // A random network; the task is generated from a Cs(0) between two candidates, but nearer to
   // neither: without the prior recognition finds it, with a strong prior it lands by a candidate.
-  Architecture arch = Architecture::grouped(4, 6, 2, 1.0, 3.0, 8.0, 3);
-  std::mt19937 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Vec<float> theta(param_count(arch));
-  for (long k = 0; k < theta.size(); ++k) theta[k] = float(0.6 * normal(rng));
-  ParamsView<float> p(theta.data(), arch.N());
-  const int T = 30;
-  MatR<float> truth(1, 2);
-  truth << 0.8f, -0.5f;
-  MatR<float> io0(1, 4);
-  io0 << 0.2f, -0.1f, 0.3f, 0.0f;
-  MatR<float> seq = generate<float>(arch, p, truth, io0, T);
-  RecognitionTask task;
-  task.T = T;
-  task.io0 = io0;
-  task.first = seq.row(1);
-  task.goal = seq.row(T - 1).head(3);
+  const mtrnn_test::HeldOutTask h;
+  const Architecture& arch = h.arch;
+  const ParamsView<float> p = h.params();
+  const RecognitionTask& task = h.task;
   MatR<float> candidates(3, 2);
   candidates << 0.2f, -0.5f, 1.4f, -0.5f, -1.0f, 1.0f;
   EXPECT_NEAR(candidate_spacing(candidates), 1.2, 1e-6);  // nearest-neighbour distances 1.2, 1.2, 1.92

@@ -10,8 +10,12 @@
 
 #include <unistd.h>
 
+#include <random>
+
 #include "core/atomic_file.hpp"
 #include "core/h5.hpp"
+#include "mtrnn/generation.hpp"
+#include "mtrnn/recognition.hpp"
 
 namespace mtrnn_test {
 
@@ -36,6 +40,31 @@ inline std::string message_of(const std::function<void()>& f) {
   }
   return "";
 }
+
+// A recognition task with a known answer: a random network (IO 4, Cf 6, Cs 2, 3 image nodes) and
+// the sequence it generates from Cs(0) = truth = (0.8, -0.5) and a fixed IO(0), T = 30 steps.
+struct HeldOutTask {
+  static constexpr int T = 30;
+  cslens::mtrnn::Architecture arch = cslens::mtrnn::Architecture::grouped(4, 6, 2, 1.0, 3.0, 8.0, 3);
+  cslens::mtrnn::Vec<float> theta;
+  cslens::mtrnn::MatR<float> truth{1, 2}, io0{1, 4}, seq;  // seq (T, IO)
+  cslens::mtrnn::RecognitionTask task;
+
+  HeldOutTask() {
+    std::mt19937 rng(11);
+    std::normal_distribution<double> normal(0.0, 1.0);
+    theta.resize(cslens::mtrnn::param_count(arch));
+    for (long k = 0; k < theta.size(); ++k) theta[k] = float(0.6 * normal(rng));
+    truth << 0.8f, -0.5f;
+    io0 << 0.2f, -0.1f, 0.3f, 0.0f;
+    seq = cslens::mtrnn::generate<float>(arch, params(), truth, io0, T);
+    task.T = T;
+    task.io0 = io0;
+    task.first = seq.row(1);
+    task.goal = seq.row(T - 1).head(3);
+  }
+  cslens::mtrnn::ParamsView<float> params() const { return {theta.data(), arch.N()}; }
+};
 
 struct SyntheticFeatures {
   int N = 4, T = 24, F = 3, D = 2;

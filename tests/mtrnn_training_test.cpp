@@ -54,23 +54,10 @@ TEST(MtrnnTraining, SineAndItsPhaseThroughCs0) {
 }
 
 TEST(MtrnnRecognition, RecoversHeldOutCs0) {
-  Architecture arch = Architecture::grouped(4, 6, 2, 1.0, 3.0, 8.0, 3);
-  std::mt19937 rng(11);
-  std::normal_distribution<double> normal(0.0, 1.0);
-  Vec<float> theta(param_count(arch));
-  for (long k = 0; k < theta.size(); ++k) theta[k] = float(0.6 * normal(rng));
-  ParamsView<float> p(theta.data(), arch.N());
-  const int T = 30;
-  MatR<float> truth(1, 2);
-  truth << 0.8f, -0.5f;
-  MatR<float> io0(1, 4);
-  io0 << 0.2f, -0.1f, 0.3f, 0.0f;
-  MatR<float> seq = generate<float>(arch, p, truth, io0, T);  // (T, IO), B = 1
-  RecognitionTask task;
-  task.T = T;
-  task.io0 = io0;
-  task.first = seq.row(1);
-  task.goal = seq.row(T - 1).head(3);
+  const mtrnn_test::HeldOutTask h;
+  const Architecture& arch = h.arch;
+  const ParamsView<float> p = h.params();
+  const RecognitionTask& task = h.task;
   MatR<float> candidates(3, 2);  // trained-like values far from the truth
   candidates << -1.0f, 1.0f, 0.0f, 0.5f, 1.5f, 1.5f;
   RecognitionConfig rc;
@@ -82,13 +69,13 @@ TEST(MtrnnRecognition, RecoversHeldOutCs0) {
   EXPECT_GT(recognize(arch, p, task, candidates, none).loss[0], 1e-3) << "the start must be far from the answer";
   RecognitionResult r = recognize(arch, p, task, candidates, rc);
   EXPECT_LT(r.loss[0], 1e-6);
-  EXPECT_LT((r.cs0.row(0).cast<float>() - truth.row(0)).norm(), 0.02) << r.cs0;
+  EXPECT_LT((r.cs0.row(0).cast<float>() - h.truth.row(0)).norm(), 0.02) << r.cs0;
   // The best restart is never worse than any other, and the zero restart was one of them.
   for (int k = 0; k < rc.restarts; ++k) EXPECT_LE(r.loss[0], r.restart_loss(0, k));
   EXPECT_EQ(r.restart_cs0.row(0).norm(), 0.0);
   // A goal of the wrong dimension is refused.
   RecognitionTask bad = task;
-  bad.goal = seq.row(T - 1).head(2);
+  bad.goal = h.seq.row(h.T - 1).head(2);
   EXPECT_THROW(recognize(arch, p, bad, candidates, rc), std::invalid_argument);
 }
 
