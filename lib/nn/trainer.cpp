@@ -55,8 +55,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   if (train.empty()) throw std::invalid_argument("no training frames left after the held-out split");
 
   CaeRunner<float> runner(model, threads);
-  Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp)
-  adam.lr = ck.lr;
+  Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp); lr set per epoch
   const long P = model.num_params();
   if (!ck.adam_m.empty()) {
     if (long(ck.adam_m.size()) != P || long(ck.adam_v.size()) != P)
