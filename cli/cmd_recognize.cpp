@@ -120,7 +120,7 @@ void add_recognize(CLI::App& app) {
   // Beyond the paper's plain eq. (7): a prior towards the trained Cs(0) values and a decaying step,
   // measured on the world: the eq. (7) error of the paper's recognition with the recognised points
   // nearer the trained ones, and Experiment A's executed motions pulling the box (bench/RESULTS.md).
-  o->cfg.prior = 0.3;
+  o->cfg.prior = 3.0;
   o->cfg.lr_end = 0.1;
   CLI::App* c = app.add_subcommand("recognize", "Recognise Cs(0) of unknown tasks from initial state and goal image");
   c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();

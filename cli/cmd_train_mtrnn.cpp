@@ -90,7 +90,7 @@ void run(const TrainMtrnnOptions& o) {
                         {"settings", {{"lr", cfg.lr}, {"mixing", cfg.mixing}, {"decay_begin", cfg.decay_begin},
                                       {"decay_end", cfg.decay_end}, {"lr_end", cfg.lr_end},
                                       {"mixing_end", cfg.mixing_at(cfg.decay_end)}, {"cs0_l2", cfg.cs0_l2},
-                                      {"final_weight", cfg.final_weight}}}};
+                                      {"final_weight", cfg.final_weight}, {"io0_noise", cfg.io0_noise}}}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("trained %ld iterations in %.1f s: loss %.5g (mse %.4g); wrote %s\n", r.iteration, seconds, r.loss,
@@ -112,6 +112,9 @@ void add_train_mtrnn(CLI::App& app) {
   o->cfg.lr_end = 0.05;
   o->cfg.mixing_end = 0.0;
   o->cfg.cs0_l2 = 0.1;
+  // Noise on IO(0)'s image nodes (bench/RESULTS.md, "Experiment A"): without it, generation from a
+  // trained Cs(0) but the first frame of an unknown scene leaves the trained motions.
+  o->cfg.io0_noise = 0.6;
   CLI::App* c = app.add_subcommand("train-mtrnn", "Train the MTRNN on a features file (BPTT, per-sequence Cs(0))");
   c->add_option("--features", o->features, "features.h5 written by `cslens encode`")->required();
   c->add_option("--out", o->out, "model.h5 to write (checkpointed atomically)")->required();
@@ -130,6 +133,9 @@ void add_train_mtrnn(CLI::App& app) {
   c->add_option("--final-weight", o->cfg.final_weight, "error weight of the last frame's image nodes (eq. (4): 1)")
       ->capture_default_str();
   c->add_option("--cs0-l2", o->cfg.cs0_l2, "L2 prior weight on each Cs(0) (keeps the space compact; 0 = off)")
+      ->capture_default_str();
+  c->add_option("--io0-noise", o->cfg.io0_noise,
+                "sigma of Gaussian noise on IO(0)'s image nodes as input (the scene goes into Cs(0); 0 = off)")
       ->capture_default_str();
   c->add_option("--seed", o->cfg.seed, "seed of the initial weights")->capture_default_str();
   c->add_option("--init-scale", o->cfg.init_scale, "initial weights ~ N(0, s^2)")->capture_default_str();

@@ -140,6 +140,7 @@ TEST(MtrnnSchedule, ResumeAcrossTheFinalPhaseIsBitExact) {
   cfg.mixing_end = 0.1;
   cfg.final_weight = 3.0;
   cfg.cs0_l2 = 0.01;
+  cfg.io0_noise = 0.2;
   SessionOptions so;
   so.log_every = 2;
   so.checkpoint_every = 5;
@@ -160,6 +161,7 @@ TEST(MtrnnSchedule, ResumeAcrossTheFinalPhaseIsBitExact) {
   EXPECT_EQ(ck.train.mixing_end, 0.1);
   EXPECT_EQ(ck.train.final_weight, 3.0);
   EXPECT_EQ(ck.train.cs0_l2, 0.01);
+  EXPECT_EQ(ck.train.io0_noise, 0.2);
   Trainer c(arch, cfg, data.io(), data.N, data.T);
   restore(c, ck);
   std::vector<double> log_c = ck.loss_log;
@@ -188,6 +190,34 @@ TEST(MtrnnSchedule, ResumeAcrossTheFinalPhaseIsBitExact) {
   other_prior.cs0_l2 = 0.02;
   Trainer g(arch, other_prior, data.io(), data.N, data.T);
   EXPECT_NE(message_of([&] { restore(g, ck); }).find("prior"), std::string::npos);
+  TrainConfig other_noise = cfg;
+  other_noise.io0_noise = 0.1;
+  Trainer h(arch, other_noise, data.io(), data.N, data.T);
+  EXPECT_NE(message_of([&] { restore(h, ck); }).find("IO(0) noise"), std::string::npos);
+}
+
+TEST(MtrnnSchedule, Io0NoiseIsAnInputOnlyAndDrawnFromSeedAndIteration) {
+  mtrnn_test::SyntheticFeatures sf;
+  sf.write(tmp("nz_features.h5"));
+  TrainingData data = read_training_data(tmp("nz_features.h5"));
+  Architecture arch = Architecture::grouped(data.F + data.D, 7, 3, 1.0, 4.0, 20.0, data.F);
+  TrainConfig cfg;
+  cfg.mixing = 0.0;  // closed loop: IO(0) is the only teacher input
+  TrainConfig noisy = cfg;
+  noisy.io0_noise = 0.3;
+  Trainer clean(arch, cfg, data.io(), data.N, data.T), a(arch, noisy, data.io(), data.N, data.T),
+      b(arch, noisy, data.io(), data.N, data.T);
+  const double before = clean.loss();
+  EXPECT_EQ(a.loss(), before);  // loss() reports the clean IO(0)
+  const StepResult rc = clean.step(), ra = a.step();
+  EXPECT_NE(ra.loss, rc.loss);  // the step saw a perturbed IO(0) ...
+  EXPECT_EQ(rc.loss, before);   // ... against the same clean targets
+  for (int k = 0; k < 4; ++k) b.step();
+  for (int k = 0; k < 3; ++k) a.step();
+  EXPECT_TRUE(bit_equal(a.theta(), b.theta()));  // same seed and iterations: same noise
+  TrainConfig bad = noisy;
+  bad.io0_noise = -0.1;
+  EXPECT_NE(message_of([&] { bad.validate(); }).find("IO(0) noise"), std::string::npos);
 }
 
 TEST(MtrnnRecognitionPrior, KeepsTheRecognisedPointAmongTheCandidates) {

@@ -27,6 +27,7 @@ void TrainConfig::validate() const {
     throw std::invalid_argument("final input mixing must lie in [0, 1] (or be negative: unchanged)");
   if (!(final_weight >= 0)) throw std::invalid_argument("final-frame image weight must be >= 0");
   if (!(cs0_l2 >= 0)) throw std::invalid_argument("Cs(0) L2 prior weight must be >= 0");
+  if (!(io0_noise >= 0)) throw std::invalid_argument("IO(0) noise sigma must be >= 0");
 }
 
 namespace {
@@ -68,6 +69,7 @@ Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int
   std::normal_distribution<double> normal(0.0, 1.0);
   for (long k = 0; k < N * N; ++k)  // W ~ N(0, s^2) on kept connections; b = 0; Cs(0) = 0
     theta_[k] = (arch_.masked() && !arch_.mask[k]) ? S(0) : S(cfg_.init_scale * normal(rng));
+  if (cfg_.io0_noise > 0) input_ = teacher_;
   adam_.lr = cfg_.lr;
   adam_.beta1 = cfg_.beta1;
   adam_.beta2 = cfg_.beta2;
@@ -85,11 +87,22 @@ double Trainer::loss() const {
   return mtrnn::loss<S>(tr, spec_, arch_.n_io) + prior();
 }
 
+// input_'s first B rows: T(0) + sigma z on the image nodes, z drawn from (seed, iteration).
+void Trainer::draw_io0_noise() {
+  std::seed_seq seq{uint64_t(cfg_.seed), uint64_t(iteration_), uint64_t(0x10a0)};
+  std::mt19937_64 rng(seq);
+  std::normal_distribution<double> normal(0.0, cfg_.io0_noise);
+  for (int n = 0; n < B_; ++n)
+    for (int i = 0; i < arch_.n_image; ++i) input_(n, i) = teacher_(n, i) + S(normal(rng));
+}
+
 StepResult Trainer::step() {
   StepResult r;
   const long P = param_count(arch_);
   const ParamsView<S> p = params();
-  forward<S>(arch_, p, cs0(), teacher_, cfg_.mixing_at(iteration_), T_, traj_);
+  if (cfg_.io0_noise > 0) draw_io0_noise();
+  const MatR<S>& input = cfg_.io0_noise > 0 ? input_ : teacher_;
+  forward<S>(arch_, p, cs0(), input, cfg_.mixing_at(iteration_), T_, traj_);
   r.loss = mtrnn::loss<S>(traj_, spec_, arch_.n_io) + prior();       // eq. (4) (+ weighting, prior)
   grad_.setZero();                                                   // zero_grad
   Eigen::Map<MatR<S>> dcs0(grad_.data() + P, B_, arch_.n_cs);

@@ -29,6 +29,11 @@ OptimizerKind optimizer_from_string(const std::string& s);  // "adam" | "sgd"; t
 // recognition matches) and an L2 prior on each Cs(0) that keeps the space of initial states compact:
 //   E = sum_{s, n, i} w(s, i) (y_io - T)^2 + cs0_l2 sum_n |Cs_n(0)|^2,
 //   w(s, i) = 1, except w(T-1, image node) = final_weight.
+// Initial-state noise: each step, the image nodes of the given IO(0) are fed in as T(0) + sigma z,
+// z ~ N(0, 1) drawn from (seed, iteration) alone (so resumed runs draw the same noise); the
+// targets stay clean. The first frame then cannot tell the scene apart by itself, and the tool
+// and object the network must keep track of go into Cs(0), as the paper reads Cs(0); it also makes
+// closed-loop generation from the first frame of an unknown scene stay on the trained motions.
 struct TrainConfig {
   OptimizerKind optimizer = OptimizerKind::Adam;
   double lr = 1e-3;          // alpha of eq. (5)/(6) for SGD; Adam's step size
@@ -42,10 +47,11 @@ struct TrainConfig {
   double mixing_end = -1;    // a at the end of the final phase; < 0: the same as `mixing`
   double final_weight = 1.0; // w of the last frame's image nodes
   double cs0_l2 = 0.0;       // L2 prior weight on Cs(0)
+  double io0_noise = 0.0;    // sigma of the noise on IO(0)'s image nodes (input only)
   void validate() const;     // throws std::invalid_argument naming the field
   double lr_at(long it) const;
   double mixing_at(long it) const;
-  bool plain() const { return final_weight == 1.0 && cs0_l2 == 0.0; }  // exactly eq. (4)
+  bool plain() const { return final_weight == 1.0 && cs0_l2 == 0.0 && io0_noise == 0.0; }  // exactly eq. (4)
 };
 
 struct StepResult {
@@ -75,13 +81,15 @@ class Trainer {
 
   ParamsView<S> params() const { return ParamsView<S>(theta_.data(), arch_.N()); }
   Eigen::Map<const MatR<S>> cs0() const { return {theta_.data() + param_count(arch_), B_, arch_.n_cs}; }
-  double loss() const;   // E at the current theta (a forward pass)
+  double loss() const;   // E at the current theta (a forward pass, clean IO(0))
   double prior() const;  // the Cs(0) prior's share of E
 
  private:
+  void draw_io0_noise();
   Architecture arch_;
   TrainConfig cfg_;
   MatR<S> teacher_;  // (T*B, IO)
+  MatR<S> input_;    // (T*B, IO) the teacher as fed in: IO(0)'s image nodes carry this step's noise
   int B_, T_;
   LossSpec<S> spec_;
   Vec<S> theta_, grad_;  // (P + B*Cs)
