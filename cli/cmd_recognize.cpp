@@ -120,7 +120,11 @@ void add_recognize(CLI::App& app) {
   // Beyond the paper's plain eq. (7): a prior towards the trained Cs(0) values and a decaying step,
   // measured on the world: the eq. (7) error of the paper's recognition with the recognised points
   // nearer the trained ones, and Experiment A's executed motions pulling the box (bench/RESULTS.md).
-  o->cfg.prior = 3.0;
+  // With the IO(0) noise of train-mtrnn, a sharp prior (weight 30, width 0.1 against the trained
+  // points' spacing of about 0.35) met Experiment A on every model measured (three MTRNN seeds, two
+  // CAEs), where the width of the spacing did on three of four.
+  o->cfg.prior = 30.0;
+  o->cfg.prior_sigma = 0.1;
   o->cfg.lr_end = 0.1;
   CLI::App* c = app.add_subcommand("recognize", "Recognise Cs(0) of unknown tasks from initial state and goal image");
   c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();
@@ -135,7 +139,7 @@ void add_recognize(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--prior", o->cfg.prior, "weight of the prior keeping Cs(0) among the trained ones (0: eq. (7) alone)")
       ->capture_default_str();
-  c->add_option("--prior-sigma", o->cfg.prior_sigma, "width of that prior (0: the trained Cs(0) spacing)")
+  c->add_option("--prior-sigma", o->cfg.prior_sigma, "width of that prior, in Cs(0) units (0: the trained points' median nearest-neighbour distance)")
       ->capture_default_str();
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--json", o->json, "print the results as one JSON object");
