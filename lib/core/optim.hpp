@@ -10,6 +10,12 @@
 
 namespace cslens {
 
+// Half-cosine step-size decay: lr at p = 0, lr * end_fraction at p = 1 (p in [0, 1]).
+//   lr(p) = lr * (end_fraction + (1 - end_fraction) (1 + cos(pi p)) / 2)
+inline double half_cosine_lr(double lr, double end_fraction, double p) {
+  return lr * (end_fraction + (1.0 - end_fraction) * 0.5 * (1.0 + std::cos(M_PI * p)));
+}
+
 template <class Scalar>
 struct AdamState {
   using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;

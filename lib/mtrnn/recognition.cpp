@@ -158,7 +158,7 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
     for (long k = 0; k < grad.size(); ++k)
       if (!std::isfinite(grad[k])) grad[k] = 0;        // a diverged restart stops moving
     const double q = cfg.iterations > 1 ? double(it) / double(cfg.iterations - 1) : 0.0;
-    adam.lr = cfg.lr * (cfg.lr_end + (1.0 - cfg.lr_end) * 0.5 * (1.0 + std::cos(M_PI * q)));
+    adam.lr = half_cosine_lr(cfg.lr, cfg.lr_end, q);
     adam.step(cs, grad);                               // Cs(0) -= Adam(dE/dCs(0))
   }
 

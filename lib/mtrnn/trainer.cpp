@@ -40,7 +40,7 @@ double phase(const TrainConfig& c, long it) {  // p of the final phase, in [0, 1
 
 double TrainConfig::lr_at(long it) const {
   const double p = phase(*this, it);
-  return p == 0.0 ? lr : lr * (lr_end + (1.0 - lr_end) * 0.5 * (1.0 + std::cos(M_PI * p)));
+  return p == 0.0 ? lr : half_cosine_lr(lr, lr_end, p);
 }
 
 double TrainConfig::mixing_at(long it) const {

@@ -51,7 +51,6 @@ struct TrainConfig {
   void validate() const;     // throws std::invalid_argument naming the field
   double lr_at(long it) const;
   double mixing_at(long it) const;
-  bool plain() const { return final_weight == 1.0 && cs0_l2 == 0.0 && io0_noise == 0.0; }  // exactly eq. (4)
 };
 
 struct StepResult {
