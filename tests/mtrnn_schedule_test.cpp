@@ -196,7 +196,7 @@ TEST(MtrnnSchedule, ResumeAcrossTheFinalPhaseIsBitExact) {
   EXPECT_NE(message_of([&] { restore(h, ck); }).find("IO(0) noise"), std::string::npos);
 }
 
-TEST(MtrnnSchedule, Io0NoiseIsAnInputOnlyAndDrawnFromSeedAndIteration) {
+TEST(MtrnnSchedule, Io0NoisePerturbsTheStepNotLossAndRepeatsForASeed) {
   mtrnn_test::SyntheticFeatures sf;
   sf.write(tmp("nz_features.h5"));
   TrainingData data = read_training_data(tmp("nz_features.h5"));
@@ -211,10 +211,11 @@ TEST(MtrnnSchedule, Io0NoiseIsAnInputOnlyAndDrawnFromSeedAndIteration) {
   EXPECT_EQ(a.loss(), before);  // loss() reports the clean IO(0)
   const StepResult rc = clean.step(), ra = a.step();
   EXPECT_NE(ra.loss, rc.loss);  // the step saw a perturbed IO(0) ...
-  EXPECT_EQ(rc.loss, before);   // ... against the same clean targets
+  EXPECT_EQ(rc.loss, before);   // ... where the clean run sees exactly what loss() does
   for (int k = 0; k < 4; ++k) b.step();
   for (int k = 0; k < 3; ++k) a.step();
-  EXPECT_TRUE(bit_equal(a.theta(), b.theta()));  // same seed and iterations: same noise
+  EXPECT_TRUE(bit_equal(a.theta(), b.theta()));  // same seed and iterations: same noise (that it comes
+                                                 // from them alone, not a member RNG: the resume test)
   TrainConfig bad = noisy;
   bad.io0_noise = -0.1;
   EXPECT_NE(message_of([&] { bad.validate(); }).find("IO(0) noise"), std::string::npos);
