@@ -105,6 +105,31 @@ TEST(Cae, WholeModelGradientMatchesFiniteDifferences) {
   EXPECT_LT(r.max_rel_error, 1e-6) << "parameter " << r.worst << ": " << r.analytic << " vs " << r.numeric;
 }
 
+TEST(Cae, WeightedLossGradientMatchesFiniteDifferences) {
+  CaeConfig c = tiny_config();
+  Cae<double> m(c);
+  const int B = 2;
+  auto d = nntest::synthetic_dataset(2, B, c.height, c.width);
+  std::vector<double> x(d.images.size()), w(d.images.size());
+  for (size_t i = 0; i < x.size(); ++i) x[i] = d.images[i] / 255.0;
+  for (size_t i = 0; i < w.size(); ++i) w[i] = 1.0 + double(i % 7);
+  const auto p0 = m.init_params(4);
+  const long N = B * m.frame_size();
+  Cae<double>::Workspace ws;
+  std::vector<double> grad(p0.size(), 0.0), plain(p0.size(), 0.0);
+  const double s = m.loss_grad(p0.data(), x.data(), B, N, ws, grad.data(), w.data());
+  EXPECT_GT(s, m.loss_grad(p0.data(), x.data(), B, N, ws, plain.data()));  // every weight is >= 1
+  auto loss = [&](const Eigen::VectorXd& p) {
+    Cae<double>::Workspace v;
+    std::vector<double> g(p0.size(), 0.0);
+    return m.loss_grad(p.data(), x.data(), B, N, v, g.data(), w.data()) / double(N);
+  };
+  std::vector<double> p = p0;
+  auto r = check_gradient(loss, Eigen::Map<Eigen::VectorXd>(p.data(), long(p.size())),
+                          Eigen::Map<Eigen::VectorXd>(grad.data(), long(grad.size())), 1e-6, 300);
+  EXPECT_LT(r.max_rel_error, 1e-6) << "parameter " << r.worst << ": " << r.analytic << " vs " << r.numeric;
+}
+
 TEST(Runner, ThreadSplitSumsToTheSameGradient) {
   const CaeConfig c = tiny_config();
   Cae<float> m(c);
@@ -143,6 +168,7 @@ TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
   for (int threads : {1, 2}) {
     CaeCheckpoint a = fresh(c, 11, 3, 1e-3), b = fresh(c, 11, 3, 1e-3), r = fresh(c, 11, 3, 1e-3);
     a.augment_hue = b.augment_hue = r.augment_hue = 0.5;  // the augmentation is seeded too
+    a.object_weight = b.object_weight = r.object_weight = 2;  // and the weighted loss survives the file
     train_cae(a, d.images.data(), 20, 4, threads);
     train_cae(b, d.images.data(), 20, 4, threads);
     EXPECT_EQ(a.params, b.params) << threads << " thread(s)";
@@ -159,6 +185,10 @@ TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
   train_cae(other, d.images.data(), 20, 1, 1);
   train_cae(a, d.images.data(), 20, 1, 1);
   EXPECT_NE(other.params, a.params);
+  CaeCheckpoint weighted = fresh(c, 11, 3, 1e-3);
+  weighted.object_weight = 4;
+  train_cae(weighted, d.images.data(), 20, 1, 1);
+  EXPECT_NE(weighted.params, a.params) << "the object weight does not reach the gradient";
 }
 
 TEST(Training, LearningRateStepsAfterItsEpochAndSurvivesTheCheckpoint) {
@@ -213,6 +243,7 @@ TEST(Checkpoint, RoundTripKeepsEverything) {
   auto d = nntest::synthetic_dataset(1, 6, c.height, c.width);
   CaeCheckpoint ck = fresh(c, 9, 2, 2e-3);
   ck.dataset = "synthetic.h5";
+  ck.object_weight = 3;
   train_cae(ck, d.images.data(), 6, 2, 1);
   save_checkpoint(tmp("rt.h5"), ck);
   CaeCheckpoint b = load_checkpoint(tmp("rt.h5"));
@@ -224,6 +255,7 @@ TEST(Checkpoint, RoundTripKeepsEverything) {
   EXPECT_EQ(b.config.features, c.features);
   EXPECT_EQ(b.seed, 9u);
   EXPECT_EQ(b.lr, 2e-3);
+  EXPECT_EQ(b.object_weight, 3);
   EXPECT_EQ(b.dataset, "synthetic.h5");
   ASSERT_EQ(b.history.size(), 2u);
   EXPECT_EQ(b.history[1].train_loss, ck.history[1].train_loss);
@@ -328,4 +360,14 @@ TEST(Augment, HueRotationKeepsGreysAndTurnsSaturatedColours) {
   EXPECT_NEAR(q[8], 0.f, 1e-6);
   EXPECT_NEAR(q[9] + q[10] + q[11], px[9] + px[10] + px[11], 1e-5);  // the rotation keeps r + g + b
   EXPECT_NEAR(q[10], 0.9f, 1e-5);  // orange (r, g, b) -> (b, r, g)
+}
+
+TEST(Augment, ObjectWeightsCountToolsAndObjectsOnly) {
+  // grey, the table's beige (saturation 0.225), pure red, a half-saturated pixel (s = 0.35: w = 0.5)
+  std::vector<float> px = {0.5f, 0.5f, 0.5f, 0.8f, 0.74f, 0.62f, 1.f, 0.f, 0.f, 0.8f, 0.52f, 0.52f};
+  std::vector<float> w(px.size());
+  object_weights(px.data(), 4, 4.0, w.data());
+  const float expect[4] = {1.f, 1.f, 5.f, 3.f};
+  for (int i = 0; i < 4; ++i)
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(w[3 * i + ch], expect[i], 1e-5) << "pixel " << i;
 }

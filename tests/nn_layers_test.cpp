@@ -216,6 +216,24 @@ TEST(GradCheck, MeanSquaredError) {
   EXPECT_LT(res.max_rel_error, 1e-8);
 }
 
+TEST(GradCheck, WeightedMeanSquaredError) {
+  // L = (1/N) sum w (y - t)^2 with weights from 1 to 5, as the object-weighted loss gives them
+  const long n = 23, N = 46;
+  auto y0 = random_vec<double>(size_t(n), 72), t = random_vec<double>(size_t(n), 73), u = random_vec<double>(size_t(n), 74);
+  std::vector<double> w(static_cast<size_t>(n)), dy(static_cast<size_t>(n));
+  for (long i = 0; i < n; ++i) w[i] = 3.0 + 2.0 * u[i];  // random_vec is in [-1, 1]
+  auto weighted = [&](const double* y) {
+    double s = 0;
+    for (long i = 0; i < n; ++i) s += w[i] * (y[i] - t[i]) * (y[i] - t[i]);
+    return s;
+  };
+  const double sse = mse_backward(y0.data(), t.data(), n, N, dy.data(), w.data());
+  EXPECT_NEAR(sse, weighted(y0.data()), 1e-12);
+  auto loss = [&](const Eigen::VectorXd& y) { return weighted(y.data()) / double(N); };
+  auto res = check_gradient(loss, Eigen::Map<Eigen::VectorXd>(y0.data(), n), Eigen::Map<Eigen::VectorXd>(dy.data(), n));
+  EXPECT_LT(res.max_rel_error, 1e-8);
+}
+
 TEST(Layers, FloatMatchesDouble) {
   // The float instantiation (used for training) agrees with the double one to float precision.
   const PatchGeometry g{9, 7, 3, 4, 2, 1};

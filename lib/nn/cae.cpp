@@ -129,7 +129,8 @@ void Cae<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Workspace& ws
 }
 
 template <class Scalar>
-double Cae<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, long N, Workspace& ws, Scalar* grad) const {
+double Cae<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, long N, Workspace& ws, Scalar* grad,
+                              const Scalar* weight) const {
   const int L = num_layers();
   forward(p, x, B, ws, 0, L);
   long largest = 0;
@@ -137,8 +138,8 @@ double Cae<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, long N, W
   ws.grad_a.resize(size_t(largest));
   ws.grad_b.resize(size_t(largest));
   const long n_out = B * frame_size();
-  // dL/d(out_L) = 2 (y - x) / N
-  const double sse = mse_backward(ws.out[L - 1].data(), x, n_out, N, ws.grad_a.data());
+  // dL/d(out_L) = 2 w (y - x) / N
+  const double sse = mse_backward(ws.out[L - 1].data(), x, n_out, N, ws.grad_a.data(), weight);
   Scalar* g = ws.grad_a.data();      // dL/d(out_i)
   Scalar* gin = ws.grad_b.data();    // dL/d(in_i) = dL/d(out_{i-1})
   for (int i = L - 1; i >= 0; --i) {

@@ -68,7 +68,9 @@ class Cae {
   void forward(const Scalar* p, const Scalar* x, int B, Workspace& ws, int first, int last) const;
   // Auto-encoding loss of x (B, H, W, C) in [0, 1] against itself; N = element count of the whole
   // minibatch (see loss.hpp). Returns the sum of squared errors of these B frames; grad (P) += dL/dp.
-  double loss_grad(const Scalar* p, const Scalar* x, int B, long N, Workspace& ws, Scalar* grad) const;
+  // weight (B, H, W, C) or nullptr: the weighted loss of loss.hpp, and the weighted sum is returned.
+  double loss_grad(const Scalar* p, const Scalar* x, int B, long N, Workspace& ws, Scalar* grad,
+                   const Scalar* weight = nullptr) const;
   // features (B, F) of frames x (B, H, W, C) in [0, 1]
   void encode(const Scalar* p, const Scalar* x, int B, Workspace& ws, Scalar* features) const;
   // frames (B, H, W, C) in [0, 1] from features (B, F)

@@ -69,6 +69,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck) {
   h5::set_attr(t, "lr_step_factor", ck.lr_step_factor);
   h5::set_attr(t, "holdout", ck.holdout);
   h5::set_attr(t, "augment_hue", ck.augment_hue);
+  h5::set_attr(t, "object_weight", ck.object_weight);
   h5::set_attr(t, "frames", int64_t(ck.frames));
   h5::set_attr(t, "dataset", ck.dataset);
   h5::set_attr(t, "epochs_done", ck.epochs_done());
@@ -140,6 +141,7 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     ck.lr_step_factor = h5::has_attr(t, "lr_step_factor") ? h5::attr_double(t, "lr_step_factor") : 1.0;
     ck.holdout = h5::attr_double(t, "holdout");
     ck.augment_hue = h5::has_attr(t, "augment_hue") ? h5::attr_double(t, "augment_hue") : 0.0;
+    ck.object_weight = h5::has_attr(t, "object_weight") ? h5::attr_double(t, "object_weight") : 0.0;
     ck.frames = long(h5::attr_int(t, "frames"));
     ck.dataset = h5::attr_string(t, "dataset");
     ck.adam_step = long(h5::attr_int(t, "adam_step"));

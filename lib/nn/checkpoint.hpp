@@ -7,7 +7,7 @@
 //       conv   weight [Cout, k, k, Cin]    linear weight [out, in]    deconv weight [Cin, k, k, Cout]
 //       each group has attributes kind, activation, in_shape, out_shape (and kernel/stride/padding)
 //   /history/train_loss, /history/holdout_loss, /history/seconds   float64 [epochs]
-//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, holdout, augment_hue, frames, dataset, epochs_done, adam_step;
+//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, holdout, augment_hue, object_weight, frames, dataset, epochs_done, adam_step;
 //              datasets adam_m, adam_v float32 [parameters]
 #pragma once
 #include <cstdint>
@@ -22,7 +22,8 @@ inline constexpr const char* kCaeFormat = "cslens-cae";
 inline constexpr int kCaeVersion = 1;
 
 struct EpochRecord {
-  double train_loss = 0;    // mean MSE over the epoch's minibatches (frames in [0, 1])
+  double train_loss = 0;    // mean MSE over the epoch's minibatches (frames in [0, 1]; weighted when
+                            // object_weight > 0)
   double holdout_loss = 0;  // MSE over the held-out frames after the epoch (NaN when none)
   double seconds = 0;       // wall time of the epoch
 };
@@ -39,6 +40,7 @@ struct CaeCheckpoint {
   uint64_t seed = 1;
   double holdout = 0.05;           // fraction of frames held out
   double augment_hue = 0;          // probability that a training frame's hues are rotated (augment.hpp)
+  double object_weight = 0;        // lambda of the object-weighted loss (augment.hpp; 0: plain MSE)
   long frames = 0;                 // frames of the training dataset (checked on resume)
   std::string dataset;             // path it was trained on
   std::vector<EpochRecord> history;

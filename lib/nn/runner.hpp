@@ -19,7 +19,8 @@ class CaeRunner {
   int threads() const { return threads_; }
 
   // grad (P, resized) = dL/dp of the minibatch MSE of x (B, H, W, C); returns the sum of squared errors.
-  double loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad);
+  // weight (B, H, W, C) or nullptr: the weighted MSE of loss.hpp (and its weighted sum).
+  double loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight = nullptr);
   // Sum of squared reconstruction errors of x (n, H, W, C), in chunks of `chunk` frames per thread.
   double squared_error(const Scalar* p, const Scalar* x, long n, int chunk = 128);
   void encode(const Scalar* p, const Scalar* x, long n, Scalar* features, int chunk = 128);  // (n, F)

@@ -66,6 +66,8 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   }
   std::vector<float> grad(static_cast<size_t>(P));                           // (P)
   std::vector<float> x(size_t(ck.batch) * fs);                    // (B, H, W, C)
+  const bool weighted = ck.object_weight > 0 && ck.config.channels == 3;
+  std::vector<float> weight(weighted ? x.size() : 0);             // (B, H, W, C)
   std::vector<float> xh;                                          // (held, H, W, C)
   xh.resize(held.size() * fs);
   for (size_t i = 0; i < held.size(); ++i) frames_to_float(frames + held[i] * fs, fs, xh.data() + i * fs);
@@ -91,8 +93,9 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
           const double u = double(rng() >> 11) * 0x1.0p-53, angle = double(rng() >> 11) * 0x1.0p-53;
           if (u < ck.augment_hue) rotate_hue(x.data() + i * fs, fs / 3, 2 * M_PI * angle);
         }
+        if (weighted) object_weights(x.data() + i * fs, fs / 3, ck.object_weight, weight.data() + i * fs);
       }
-      const double s = runner.loss_grad(params.data(), x.data(), int(B), grad);
+      const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr);
       if (!std::isfinite(s) || !g.allFinite()) {
         result.status = TrainStatus::NonFiniteLoss;
         result.epoch = e + 1;

@@ -10,6 +10,9 @@
 //              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none)
 //   augment  : the j-th frame of epoch e gets its hues rotated (augment.hpp) with probability
 //              ck.augment_hue, angle uniform in [0, 2 pi), from mt19937_64(seed ^ (e << 32) ^ j)
+//   loss     : MSE; with ck.object_weight = lambda > 0 each value of the (augmented) frame weighs
+//              1 + lambda w(p), w the saturated-pixel blend of augment.hpp (tools and objects), so
+//              that the few pixels of the object, which carry the effect, count more than the table
 #pragma once
 #include <cstdint>
 #include <functional>
