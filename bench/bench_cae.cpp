@@ -5,8 +5,11 @@
 // and OPENBLAS_L2_SIZE unset, as its README asks) and prints both figures and their ratio.
 // --conv im2col runs every convolution on the im2col reference path (as CSLENS_NN_CONV=im2col);
 // the default, auto, runs the kernel-4 stride-2 layers with >= 8 channels on Winograd.
+// --object-weight L times train-cae's object-weighted loss instead: each minibatch's weights are
+// computed (augment.hpp) inside the timed epoch, as the trainer does; 0, the default, is plain MSE
+// as in the reference.
 //
-//   bench_cae --threads 2 --images 5184 --batch 64 [--conv auto|im2col] [--torch ../shared/bench/torch_cae.py]
+//   bench_cae --threads 2 --images 5184 --batch 64 [--conv auto|im2col] [--object-weight L] [--torch ../shared/bench/torch_cae.py]
 //             [--python /usr/bin/python3]
 #include <chrono>
 #include <ctime>
@@ -17,6 +20,7 @@
 #include <string>
 
 #include "core/optim.hpp"
+#include "nn/augment.hpp"
 #include "nn/cae.hpp"
 #include "nn/conv2d.hpp"
 #include "nn/deconv2d.hpp"
@@ -28,6 +32,7 @@ using namespace cslens::nn;
 int main(int argc, char** argv) {
   int threads = 2, images = 5184, batch = 64;
   bool json_only = false;
+  double object_weight = 0;
   std::string torch, python = "/usr/bin/python3", conv = "auto";
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() { return i + 1 < argc ? std::atoi(argv[++i]) : 0; };
@@ -38,14 +43,15 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--torch") && i + 1 < argc) torch = argv[++i];
     else if (!std::strcmp(argv[i], "--python") && i + 1 < argc) python = argv[++i];
     else if (!std::strcmp(argv[i], "--conv") && i + 1 < argc) conv = argv[++i];
+    else if (!std::strcmp(argv[i], "--object-weight") && i + 1 < argc) object_weight = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only] [--conv auto|im2col] "
+      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only] [--conv auto|im2col] [--object-weight L] "
                            "[--torch SCRIPT] [--python PYTHON]\n");
       return 2;
     }
   }
-  if (threads < 1 || images < 1 || batch < 1) {
-    std::fprintf(stderr, "bench_cae: --threads, --images and --batch must be positive\n");
+  if (threads < 1 || images < 1 || batch < 1 || !(object_weight >= 0)) {
+    std::fprintf(stderr, "bench_cae: --threads, --images and --batch must be positive, --object-weight >= 0\n");
     return 2;
   }
   if (conv != "auto" && conv != "im2col") {
@@ -70,10 +76,12 @@ int main(int argc, char** argv) {
   std::uniform_real_distribution<float> u(0.f, 1.f);
   for (auto& v : X) v = u(rng);
   Adam<float> adam;
+  std::vector<float> weight(object_weight > 0 ? size_t(batch) * fs : 0);  // (B, H, W, C)
   auto epoch = [&](long n) {
     for (long i = 0; i < n; i += batch) {
       const int B = int(std::min<long>(batch, n - i));
-      runner.loss_grad(p.data(), X.data() + i * fs, B, grad);
+      if (object_weight > 0) object_weights(X.data() + i * fs, B * fs / 3, object_weight, weight.data());
+      runner.loss_grad(p.data(), X.data() + i * fs, B, grad, object_weight > 0 ? weight.data() : nullptr);
       adam.step(p, Eigen::Map<const Eigen::VectorXf>(grad.data(), p.size()));
     }
   };
@@ -93,8 +101,9 @@ int main(int argc, char** argv) {
   runner.encode(p.data(), X.data(), images, f.data());
   const double de = std::chrono::duration<double>(clock::now() - t0).count();
   if (!json_only)
-    std::printf("cslens, %d thread(s), conv %s (%d layers on Winograd): %.2f s/epoch, %.0f images/s training, "
-                "%.0f images/s encoding\n", threads, conv.c_str(), winograd_layers, dt, images / dt, images / de);
+    std::printf("cslens, %d thread(s), conv %s (%d layers on Winograd), object weight %g: %.2f s/epoch, %.0f images/s "
+                "training, %.0f images/s encoding\n", threads, conv.c_str(), winograd_layers, object_weight, dt, images / dt,
+                images / de);
   double torch_ips = 0;
   if (!torch.empty()) {
     const std::string cmd = "env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE " + python + " " + torch + " --threads " +
@@ -117,10 +126,10 @@ int main(int argc, char** argv) {
                   images / dt / torch_ips);
   }
   std::printf("{\"impl\": \"cslens\", \"threads\": %d, \"images\": %d, \"batch\": %d, \"parameters\": %ld, "
-              "\"conv\": \"%s\", \"winograd_layers\": %d, "
+              "\"conv\": \"%s\", \"winograd_layers\": %d, \"object_weight\": %g, "
               "\"seconds_per_epoch\": %.4f, \"cpu_seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, "
               "\"encode_images_per_second\": %.2f",
-              threads, images, batch, model.num_params(), conv.c_str(), winograd_layers, dt, dcpu, images / dt,
+              threads, images, batch, model.num_params(), conv.c_str(), winograd_layers, object_weight, dt, dcpu, images / dt,
               images / de);
   if (torch_ips > 0)
     std::printf(", \"pytorch_images_per_second\": %.2f, \"ratio\": %.3f", torch_ips, images / dt / torch_ips);

@@ -20,7 +20,7 @@ struct SimulateOptions {
   std::string config;
   std::string preview;
   std::string format = "hdf5";
-  int threads = 0, play = 72, play_stride = 4;
+  int threads = 0, play = 108, play_stride = 4;
   long seed = -1;
   bool quiet = false;
 };

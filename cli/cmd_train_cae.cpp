@@ -22,7 +22,7 @@ struct TrainCaeOptions {
   std::vector<std::string> extra;  // more frames, e.g. play.h5
   int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
-  double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 0;
+  double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };

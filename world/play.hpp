@@ -23,7 +23,7 @@
 namespace cslens::world {
 
 struct PlaySpec {
-  int episodes = 72;
+  int episodes = 108;
   int frame_stride = 4;
   uint64_t seed = 0;
 };
