@@ -37,14 +37,13 @@ void CaeRunner<Scalar>::run(long n, const Fn& fn) {
 
 template <class Scalar>
 double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight) {
-  const long P = model_.num_params(), N = long(B) * model_.frame_size();
+  const long P = model_.num_params(), fs = model_.frame_size(), N = long(B) * fs;
   const int T = std::min(threads_, B);
   std::vector<double> sse(T, 0.0);
   grad.resize(size_t(P));
   run(B, [&](int t, long b0, long b1) {
     Vec& g = t == 0 ? grad : grads_[t];
     g.assign(size_t(P), Scalar(0));
-    const long fs = model_.frame_size();
     sse[t] = model_.loss_grad(p, x + b0 * fs, int(b1 - b0), N, ws_[t], g.data(), weight ? weight + b0 * fs : nullptr);
   });
   // dL/dp = sum over thread parts in thread order; each thread adds up one slice of the
