@@ -42,6 +42,7 @@ add_subdirectory(render)
 add_subdirectory(world)
 add_subdirectory(analysis)
 add_subdirectory(figures)
+add_subdirectory(verdict)
 add_subdirectory(notebooks-export)
 add_subdirectory(cli)
 

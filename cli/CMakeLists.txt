@@ -20,9 +20,13 @@ add_executable(cslens
   cmd_decode.cpp
   cmd_figures.cpp
   cmd_frames.cpp
+  cmd_verdict.cpp
+  cmd_sweep.cpp
+  text_output.cpp
+  child_process.cpp
 )
 target_link_libraries(cslens PRIVATE cslens_core cslens_analysis cslens_world cslens_render CLI11::CLI11 cslens_warnings)
 target_link_libraries(cslens PRIVATE cslens_mtrnn)
 target_link_libraries(cslens PRIVATE cslens_nn OpenCV::imgcodecs OpenCV::imgproc)
-target_link_libraries(cslens PRIVATE cslens_figures)
+target_link_libraries(cslens PRIVATE cslens_figures cslens_verdict)
 install(TARGETS cslens RUNTIME DESTINATION bin)

@@ -80,8 +80,21 @@ void run(const ExecuteOptions& o) {
         if (tool.empty()) tool = c.eval_tool.name;
         if (object.empty()) object = e.object;
       }
+    // A sequence named after a recorded task ("unknown rake/box X/pull low", as recognize --targets
+    // recorded names them) is played with that task's tool and object.
+    const size_t s1 = m.names[b].find('/'), s2 = s1 == std::string::npos ? s1 : m.names[b].find('/', s1 + 1);
+    if ((tool.empty() || object.empty()) && s2 != std::string::npos) {
+      const std::string t = m.names[b].substr(0, s1), obj = m.names[b].substr(s1 + 1, s2 - s1 - 1);
+      try {
+        c.tool(t), c.object(obj);
+        if (tool.empty()) tool = t;
+        if (object.empty()) object = obj;
+      } catch (const std::exception&) {
+      }
+    }
     if (tool.empty() || object.empty())
-      throw std::invalid_argument("sequence '" + m.names[b] + "' is not an experiment of the world config: give --tool and --object");
+      throw std::invalid_argument("sequence '" + m.names[b] + "' is neither an experiment of the world config nor a task "
+                                  "'tool/object/action' of its tools and objects: give --tool and --object");
     std::vector<world::Joints> frames(m.T);
     for (int t = 0; t < m.T; ++t)
       for (int j = 0; j < 6; ++j) frames[t][j] = m.joints[(size_t(b) * m.T + t) * 6 + j];

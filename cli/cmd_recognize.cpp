@@ -18,12 +18,13 @@ namespace {
 
 struct RecognizeOptions {
   std::string model, eval, out;
+  std::string targets = "experiments";  // or "recorded": every evaluation sequence to its own final frame
   mtrnn::RecognitionConfig cfg;
   bool quiet = false, json = false;
 };
 
-void write_recognized(const RecognizeOptions& o, const mtrnn::TrainingData& ev, const mtrnn::RecognitionResult& r,
-                      const mtrnn::Generated& g, const mtrnn::MatR<float>& io0) {
+void write_recognized(const RecognizeOptions& o, const std::vector<std::string>& names, const std::vector<int>& sequence,
+                      const mtrnn::RecognitionResult& r, const mtrnn::Generated& g, const mtrnn::MatR<float>& io0) {
   ensure_parent_dir(o.out);
   AtomicFile af(o.out);
   {
@@ -33,8 +34,8 @@ void write_recognized(const RecognizeOptions& o, const mtrnn::TrainingData& ev, 
     h5::write<double>(f, "cs0", r.cs0.data(), {E, Cs});
     h5::write<double>(f, "loss", r.loss.data(), {E});
     h5::write<double>(f, "prior", r.prior.data(), {E});
-    h5::write_strings(f, "experiments/name", ev.experiment_name);
-    std::vector<int32_t> seq(ev.experiment_sequence.begin(), ev.experiment_sequence.end());
+    h5::write_strings(f, "experiments/name", names);
+    std::vector<int32_t> seq(sequence.begin(), sequence.end());
     h5::write<int32_t>(f, "experiments/sequence", seq.data(), {E});
     mtrnn::MatR<double> io0d = io0.cast<double>();
     h5::write<double>(f, "io0", io0d.data(), {E, hsize_t(io0.cols())});
@@ -53,6 +54,7 @@ void write_recognized(const RecognizeOptions& o, const mtrnn::TrainingData& ev, 
     h5::set_attr(f, "prior_weight", o.cfg.prior);
     h5::set_attr(f, "prior_sigma", r.sigma);
     h5::set_attr(f, "steps", int64_t(g.T));
+    h5::set_attr(f, "targets", o.targets);
   }
   af.commit();
 }
@@ -61,8 +63,18 @@ void run(const RecognizeOptions& o) {
   const mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.model);
   // The evaluation set is scaled with the model's (training-set) bounds.
   const mtrnn::TrainingData ev = mtrnn::read_training_data(o.eval, &ck.norm);
-  const long E = long(ev.experiment_name.size());
-  if (E == 0) throw std::runtime_error(o.eval + " has no /experiments: nothing to recognise");
+  // The targets: the experiments (initial state and goal image), or every recorded evaluation
+  // sequence from its first frame to its own recorded final frame (the detection grid).
+  const bool recorded = o.targets == "recorded";
+  std::vector<std::string> names = recorded ? ev.labels.name : ev.experiment_name;
+  std::vector<int> sequence = ev.experiment_sequence;
+  if (recorded) {
+    sequence.clear();
+    for (int n = 0; n < ev.N; ++n) sequence.push_back(n);
+  }
+  const long E = long(names.size());
+  if (E == 0)
+    throw std::runtime_error(o.eval + (recorded ? " has no sequences" : " has no /experiments") + ": nothing to recognise");
   if (ev.F + ev.D != ck.arch.n_io || ev.F != ck.arch.n_image)
     throw std::runtime_error(o.eval + " has " + std::to_string(ev.F) + " features + " + std::to_string(ev.D) +
                              " joints, the model " + o.model + " expects " + std::to_string(ck.arch.n_image) + " + " +
@@ -71,9 +83,10 @@ void run(const RecognizeOptions& o) {
   mtrnn::RecognitionTask task;
   task.T = ck.T;
   task.io0.resize(E, ck.arch.n_io);
-  for (long e = 0; e < E; ++e) task.io0.row(e) = frame0.row(ev.experiment_sequence[e]);
+  for (long e = 0; e < E; ++e) task.io0.row(e) = frame0.row(sequence[e]);
   task.first = task.io0;  // the paper gives only the initial and the final state
-  task.goal = ev.goal_scaled();
+  if (recorded) task.goal = ev.io_frame(ev.T - 1).leftCols(ev.F);  // (E, F) the recorded final frames
+  else task.goal = ev.goal_scaled();
   Progress bar("recognize", o.cfg.iterations, !o.quiet);
   char status[64];
   auto t0 = std::chrono::steady_clock::now();
@@ -84,8 +97,8 @@ void run(const RecognizeOptions& o) {
       });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish();
-  const mtrnn::Generated g = mtrnn::generate_unscaled(ck, r.cs0, task.io0.cast<double>(), ck.T, ev.experiment_name);
-  write_recognized(o, ev, r, g, task.io0);
+  const mtrnn::Generated g = mtrnn::generate_unscaled(ck, r.cs0, task.io0.cast<double>(), ck.T, names);
+  write_recognized(o, names, sequence, r, g, task.io0);
   // Nearest trained Cs(0) for each recognised one: a first reading of what was detected.
   // Distances also relative to the trained points' spacing (median nearest-neighbour distance), so
   // models whose Cs(0) spaces differ in scale compare.
@@ -96,12 +109,12 @@ void run(const RecognizeOptions& o) {
     Eigen::Index k = 0;
     const double d = (trained.rowwise() - r.cs0.row(e)).rowwise().norm().minCoeff(&k);
     const std::string nearest = ck.labels.name.empty() ? std::to_string(k) : ck.labels.name[k];
-    rows.push_back({{"experiment", ev.experiment_name[e]}, {"loss", r.loss[e]}, {"prior", r.prior[e]},
+    rows.push_back({{"experiment", names[e]}, {"loss", r.loss[e]}, {"prior", r.prior[e]},
                     {"best_restart", r.best_restart[e]}, {"nearest_trained", nearest}, {"distance", d},
                     {"distance_relative", d / spacing}});
     if (!o.json)
       std::printf("%-6s error %.5g (restart %d)  nearest trained Cs(0): %s (distance %.3f = %.2f x the trained spacing)\n",
-                  ev.experiment_name[e].c_str(), r.loss[e], r.best_restart[e], nearest.c_str(), d, d / spacing);
+                  names[e].c_str(), r.loss[e], r.best_restart[e], nearest.c_str(), d, d / spacing);
   }
   if (o.json)
     std::printf("%s\n", nlohmann::json({{"out", o.out}, {"seconds", seconds}, {"restarts", r.restart_loss.cols()},
@@ -130,6 +143,11 @@ void add_recognize(CLI::App& app) {
   c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();
   c->add_option("--eval", o->eval, "evaluation features file with /experiments (cslens encode --bounds)")->required();
   c->add_option("--out", o->out, "recognized.h5 to write")->required();
+  c->add_option("--targets", o->targets,
+                "experiments: each experiment's goal image; recorded: every evaluation sequence to its own "
+                "recorded final frame (the detection grid of cslens verdict)")
+      ->check(CLI::IsMember({"experiments", "recorded"}))
+      ->capture_default_str();
   c->add_option("--iterations", o->cfg.iterations, "Adam steps on Cs(0) (paper: 150000)")->capture_default_str();
   c->add_option("--lr", o->cfg.lr, "Adam step size on Cs(0)")->capture_default_str();
   c->add_option("--lr-end", o->cfg.lr_end, "final step size as a fraction of --lr (half-cosine decay)")

@@ -1,10 +1,6 @@
 // cslens reproduce: the paper end to end in one run directory. Each stage is the documented
 // command, run as a child process and printed first, so any stage can be rerun by hand; a stage
 // whose output exists is skipped (the run resumes) unless --force.
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -13,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "child_process.hpp"
 #include "commands.hpp"
 
 namespace cslens::cli {
@@ -27,6 +24,7 @@ struct ReproduceOptions {
   bool force = false;
   int cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0;  // 0: the command's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
+  std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
 };
 
@@ -36,34 +34,6 @@ struct Stage {
   std::string output;             // the file whose presence means the stage is done
   std::string stdout_to;          // optional: capture the stage's stdout in this file
 };
-
-std::string quoted(const std::string& a) {
-  return a.find_first_of(" \"'") == std::string::npos ? a : "\"" + a + "\"";
-}
-
-// Runs this same executable with `args`; returns the exit status.
-int run_child(const std::vector<std::string>& args, const std::string& stdout_to) {
-  std::fflush(stdout);
-  std::fflush(stderr);
-  pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("cannot start a child process");
-  if (pid == 0) {
-    if (!stdout_to.empty()) {
-      int fd = ::open(stdout_to.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) { dup2(fd, 1); close(fd); }
-    }
-    std::vector<char*> argv;
-    std::string self = "/proc/self/exe";
-    argv.push_back(const_cast<char*>("cslens"));
-    for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(self.c_str(), argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
 
 void run(const ReproduceOptions& o) {
   namespace fs = std::filesystem;
@@ -90,29 +60,37 @@ void run(const ReproduceOptions& o) {
   {
     Stage s{"train-mtrnn", {"train-mtrnn", "--features", d + "/features.h5", "--out", d + "/model.h5", "--seed", seed, "--resume"}, d + "/model.h5", ""};
     if (o.mtrnn_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.mtrnn_iterations)); }
+    if (!o.io0_noise.empty()) { s.args.push_back("--io0-noise"); s.args.push_back(o.io0_noise); }
     stages.push_back(s);
   }
-  {
-    Stage s{"recognize", {"recognize", "--model", d + "/model.h5", "--eval", d + "/eval_features.h5", "--out", d + "/recognized.h5"}, d + "/recognized.h5", ""};
+  // recognize: the experiments from their goal images; recognize-grid: every recorded evaluation
+  // task from its own final frame (the detection grid of the verdict).
+  for (const bool grid : {false, true}) {
+    const std::string out = d + (grid ? "/recognized_grid.h5" : "/recognized.h5");
+    Stage s{grid ? "recognize-grid" : "recognize", {"recognize", "--model", d + "/model.h5", "--eval", d + "/eval_features.h5", "--out", out}, out, ""};
+    if (grid) { s.args.push_back("--targets"); s.args.push_back("recorded"); }
     if (o.recognition_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.recognition_iterations)); }
+    if (!o.prior.empty()) { s.args.push_back("--prior"); s.args.push_back(o.prior); }
+    if (!o.prior_sigma.empty()) { s.args.push_back("--prior-sigma"); s.args.push_back(o.prior_sigma); }
     stages.push_back(s);
   }
   stages.push_back({"generate", {"generate", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--out", d + "/generated.h5"}, d + "/generated.h5", ""});
   stages.push_back({"generate-training", {"generate", "--model", d + "/model.h5", "--features", d + "/features.h5", "--out", d + "/generated_training.h5"}, d + "/generated_training.h5", ""});
-  {
-    Stage s{"execute", {"execute", "--generated", d + "/recognized.h5", "--out", d + "/executed.h5"}, d + "/executed.h5", ""};
+  for (const bool grid : {false, true}) {
+    const std::string in = d + (grid ? "/recognized_grid.h5" : "/recognized.h5"), out = d + (grid ? "/executed_grid.h5" : "/executed.h5");
+    Stage s{grid ? "execute-grid" : "execute", {"execute", "--generated", in, "--out", out}, out, ""};
     if (!o.config.empty()) { s.args.push_back("--config"); s.args.push_back(o.config); }
     stages.push_back(s);
   }
   stages.push_back({"report", {"report", "--model", d + "/model.h5", "--purity", "--json-out", d + "/report.json"}, d + "/report.json", d + "/report.md"});
   stages.push_back({"place", {"place", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--json"}, d + "/placement.json", d + "/placement.json"});
+  stages.push_back({"verdict", {"verdict", "--run", d, "--threads", threads}, d + "/verdict.json", ""});
   stages.push_back({"figures", {"figures", "--run", d, "--out", d + "/figures"}, d + "/figures/README.md", ""});
 
   auto t_all = std::chrono::steady_clock::now();
   for (const auto& s : stages) {
     if (std::find(o.skip.begin(), o.skip.end(), s.name) != o.skip.end()) continue;
-    std::string line = "$ cslens";
-    for (auto& a : s.args) line += " " + quoted(a);
+    std::string line = "$ " + command_line(s.args);
     if (!s.stdout_to.empty()) line += " > " + s.stdout_to;
     if (!o.force && fs::exists(s.output)) {
       std::printf("[%s] %s exists: skipped (--force to redo)\n", s.name.c_str(), s.output.c_str());
@@ -126,6 +104,9 @@ void run(const ReproduceOptions& o) {
       if (!s.stdout_to.empty()) std::remove(s.stdout_to.c_str());
       throw std::runtime_error("stage " + s.name + " failed (exit " + std::to_string(rc) + "); fix it and rerun the same "
                                "cslens reproduce: finished stages are kept");
+    }
+    if (s.name == "verdict") {  // the one-line-per-experiment summary
+      std::printf("[verdict] written to %s/verdict.md\n", d.c_str());
     }
     if (!s.stdout_to.empty() && s.name == "report") {  // show the table the report wrote
       std::FILE* f = std::fopen(s.stdout_to.c_str(), "r");
@@ -154,6 +135,9 @@ void add_reproduce(CLI::App& app) {
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
   c->add_option("--recognition-iterations", o->recognition_iterations, "recognition iterations (default: recognize's)");
+  c->add_option("--prior", o->prior, "recognition prior weight (default: recognize's; 0: eq. (7) alone, the paper's)");
+  c->add_option("--prior-sigma", o->prior_sigma, "recognition prior width (default: recognize's)");
+  c->add_option("--io0-noise", o->io0_noise, "noise on IO(0) in MTRNN training (default: train-mtrnn's; 0: none, the paper's)");
   c->add_option("--skip", o->skip, "stages to skip (repeatable), e.g. figures");
   c->add_flag("--force", o->force, "redo stages whose output exists");
   c->callback([o] { run(*o); });

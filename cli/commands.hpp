@@ -21,6 +21,8 @@ void add_encode(CLI::App& app);     // CAE: cmd_encode.cpp
 void add_decode(CLI::App& app);     // CAE: cmd_decode.cpp
 void add_figures(CLI::App& app);    // figures: cmd_figures.cpp
 void add_frames(CLI::App& app);     // figures: cmd_frames.cpp
+void add_verdict(CLI::App& app);    // verdict: cmd_verdict.cpp
+void add_sweep(CLI::App& app);      // seeds: cmd_sweep.cpp
 
 
 }  // namespace cslens::cli

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   cslens::cli::add_decode(app);
   cslens::cli::add_figures(app);
   cslens::cli::add_frames(app);
+  cslens::cli::add_verdict(app);
+  cslens::cli::add_sweep(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

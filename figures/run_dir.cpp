@@ -31,6 +31,12 @@ std::string command_for(const std::string& file, const std::string& d) {
       {"model.h5", "cslens train-mtrnn --features " + d + "/features.h5 --out " + d + "/model.h5"},
       {"recognized.h5", "cslens recognize --model " + d + "/model.h5 --eval " + d + "/eval_features.h5 --out " + d +
                             "/recognized.h5"},
+      {"recognized_grid.h5", "cslens recognize --targets recorded --model " + d + "/model.h5 --eval " + d +
+                                 "/eval_features.h5 --out " + d + "/recognized_grid.h5"},
+      {"executed.h5", "cslens execute --generated " + d + "/recognized.h5 --out " + d + "/executed.h5"},
+      {"executed_grid.h5", "cslens execute --generated " + d + "/recognized_grid.h5 --out " + d + "/executed_grid.h5"},
+      {"verdict.json", "cslens verdict --run " + d},
+      {"report.json", "cslens report --model " + d + "/model.h5 --purity --json-out " + d + "/report.json"},
       {"generated.h5", "cslens generate --model " + d + "/model.h5 --recognized " + d + "/recognized.h5 --cae " + d +
                            "/cae.h5 --out " + d + "/generated.h5"},
   };

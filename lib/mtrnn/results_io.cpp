@@ -4,6 +4,9 @@
 #include "core/h5.hpp"
 #include "mtrnn/session.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 namespace cslens::mtrnn {
 
 Generated generate_unscaled(const Checkpoint& ck, const MatR<double>& cs0, const MatR<double>& io0, int T,
@@ -54,6 +57,40 @@ void write_generated(const std::string& path, const Generated& g, const std::str
     h5::set_attr(f, "steps", int64_t(g.T));
   }
   af.commit();
+}
+
+Recognized read_recognized(const std::string& path) {
+  H5::H5File f = h5::open_read(path);
+  h5::check_format(f, path, kRecognitionFormat, 1);
+  Recognized r;
+  h5::Shape cs, fs, js;
+  std::vector<double> c = h5::read<double>(f, "cs0", &cs);
+  if (cs.size() != 2) throw std::runtime_error(path + ": /cs0 has shape " + h5::shape_str(cs) + ", expected [E, Cs]");
+  const long E = long(cs[0]);
+  r.cs0 = Eigen::Map<MatR<double>>(c.data(), E, long(cs[1]));
+  for (double v : c)
+    if (!std::isfinite(v)) throw std::runtime_error(path + ": /cs0 holds NaN or infinite values");
+  r.names = h5::read_strings(f, "experiments/name");
+  std::vector<int32_t> seq = h5::read<int32_t>(f, "experiments/sequence");
+  r.sequence.assign(seq.begin(), seq.end());
+  r.loss = h5::read<double>(f, "loss");
+  r.prior = h5::exists(f, "prior") ? h5::read<double>(f, "prior") : std::vector<double>(E, 0.0);
+  r.features = h5::read<float>(f, "generated/features", &fs);
+  r.joints = h5::read<float>(f, "generated/joints", &js);
+  if (long(r.names.size()) != E || long(r.sequence.size()) != E || long(r.loss.size()) != E ||
+      long(r.prior.size()) != E)
+    throw std::runtime_error(path + ": /experiments/name, /experiments/sequence, /loss and /prior must have " +
+                             std::to_string(E) + " rows like /cs0");
+  if (fs.size() != 3 || js.size() != 3 || long(fs[0]) != E || long(js[0]) != E || fs[1] != js[1] || fs[1] < 2)
+    throw std::runtime_error(path + ": /generated/features " + h5::shape_str(fs) + " and /generated/joints " +
+                             h5::shape_str(js) + " must be [E, T, F] and [E, T, D] with E = " + std::to_string(E));
+  r.T = int(fs[1]);
+  r.F = int(fs[2]);
+  r.D = int(js[2]);
+  if (h5::has_attr(f, "prior_weight")) r.prior_weight = h5::attr_double(f, "prior_weight");
+  if (h5::has_attr(f, "prior_sigma")) r.prior_sigma = h5::attr_double(f, "prior_sigma");
+  r.targets = h5::has_attr(f, "targets") ? h5::attr_string(f, "targets") : "experiments";
+  return r;
 }
 
 }  // namespace cslens::mtrnn

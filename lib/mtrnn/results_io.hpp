@@ -41,4 +41,19 @@ Generated generate_unscaled(const Checkpoint& ck, const MatR<double>& cs0, const
 
 void write_generated(const std::string& path, const Generated& g, const std::string& model, const std::string& cae);
 
+// recognized.h5 as the verdict and the exports read it: names, sequences, Cs(0), errors and the
+// generated sequence. Throws std::runtime_error naming the file and the field or shape that is wrong.
+struct Recognized {
+  std::vector<std::string> names;  // (E)
+  std::vector<int> sequence;       // (E) evaluation sequence giving IO(0)
+  MatR<double> cs0;                // (E, Cs)
+  std::vector<double> loss, prior; // (E) eq. (7) error, prior term
+  int T = 0, F = 0, D = 0;
+  std::vector<float> features;     // (E, T, F) raw CAE code
+  std::vector<float> joints;       // (E, T, D) radians
+  double prior_weight = 0, prior_sigma = 0;
+  std::string targets;             // "experiments" or "recorded" (the detection grid)
+};
+Recognized read_recognized(const std::string& path);
+
 }  // namespace cslens::mtrnn
