@@ -46,3 +46,4 @@ cslens_test(test_render_overlay SOURCES render_overlay_test.cpp LIBS cslens_figu
 cslens_test(test_figures SOURCES figures_test.cpp LIBS cslens_figures)
 cslens_test(test_reproduce SOURCES reproduce_test.cpp LIBS cslens_core LABEL slow)
 cslens_test(test_verdict SOURCES verdict_test.cpp LIBS cslens_verdict)
+cslens_test(test_verdict_cli SOURCES verdict_cli_test.cpp LIBS cslens_core LABEL slow)

@@ -106,12 +106,15 @@ Dataset read_dataset(const std::string& path) {
       d.experiment_name = h5::read_strings(f, "experiments/name");
       d.experiment_sequence = h5::read<int32_t>(f, "experiments/sequence");
       d.goal_images = h5::read<uint8_t>(f, "experiments/goal", &s);
+      // Table II is optional: without it the verdict judges every sequence by the generalised rule.
+      if (h5::exists(f, "experiments/expected/experiment")) {
       auto ex = h5::read_strings(f, "experiments/expected/experiment");
       auto tl = h5::read_strings(f, "experiments/expected/tool");
       auto ob = h5::read_strings(f, "experiments/expected/object");
       auto ac = h5::read_strings(f, "experiments/expected/action");
       auto ef = h5::read_strings(f, "experiments/expected/effect");
       for (size_t i = 0; i < ex.size(); ++i) d.expected.push_back({ex[i], tl.at(i), ob.at(i), ac.at(i), ef.at(i)});
+      }
     }
     d.validate();
   } catch (const std::exception& e) {
