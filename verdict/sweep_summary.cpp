@@ -44,6 +44,8 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
   std::map<std::string, std::map<std::string, std::map<std::string, int>>> confusion;  // factor -> truth -> detected
   std::map<std::string, std::vector<double>> latent;
   std::map<std::string, std::vector<double>> metrics;
+  std::map<std::string, std::vector<double>> agreement;  // evidence kind -> per sequence-seed share
+  std::map<std::string, int> spoke;                      // evidence kind -> sequence-seeds where it decided something
   for (const auto& s : seeds) {
     out["seeds"].push_back(s.seed);
     for (const auto& q : s.verdict.at("sequences")) {
@@ -57,6 +59,10 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
       t.per_seed.push_back(ok);
       t.effect += q.at("effect_reproduced").get<bool>();
       t.dist.push_back(q.at("distance_relative").get<double>());
+      for (const auto& [kind, a] : q.at("agreement").items()) {
+        spoke[kind] += 0;
+        if (a.is_number()) agreement[kind].push_back(a), spoke[kind]++;
+      }
       const auto& d = q.at("detected");
       auto label = [&](const char* f) { return d.at(f).at("label").is_null() ? d.at(f).at("status").get<std::string>() : d.at(f).at("label").get<std::string>(); };
       t.tool_action += label("tool") == q.at("tool_in_hand").get<std::string>() && label("action") == q.at("performed_action").get<std::string>();
@@ -98,6 +104,14 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
                    {"grid_sequence_seeds", grid_n}, {"grid_satisfied", grid_ok}, {"grid_tool_action_correct", grid_ta},
                    {"grid_tool_action_wilson95", {wg.lo, wg.hi}}};
   out["confusion"] = confusion;
+  nlohmann::json aj = nlohmann::json::object();
+  for (const auto& [kind, n] : spoke) {
+    const auto& v = agreement[kind];
+    double mean = 0;
+    for (double x : v) mean += x;
+    aj[kind] = {{"decided_in", n}, {"mean_agreement", v.empty() ? nlohmann::json() : nlohmann::json(mean / v.size())}};
+  }
+  out["evidence_agreement"] = aj;
   nlohmann::json lj = nlohmann::json::object(), mj = nlohmann::json::object();
   for (const auto& [k, v] : latent) lj[k] = stats(v);
   for (const auto& [k, v] : metrics) mj[k] = stats(v);
@@ -131,6 +145,13 @@ std::string summary_markdown(const nlohmann::json& s) {
                   q["seeds"].get<int>(), q["wilson95"][0].get<double>(), q["wilson95"][1].get<double>(),
                   q["effect_reproduced"].get<int>(), q["tool_action_correct"].get<int>(), d["mean"].get<double>(),
                   d["min"].get<double>(), d["max"].get<double>());
+    o << buf;
+  }
+  o << "\n## Evidence kinds: how often each decided something, and its agreement with the combined detection\n\n"
+       "| evidence | sequence-seeds with a decided reading | mean share of its readings equal to the detection |\n|---|---|---|\n";
+  for (const auto& [kind, a] : s["evidence_agreement"].items()) {
+    std::snprintf(buf, sizeof buf, "| %s | %d | %s |\n", kind.c_str(), a["decided_in"].get<int>(),
+                  a["mean_agreement"].is_null() ? "–" : std::to_string(a["mean_agreement"].get<double>()).substr(0, 4).c_str());
     o << buf;
   }
   if (!s["confusion"].empty()) {
