@@ -20,7 +20,7 @@ struct RecognizeOptions {
   std::string model, eval, out;
   std::string targets = "experiments";  // or "recorded": every evaluation sequence to its own final frame
   mtrnn::RecognitionConfig cfg;
-  bool quiet = false, json = false;
+  bool quiet = false, json = false, leave_one_out = false;
 };
 
 void write_recognized(const RecognizeOptions& o, const std::vector<std::string>& names, const std::vector<int>& sequence,
@@ -55,6 +55,7 @@ void write_recognized(const RecognizeOptions& o, const std::vector<std::string>&
     h5::set_attr(f, "prior_sigma", r.sigma);
     h5::set_attr(f, "steps", int64_t(g.T));
     h5::set_attr(f, "targets", o.targets);
+    h5::set_attr(f, "leave_one_out", int64_t(o.leave_one_out));
   }
   af.commit();
 }
@@ -87,6 +88,13 @@ void run(const RecognizeOptions& o) {
   task.first = task.io0;  // the paper gives only the initial and the final state
   if (recorded) task.goal = ev.io_frame(ev.T - 1).leftCols(ev.F);  // (E, F) the recorded final frames
   else task.goal = ev.goal_scaled();
+  if (o.leave_one_out) {
+    // Validation on the training tasks: each is recognised without its own trained Cs(0).
+    if (!recorded || ev.labels.name != ck.labels.name)
+      throw std::invalid_argument("--leave-one-out needs --targets recorded and --eval the model's own training features "
+                                  "(the sequences of " + o.model + ")");
+    for (long e = 0; e < E; ++e) task.exclude.push_back(int(e));
+  }
   Progress bar("recognize", o.cfg.iterations, !o.quiet);
   char status[64];
   auto t0 = std::chrono::steady_clock::now();
@@ -148,6 +156,9 @@ void add_recognize(CLI::App& app) {
                 "recorded final frame (the detection grid of cslens verdict)")
       ->check(CLI::IsMember({"experiments", "recorded"}))
       ->capture_default_str();
+  c->add_flag("--leave-one-out", o->leave_one_out,
+             "with --targets recorded on the model's own training features: recognise each task without its "
+             "own trained Cs(0) among the starts and the prior's points (validation data for choosing settings)");
   c->add_option("--iterations", o->cfg.iterations, "Adam steps on Cs(0) (paper: 150000)")->capture_default_str();
   c->add_option("--lr", o->cfg.lr, "Adam step size on Cs(0)")->capture_default_str();
   c->add_option("--lr-end", o->cfg.lr_end, "final step size as a fraction of --lr (half-cosine decay)")

@@ -65,10 +65,14 @@ void run(const ReproduceOptions& o) {
   }
   // recognize: the experiments from their goal images; recognize-grid: every recorded evaluation
   // task from its own final frame (the detection grid of the verdict).
-  for (const bool grid : {false, true}) {
-    const std::string out = d + (grid ? "/recognized_grid.h5" : "/recognized.h5");
-    Stage s{grid ? "recognize-grid" : "recognize", {"recognize", "--model", d + "/model.h5", "--eval", d + "/eval_features.h5", "--out", out}, out, ""};
-    if (grid) { s.args.push_back("--targets"); s.args.push_back("recorded"); }
+  // recognize-validation: every training task from its own final frame without its own Cs(0), the
+  // validation data on which recognition settings may be chosen.
+  for (const std::string which : {"", "grid", "validation"}) {
+    const std::string out = d + "/recognized" + (which.empty() ? "" : "_" + which) + ".h5";
+    const std::string from = d + (which == "validation" ? "/features.h5" : "/eval_features.h5");
+    Stage s{which.empty() ? "recognize" : "recognize-" + which, {"recognize", "--model", d + "/model.h5", "--eval", from, "--out", out}, out, ""};
+    if (!which.empty()) { s.args.push_back("--targets"); s.args.push_back("recorded"); }
+    if (which == "validation") s.args.push_back("--leave-one-out");
     if (o.recognition_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.recognition_iterations)); }
     if (!o.prior.empty()) { s.args.push_back("--prior"); s.args.push_back(o.prior); }
     if (!o.prior_sigma.empty()) { s.args.push_back("--prior-sigma"); s.args.push_back(o.prior_sigma); }
@@ -76,9 +80,10 @@ void run(const ReproduceOptions& o) {
   }
   stages.push_back({"generate", {"generate", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--out", d + "/generated.h5"}, d + "/generated.h5", ""});
   stages.push_back({"generate-training", {"generate", "--model", d + "/model.h5", "--features", d + "/features.h5", "--out", d + "/generated_training.h5"}, d + "/generated_training.h5", ""});
-  for (const bool grid : {false, true}) {
-    const std::string in = d + (grid ? "/recognized_grid.h5" : "/recognized.h5"), out = d + (grid ? "/executed_grid.h5" : "/executed.h5");
-    Stage s{grid ? "execute-grid" : "execute", {"execute", "--generated", in, "--out", out}, out, ""};
+  for (const std::string which : {"", "grid", "validation"}) {
+    const std::string suffix = which.empty() ? "" : "_" + which;
+    const std::string in = d + "/recognized" + suffix + ".h5", out = d + "/executed" + suffix + ".h5";
+    Stage s{which.empty() ? "execute" : "execute-" + which, {"execute", "--generated", in, "--out", out}, out, ""};
     if (!o.config.empty()) { s.args.push_back("--config"); s.args.push_back(o.config); }
     stages.push_back(s);
   }

@@ -83,8 +83,9 @@ void run(const SweepOptions& o) {
     std::vector<std::string> a = {"reproduce", "--out", shared.string(), "--seed", std::to_string(o.cae_seed),
                                   "--threads", std::to_string(o.threads)};
     a.insert(a.end(), common.begin(), common.end());
-    for (const char* s : {"train-mtrnn", "recognize", "recognize-grid", "generate", "generate-training", "execute",
-                          "execute-grid", "report", "place", "verdict", "figures"})
+    for (const char* s : {"train-mtrnn", "recognize", "recognize-grid", "recognize-validation", "generate",
+                          "generate-training", "execute", "execute-grid", "execute-validation", "report", "place",
+                          "verdict", "figures"})
       a.insert(a.end(), {"--skip", s});
     std::printf("[shared-cae] $ %s\n", command_line(a).c_str());
     if (run_child(a, "") != 0) throw std::runtime_error("the shared CAE stages failed; rerun the same cslens sweep to resume");

@@ -35,6 +35,9 @@ std::string command_for(const std::string& file, const std::string& d) {
                                  "/eval_features.h5 --out " + d + "/recognized_grid.h5"},
       {"executed.h5", "cslens execute --generated " + d + "/recognized.h5 --out " + d + "/executed.h5"},
       {"executed_grid.h5", "cslens execute --generated " + d + "/recognized_grid.h5 --out " + d + "/executed_grid.h5"},
+      {"recognized_validation.h5", "cslens recognize --targets recorded --leave-one-out --model " + d + "/model.h5 --eval " + d +
+                                       "/features.h5 --out " + d + "/recognized_validation.h5"},
+      {"executed_validation.h5", "cslens execute --generated " + d + "/recognized_validation.h5 --out " + d + "/executed_validation.h5"},
       {"verdict.json", "cslens verdict --run " + d},
       {"report.json", "cslens report --model " + d + "/model.h5 --purity --json-out " + d + "/report.json"},
       {"generated.h5", "cslens generate --model " + d + "/model.h5 --recognized " + d + "/recognized.h5 --cae " + d +

@@ -57,10 +57,10 @@ TEST(VerdictCli, SweepCountsMatchTheSeedsAndResume) {
     std::map<std::string, int> satisfied;
     for (const char* seed : {"seed-0", "seed-1"}) {
       const auto v = nlohmann::json::parse(slurp(dir + "/" + seed + "/verdict.json"));
-      EXPECT_EQ(v["sequences"].size(), 12u);  // A_X, A_Y, B_X, B_Y and the 8 recorded tasks
+      EXPECT_EQ(v["sequences"].size(), 26u);  // A_X, A_Y, B_X, B_Y, the 8 recorded tasks, the 14 training tasks
       for (const auto& q : v["sequences"]) satisfied[q["name"]] += q["satisfied"].get<bool>();
     }
-    ASSERT_EQ(s["sequences"].size(), 12u);
+    ASSERT_EQ(s["sequences"].size(), 26u);
     int total = 0;
     for (const auto& q : s["sequences"]) {
       EXPECT_EQ(q["satisfied"].get<int>(), satisfied[q["name"]]) << q["name"];

@@ -12,6 +12,7 @@
 #include "verdict/verdict.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
+#include "mtrnn/recognition.hpp"
 
 using namespace cslens;
 
@@ -160,4 +161,17 @@ TEST(VerdictSweep, WilsonIntervalMatchesTheClosedForm) {
   EXPECT_EQ(verdict::wilson(0, 0).lo, 0.0);
   EXPECT_NEAR(verdict::wilson(0, 5).lo, 0.0, 1e-12);
   EXPECT_NEAR(verdict::wilson(5, 5).hi, 1.0, 1e-12);
+}
+
+TEST(VerdictValidation, LeftOutCandidateDoesNotDrawThePrior) {
+  mtrnn::MatR<float> cand(2, 2), cs(2, 2);
+  cand << 0, 0, 1, 0;
+  cs << 0, 0, 0, 0;  // both rows sit on candidate 0
+  const std::vector<int> exclude = {-1, 0};
+  mtrnn::MatR<float> grad = mtrnn::MatR<float>::Zero(2, 2);
+  const auto P = mtrnn::soft_min_prior(cs, cand, 0.1, 1.0, &grad, &exclude);
+  EXPECT_NEAR(P[0], 0.0, 1e-6);                 // drawn to itself
+  EXPECT_NEAR(P[1], 1.0, 1e-6);                 // only candidate 1 remains, at distance 1
+  EXPECT_NEAR(grad(0, 0), 0.0, 1e-6);
+  EXPECT_NEAR(grad(1, 0), -2.0, 1e-5);          // 2 (c - c_1) pulls it toward candidate 1
 }

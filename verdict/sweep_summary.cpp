@@ -88,7 +88,7 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
       }
   }
   nlohmann::json seqs = nlohmann::json::array();
-  int exp_n = 0, exp_ok = 0, grid_n = 0, grid_ta = 0, grid_ok = 0;
+  int exp_n = 0, exp_ok = 0, grid_n = 0, grid_ta = 0, grid_ok = 0, val_n = 0, val_ok = 0, val_ta = 0;
   for (const auto& name : order) {
     const Tally& t = by_seq[name];
     const Interval w = wilson(t.satisfied, t.n);
@@ -96,13 +96,15 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
                     {"wilson95", {w.lo, w.hi}}, {"effect_reproduced", t.effect}, {"tool_action_correct", t.tool_action},
                     {"per_seed", t.per_seed}, {"distance_relative", stats(t.dist)}});
     if (t.set == "experiment") exp_n += t.n, exp_ok += t.satisfied;
-    else grid_n += t.n, grid_ta += t.tool_action, grid_ok += t.satisfied;
+    else if (t.set == "grid") grid_n += t.n, grid_ta += t.tool_action, grid_ok += t.satisfied;
+    else val_n += t.n, val_ok += t.satisfied, val_ta += t.tool_action;
   }
   out["sequences"] = seqs;
   const Interval we = wilson(exp_ok, exp_n), wg = wilson(grid_ta, grid_n);
   out["totals"] = {{"experiment_seeds", exp_n}, {"experiments_satisfied", exp_ok}, {"experiments_wilson95", {we.lo, we.hi}},
                    {"grid_sequence_seeds", grid_n}, {"grid_satisfied", grid_ok}, {"grid_tool_action_correct", grid_ta},
-                   {"grid_tool_action_wilson95", {wg.lo, wg.hi}}};
+                   {"grid_tool_action_wilson95", {wg.lo, wg.hi}}, {"validation_sequence_seeds", val_n},
+                   {"validation_satisfied", val_ok}, {"validation_tool_action_correct", val_ta}};
   out["confusion"] = confusion;
   nlohmann::json aj = nlohmann::json::object();
   for (const auto& [kind, n] : spoke) {
@@ -136,9 +138,18 @@ std::string summary_markdown(const nlohmann::json& s) {
                 t["grid_sequence_seeds"].get<int>(), t["grid_tool_action_wilson95"][0].get<double>(),
                 t["grid_tool_action_wilson95"][1].get<double>(), t["grid_satisfied"].get<int>());
   o << buf;
+  if (t["validation_sequence_seeds"].get<int>() > 0) {
+    std::snprintf(buf, sizeof buf,
+                  "Validation (training tasks recognised without their own Cs(0), the data on which settings may be "
+                  "chosen): condition satisfied in %d of %d task-seeds, (tool, action) correct in %d.\n\n",
+                  t["validation_satisfied"].get<int>(), t["validation_sequence_seeds"].get<int>(),
+                  t["validation_tool_action_correct"].get<int>());
+    o << buf;
+  }
   o << "| sequence | set | satisfied | Wilson 95 % | effect reproduced | (tool, action) correct | distance / spacing (mean, min-max) |\n"
        "|---|---|---|---|---|---|---|\n";
   for (const auto& q : s["sequences"]) {
+    if (q["set"] == "validation") continue;  // 36 rows: in sweep.json
     const auto& d = q["distance_relative"];
     std::snprintf(buf, sizeof buf, "| %s | %s | %d / %d | %.2f-%.2f | %d | %d | %.2f (%.2f-%.2f) |\n",
                   q["name"].get<std::string>().c_str(), q["set"].get<std::string>().c_str(), q["satisfied"].get<int>(),
@@ -201,6 +212,7 @@ void summary_figure(const nlohmann::json& s, const std::string& png) {
   render::BarSegment sat{"satisfied", render::Rgb{0, 114, 178}, {}, ""};
   render::BarSegment lo{"Wilson 95 % lower bound", render::Rgb{230, 159, 0}, {}, ""};
   for (const auto& q : s["sequences"]) {
+    if (q["set"] == "validation") continue;
     std::string n = q["name"];
     if (n.rfind("unknown ", 0) == 0) n = n.substr(8);
     bars.bars.categories.push_back(n);

@@ -175,13 +175,50 @@ RunVerdict judge_run(const std::string& dir, int threads) {
     const std::vector<uint8_t> frames = decode_all(cae, r, threads);
     const int H = cae.config().height, W = cae.config().width;
     const size_t per_seq = size_t(r.T) * H * W * 3;
-    const std::vector<Evidence> lat = latent_evidence(space, r.cs0);
+    const bool validation = set == "validation";
+    const std::vector<Evidence> lat = validation ? std::vector<Evidence>() : latent_evidence(space, r.cs0);
     for (size_t e = 0; e < r.names.size(); ++e) {
       SequenceInput in;
       in.name = r.names[e];
       in.set = set;
       in.tool_in_hand = in_hand;
       const int n = r.sequence[e];
+      if (validation) {
+        // A training task recognised without its own Cs(0): judged against its own labels, its
+        // latent evidence read in the trained space without it.
+        if (n < 0 || n >= ck.S)
+          throw std::runtime_error(run.path("recognized_validation.h5") + ": sequence " + std::to_string(n) +
+                                   " is not a training sequence of model.h5");
+        in.object = ck.labels.object[n];
+        in.object_class = object_class(c, in.object);
+        in.performed_action = ck.labels.action[n];
+        in.observed_effect = ck.labels.effect[n];
+        in.tool_in_hand = trained_tool_like(c, ck.labels.tool[n]);
+        in.feasible = feasible(c, ck.labels, in.object_class, in.observed_effect);
+        in.acceptable = acceptable(c, ck.labels, in.object_class, in.observed_effect, ck.labels.tool[n], in.performed_action);
+        in.acceptable_source = "derived from the training labels (leave-one-out validation)";
+        analysis::Points rest(space.trained.rows() - 1, space.trained.cols());
+        Labels lr;
+        for (long k = 0, i = 0; k < space.trained.rows(); ++k) {
+          if (k == n) continue;
+          rest.row(i++) = space.trained.row(k);
+          lr.tool.push_back(ck.labels.tool[k]), lr.object.push_back(ck.labels.object[k]);
+          lr.action.push_back(ck.labels.action[k]), lr.effect.push_back(ck.labels.effect[k]);
+          lr.name.push_back(ck.labels.name[k]);
+        }
+        const std::vector<Evidence> one = latent_evidence(make_latent_space(rest, lr, c), r.cs0.row(long(e)));
+        Evidence img = image_evidence(c, frames.data() + e * per_seq, r.T, H, W);
+        Evidence mot = motion_evidence(c, robot, r.joints.data() + e * size_t(r.T) * r.D, r.T);
+        std::optional<std::string> ex;
+        std::string miss = played.missing;
+        if (played.present) {
+          auto it = played.effect.find(in.name);
+          if (it != played.effect.end()) ex = it->second;
+          else miss = in.name + " was not executed (" + exec_cmd + ")";
+        }
+        out.sequences.push_back(judge(in, one[0], std::move(img), std::move(mot), ex, miss));
+        continue;
+      }
       if (n < 0 || n >= eval.N)
         throw std::runtime_error(run.path("recognized.h5") + ": sequence " + std::to_string(n) + " of " + in.name +
                                  " is not in eval.h5 (" + std::to_string(eval.N) + " sequences)");
@@ -238,6 +275,12 @@ RunVerdict judge_run(const std::string& dir, int threads) {
   } else {
     out.notes.push_back(run.path("recognized_grid.h5") + " is missing, so there is no detection grid (make it with: " +
                         figures::command_for("recognized_grid.h5", dir) + ")");
+  }
+  if (run.has("recognized_validation.h5")) {
+    const mtrnn::Recognized val = mtrnn::read_recognized(run.path("recognized_validation.h5"));
+    judge_set(val, "validation",
+              read_played(run, "executed_validation.h5", figures::command_for("executed_validation.h5", dir)),
+              figures::command_for("executed_validation.h5", dir));
   }
   out.table_ii_derived = derived_matches;
   return out;
@@ -309,11 +352,13 @@ std::string to_markdown(const RunVerdict& v) {
   std::snprintf(buf, sizeof buf, "Recognition: prior weight %g, width %g (0: eq. (7) alone, the paper's method).\n\n",
                 v.prior_weight, v.prior_sigma);
   o << buf;
-  for (const std::string set : {"experiment", "grid"}) {
+  for (const std::string set : {"experiment", "grid", "validation"}) {
     int n = 0, ok = 0;
     for (const auto& s : v.sequences) n += s.in.set == set, ok += s.in.set == set && s.satisfied;
     if (n == 0) continue;
-    o << (set == "experiment" ? "## Experiments (Table II)\n\n" : "## Detection grid (each recorded evaluation task, from its own final frame)\n\n");
+    o << (set == "experiment" ? "## Experiments (Table II)\n\n"
+          : set == "grid"     ? "## Detection grid (each recorded evaluation task, from its own final frame)\n\n"
+                              : "## Validation (each training task from its own final frame, without its own Cs(0))\n\n");
     o << "| sequence | observed | detected tool | object class | action | effect | condition | distance / spacing |\n"
          "|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : v.sequences) {

@@ -37,8 +37,9 @@ MatR<S> repeat_rows(const MatR<S>& m, int R) {  // (E, d) -> (E*R, d), row e*R +
 }  // namespace
 
 Vec<double> soft_min_prior(const Eigen::Ref<const MatR<float>>& cs, const Eigen::Ref<const MatR<float>>& cand,
-                           double sigma, double rho, MatR<float>* grad) {
+                           double sigma, double rho, MatR<float>* grad, const std::vector<int>* exclude) {
   const long B = cs.rows(), K = cand.rows();
+  if (exclude && long(exclude->size()) != B) throw std::invalid_argument("soft_min_prior: one exclusion per row");
   Vec<double> P = Vec<double>::Zero(B);
   if (grad && (grad->rows() != B || grad->cols() != cs.cols()))
     throw std::invalid_argument("soft_min_prior: the gradient must have the shape of Cs(0)");
@@ -48,6 +49,11 @@ Vec<double> soft_min_prior(const Eigen::Ref<const MatR<float>>& cs, const Eigen:
   Vec<double> d2(K), w(K);
   for (long b = 0; b < B; ++b) {
     for (long k = 0; k < K; ++k) d2[k] = (cs.row(b) - cand.row(k)).cast<double>().squaredNorm();
+    const long skip = exclude ? (*exclude)[b] : -1;        // a left-out candidate weighs nothing
+    if (skip >= 0 && skip < K) {
+      if (K == 1) continue;
+      d2[skip] = std::numeric_limits<double>::infinity();
+    }
     const double m = d2.minCoeff();
     w = (-(d2.array() - m) / s2).exp();                    // exp(-(d_k^2 - min d^2) / sigma^2)
     const double z = w.sum();
@@ -97,6 +103,9 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
                                 std::to_string(E) + ", " + std::to_string(arch.n_image) + ")");
   if (candidates.rows() > 0 && candidates.cols() != Cs)
     throw std::invalid_argument("recognition: candidate Cs(0) values must have " + std::to_string(Cs) + " columns");
+  if (!task.exclude.empty() && long(task.exclude.size()) != E)
+    throw std::invalid_argument("recognition: one excluded candidate per task (" + std::to_string(E) + ")");
+  const auto excluded = [&](long e, long k) { return !task.exclude.empty() && task.exclude[e] == k; };
 
   // Starting points: zero, then the candidates with the lowest eq. (7) error for each task.
   const long K = candidates.rows();
@@ -113,7 +122,8 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
       std::vector<long> order(K);
       std::iota(order.begin(), order.end(), 0L);
       std::stable_sort(order.begin(), order.end(), [&](long i, long j) { return per[e * K + i] < per[e * K + j]; });
-      for (int r = 1; r < R && r - 1 < K; ++r) start.row(e * R + r) = candidates.row(order[r - 1]);
+      order.erase(std::remove_if(order.begin(), order.end(), [&](long k) { return excluded(e, k); }), order.end());
+      for (int r = 1; r < R && r - 1 < long(order.size()); ++r) start.row(e * R + r) = candidates.row(order[r - 1]);
     }
   }
   std::mt19937_64 rng(7);  // restarts beyond the candidates: zero jittered by a fixed pattern
@@ -132,6 +142,9 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
   Vec<double> best = Vec<double>::Constant(B, inf), best7 = best, bestP = Vec<double>::Zero(B), per;
   const bool with_prior = cfg.prior > 0 && K > 0;
   const double sigma = cfg.prior_sigma > 0 ? cfg.prior_sigma : candidate_spacing(candidates);
+  std::vector<int> exclude_rows;  // (B) per restart row
+  if (!task.exclude.empty())
+    for (long b = 0; b < B; ++b) exclude_rows.push_back(task.exclude[b / R]);
   MatR<S> prior_grad;  // (B, Cs) prior * dP/dCs(0)
   Adam<S> adam;
   Trajectory<S> tr;
@@ -145,7 +158,8 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
     Eigen::Map<MatR<S>> dcs(grad.data(), B, Cs);
     const bool last = it == cfg.iterations;
     if (with_prior) prior_grad.setZero(B, Cs);
-    const Vec<double> P = with_prior ? soft_min_prior(csm, candidates, sigma, cfg.prior, last ? nullptr : &prior_grad)
+    const Vec<double> P = with_prior ? soft_min_prior(csm, candidates, sigma, cfg.prior, last ? nullptr : &prior_grad,
+                                                     exclude_rows.empty() ? nullptr : &exclude_rows)
                                      : Vec<double>::Zero(B);
     if (with_prior && !last) dcs += prior_grad;
     for (long b = 0; b < B; ++b) {

@@ -19,6 +19,9 @@ struct RecognitionTask {
   MatR<float> first;  // (E, IO) target of the first predicted frame (the paper's t = 1 term)
   MatR<float> goal;   // (E, F)  scaled image features of the goal (the t = T term)
   int T = 144;
+  // Leave-one-out (validation on the training tasks): task e neither starts from nor is drawn to
+  // candidate exclude[e] (-1: none). Empty: no exclusion.
+  std::vector<int> exclude;
 };
 
 // Beyond the paper, a prior that keeps the recognised Cs(0) among the trained ones (the candidates):
@@ -50,8 +53,10 @@ struct RecognitionResult {
 
 // P of each row of cs (B, Cs) against the candidates (K, Cs) (zeros when K = 0); adds
 // rho dP/dCs(0) to grad (B, Cs) when given.
+// exclude (optional, B entries): row b ignores candidate exclude[b] (-1: none).
 Vec<double> soft_min_prior(const Eigen::Ref<const MatR<float>>& cs, const Eigen::Ref<const MatR<float>>& candidates,
-                           double sigma, double rho, MatR<float>* grad = nullptr);
+                           double sigma, double rho, MatR<float>* grad = nullptr,
+                           const std::vector<int>* exclude = nullptr);
 
 // sigma of P for these candidates: the median distance to the nearest other candidate (1 if K < 2
 // or all coincide).
