@@ -199,9 +199,10 @@ std::string summary_markdown(const nlohmann::json& s) {
 
 void summary_figure(const nlohmann::json& s, const std::string& png) {
   render::Figure fig;
-  fig.width = 1500;
-  fig.height = 620;
-  fig.cols = 2;
+  fig.width = 2000;
+  fig.height = 1100;
+  fig.font_scale = 0.6;
+  fig.rows = 2;
   fig.title = "Sweep over " + std::to_string(s["seeds"].size()) + " seeds";
   fig.legend = render::LegendPlace::Bottom;
   render::Panel bars;
@@ -214,7 +215,10 @@ void summary_figure(const nlohmann::json& s, const std::string& png) {
   for (const auto& q : s["sequences"]) {
     if (q["set"] == "validation") continue;
     std::string n = q["name"];
-    if (n.rfind("unknown ", 0) == 0) n = n.substr(8);
+    // "unknown rake/box X/pull low" -> "X/pull low": the grid's tool is always the unknown one
+    const size_t slash = n.find('/');
+    if (slash != std::string::npos) n = n.substr(slash + 1);
+    if (n.rfind("box ", 0) == 0) n = n.substr(4);
     bars.bars.categories.push_back(n);
     sat.values.push_back(double(q["satisfied"].get<int>()) / std::max(1, q["seeds"].get<int>()));
     lo.values.push_back(q["wilson95"][0].get<double>());
@@ -233,7 +237,8 @@ void summary_figure(const nlohmann::json& s, const std::string& png) {
     sr.label = std::string(key) == "pull_purity" ? "k-means purity vs (tool, pull height)" : "pull height, leave-one-out accuracy";
     sr.colour = colour;
     sr.line = render::LineStyle::None;
-    sr.marker = "●";
+    sr.marker = std::string(key) == "pull_purity" ? "■" : "●";
+    sr.marker_scale = std::string(key) == "pull_purity" ? 1.4 : 1.0;
     const auto& v = s["latent_per_seed"][key];
     for (size_t i = 0; i < v.size(); ++i) sr.x.push_back(double(i)), sr.y.push_back(v[i].get<double>());
     xy.series.push_back(sr);
