@@ -175,6 +175,19 @@ RunVerdict judge_run(const std::string& dir, int threads) {
     const std::vector<uint8_t> frames = decode_all(cae, r, threads);
     const int H = cae.config().height, W = cae.config().width;
     const size_t per_seq = size_t(r.T) * H * W * 3;
+    // The images, the motion and the execution of sequence e, then the verdict.
+    const auto finish = [&](const SequenceInput& in, size_t e, const Evidence& latent) {
+      Evidence img = image_evidence(c, frames.data() + e * per_seq, r.T, H, W);
+      Evidence mot = motion_evidence(c, robot, r.joints.data() + e * size_t(r.T) * r.D, r.T);
+      std::optional<std::string> ex;
+      std::string miss = played.missing;
+      if (played.present) {
+        auto it = played.effect.find(in.name);
+        if (it != played.effect.end()) ex = it->second;
+        else miss = in.name + " was not executed (" + exec_cmd + ")";
+      }
+      out.sequences.push_back(judge(in, latent, std::move(img), std::move(mot), ex, miss));
+    };
     const bool validation = set == "validation";
     const std::vector<Evidence> lat = validation ? std::vector<Evidence>() : latent_evidence(space, r.cs0);
     for (size_t e = 0; e < r.names.size(); ++e) {
@@ -206,17 +219,7 @@ RunVerdict judge_run(const std::string& dir, int threads) {
           lr.action.push_back(ck.labels.action[k]), lr.effect.push_back(ck.labels.effect[k]);
           lr.name.push_back(ck.labels.name[k]);
         }
-        const std::vector<Evidence> one = latent_evidence(make_latent_space(rest, lr, c), r.cs0.row(long(e)));
-        Evidence img = image_evidence(c, frames.data() + e * per_seq, r.T, H, W);
-        Evidence mot = motion_evidence(c, robot, r.joints.data() + e * size_t(r.T) * r.D, r.T);
-        std::optional<std::string> ex;
-        std::string miss = played.missing;
-        if (played.present) {
-          auto it = played.effect.find(in.name);
-          if (it != played.effect.end()) ex = it->second;
-          else miss = in.name + " was not executed (" + exec_cmd + ")";
-        }
-        out.sequences.push_back(judge(in, one[0], std::move(img), std::move(mot), ex, miss));
+        finish(in, e, latent_evidence(make_latent_space(rest, lr, c), r.cs0.row(long(e)))[0]);
         continue;
       }
       if (n < 0 || n >= eval.N)
@@ -254,16 +257,7 @@ RunVerdict judge_run(const std::string& dir, int threads) {
         in.acceptable = acceptable(c, ck.labels, in.object_class, in.observed_effect, c.eval_tool.name, in.performed_action);
         in.acceptable_source = "derived from the training labels";
       }
-      Evidence img = image_evidence(c, frames.data() + e * per_seq, r.T, H, W);
-      Evidence mot = motion_evidence(c, robot, r.joints.data() + e * size_t(r.T) * r.D, r.T);
-      std::optional<std::string> ex;
-      std::string miss = played.missing;
-      if (played.present) {
-        auto it = played.effect.find(in.name);
-        if (it != played.effect.end()) ex = it->second;
-        else miss = in.name + " was not executed (" + exec_cmd + ")";
-      }
-      out.sequences.push_back(judge(in, lat[e], std::move(img), std::move(mot), ex, miss));
+      finish(in, e, lat[e]);
     }
   };
   judge_set(rec, "experiment", read_played(run, "executed.h5", figures::command_for("executed.h5", dir)),
