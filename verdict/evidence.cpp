@@ -168,47 +168,85 @@ Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int 
     e.detail["tool_pixels"] = pixels;
     e.detail["tool_frames"] = seen;
   }
-  // Object: the object colour with most pixels in the last frame.
-  const uint8_t* last = frames + (T - 1) * fs;
-  std::vector<std::pair<long, int>> order;
-  for (int k = 0; k < P; ++k)
-    if (!object_of[k].empty()) order.push_back({nn::palette_centroid(last, H, W, palette, k).pixels, k});
-  std::sort(order.rbegin(), order.rend());
+  // Object: decoded objects are small and their colours drift between the world's object colours,
+  // so the class is read from all object colours together: the class (short / tall) whose colours
+  // cover the most pixels over the predicted frames, at least twice the other's. Its motion: the
+  // centroid of that class's pixels in the last frame that shows at least kMinPixels of them (a
+  // pulled object may end hidden under the rake's head), against the given state (frame 0).
+  std::map<std::string, long> class_pixels, object_pixels;
+  std::vector<std::vector<nn::Centroid>> cen(T, std::vector<nn::Centroid>(P));  // (T, P)
+  for (int t = 0; t < T; ++t)
+    for (int k = 0; k < P; ++k) {
+      if (object_of[k].empty()) continue;
+      cen[t][k] = nn::palette_centroid(frames + t * fs, H, W, palette, k);
+      if (t == 0) continue;
+      class_pixels[object_class(c, object_of[k])] += cen[t][k].pixels;
+      object_pixels[object_of[k]] += cen[t][k].pixels;
+    }
   Reading cls, eff;
-  if (order.empty() || order[0].first < kMinPixels || order[0].first < kToolPixelRatio * (order.size() > 1 ? order[1].first : 0)) {
-    cls.why = eff.why = "no object colour dominates the last predicted frame";
+  std::vector<std::pair<long, std::string>> order;
+  for (auto& [k, n] : class_pixels) order.push_back({n, k});
+  std::sort(order.rbegin(), order.rend());
+  const long second = order.size() > 1 ? order[1].first : 0;
+  std::string counts;
+  for (auto& [n, k] : order) counts += (counts.empty() ? "" : ", ") + k + " colours " + std::to_string(n) + " px";
+  e.detail["object_class_pixels"] = class_pixels;
+  if (order.empty() || order[0].first < kMinPixels || order[0].first < kToolPixelRatio * second) {
+    cls.why = eff.why = "no object class dominates the predicted frames (" + counts + ")";
     e.factors["object_class"] = cls;
     e.factors["effect"] = eff;
     return e;
   }
-  const int k = order[0].second;
-  const world::ObjectSpec& obj = c.object(object_of[k]);
-  cls.label = object_class(c, obj.name);
+  cls.label = order[0].second;
   cls.decided = true;
-  cls.why = "the last frame shows " + obj.name + " (" + std::to_string(order[0].first) + " px)";
+  std::string ident;  // the object of that class seen most, for its height and shape
+  long most = -1;
+  for (auto& [name, n] : object_pixels)
+    if (object_class(c, name) == cls.label && n > most) most = n, ident = name;
+  cls.why = counts + " (most: " + ident + ")";
   e.factors["object_class"] = cls;
-  int t0 = -1;
-  nn::Centroid start;
-  for (int t = 1; t < T && t0 < 0; ++t) {
-    start = nn::palette_centroid(frames + t * fs, H, W, palette, k);
-    if (start.pixels >= kMinPixels) t0 = t;
-  }
-  const nn::Centroid end = nn::palette_centroid(last, H, W, palette, k);
+  const auto union_at = [&](int t) {  // centroid of the class's pixels in frame t
+    nn::Centroid u;
+    for (int k = 0; k < P; ++k) {
+      if (object_of[k].empty() || object_class(c, object_of[k]) != cls.label || cen[t][k].pixels == 0) continue;
+      u.x = (u.x * u.pixels + cen[t][k].x * cen[t][k].pixels) / double(u.pixels + cen[t][k].pixels);
+      u.y = (u.y * u.pixels + cen[t][k].y * cen[t][k].pixels) / double(u.pixels + cen[t][k].pixels);
+      u.pixels += cen[t][k].pixels;
+    }
+    return u;
+  };
+  const world::ObjectSpec& obj = c.object(ident);
   const render::Camera cam = world::head_camera(c);
   const Eigen::Vector3d home = world::object_start(c, obj);
-  const Eigen::Vector2d a = table_point(cam, W, H, {start.x + 0.5, start.y + 0.5}, home.z(), home.head<2>());
+  const nn::Centroid start = union_at(0);
+  const Eigen::Vector2d a = start.pixels >= kMinPixels
+                                ? table_point(cam, W, H, {start.x + 0.5, start.y + 0.5}, home.z(), home.head<2>())
+                                : Eigen::Vector2d(home.head<2>());
+  int t1 = -1;
+  nn::Centroid end;
+  for (int t = T - 1; t >= 1 && t1 < 0; --t)
+    if ((end = union_at(t)).pixels >= kMinPixels) t1 = t;
   const Eigen::Vector2d b = table_point(cam, W, H, {end.x + 0.5, end.y + 0.5}, home.z(), home.head<2>());
   const Eigen::Vector2d dxy = b - a;
-  eff.label = effect_from_displacement(dxy.x(), dxy.y(), obj.shape == world::ObjectShape::Sphere);
+  // The image cannot resolve less than kPixelFloor pixels of travel: below the larger of that
+  // (on the table at the object's start) and the world's 1 cm, the object did not move.
+  const Eigen::Vector2d uv0 = cam.project(home, W, H);
+  const double floor_m =
+      (table_point(cam, W, H, uv0 + Eigen::Vector2d(kPixelFloor, 0), home.z(), home.head<2>()) -
+       table_point(cam, W, H, uv0, home.z(), home.head<2>())).norm();
+  const bool still = dxy.norm() < std::max(world::kMovedThreshold, floor_m);
+  eff.label = still ? "does not move" : effect_from_displacement(dxy.x(), dxy.y(), obj.shape == world::ObjectShape::Sphere);
   eff.decided = true;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "%s moved %.1f cm toward, %.1f cm sideways between frames %d and %d", obj.name.c_str(),
-                -dxy.x() * 100, dxy.y() * 100, t0, T - 1);
+  char buf[240];
+  std::snprintf(buf, sizeof buf,
+                "the %s moved %.1f cm toward, %.1f cm sideways from the given state to frame %d (still below %.1f cm)",
+                cls.label.c_str(), -dxy.x() * 100, dxy.y() * 100, t1, 100 * std::max(world::kMovedThreshold, floor_m));
   eff.why = buf;
   e.factors["effect"] = eff;
-  e.detail["object"] = obj.name;
+  e.detail["object"] = ident;
   e.detail["object_dx_m"] = dxy.x();
   e.detail["object_dy_m"] = dxy.y();
+  e.detail["object_last_frame"] = t1;
   return e;
 }
 

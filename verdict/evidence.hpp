@@ -18,7 +18,8 @@
 //              object colour with most pixels (at least 3, twice any other) in the last frame, its
 //              class that object's; its motion is its centroid in the last frame against the first
 //              predicted frame that shows it, both lifted onto the plane of the object's centre with
-//              the camera model, classified as the world classifies an effect: under 1 cm "does not
+//              the camera model, classified as the world classifies an effect: under 1 cm, or under
+//              kPixelFloor pixels of the table (the decoded frames' own centroid tolerance), "does not
 //              move", a ball that moved "rolls", else "slides toward" when -dx >= |dy|, else "slides
 //              sideways". Images do not show a tilt, so "falls over" is never read from them.
 //   motion     the generated joint angles through the arm's forward kinematics: the stroke is the
@@ -47,6 +48,7 @@ namespace cslens::verdict {
 inline constexpr double kLatentMargin = 1.25;
 inline constexpr double kToolPixelRatio = 2.0;
 inline constexpr int kMinPixels = 3;            // as cslens decode --min-pixels
+inline constexpr double kPixelFloor = 2.0;      // px: the decoded final frames' centroid tolerance (bench/RESULTS.md)
 inline constexpr double kStrokeBand = 0.02;     // m
 inline constexpr double kMinStroke = 0.05;      // m of horizontal travel
 inline const std::vector<std::string> kFactors = {"tool", "object_class", "action", "effect"};
