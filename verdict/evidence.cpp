@@ -250,6 +250,14 @@ Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int 
   return e;
 }
 
+double stroke_band(const world::WorldConfig& c) {
+  double gap = std::numeric_limits<double>::infinity();
+  for (const auto& a : c.actions)
+    for (const auto& b : c.actions)
+      if (std::abs(a.hand_height - b.hand_height) > 1e-9) gap = std::min(gap, std::abs(a.hand_height - b.hand_height));
+  return std::isfinite(gap) ? gap / 2 : kStrokeBand;
+}
+
 Evidence motion_evidence(const world::WorldConfig& c, const world::Robot& robot, const float* joints, int T) {
   Evidence e;
   e.kind = "motion";
@@ -261,13 +269,16 @@ Evidence motion_evidence(const world::WorldConfig& c, const world::Robot& robot,
   }
   double zmin = std::numeric_limits<double>::infinity();
   for (auto& x : p) zmin = std::min(zmin, x.z());
-  // The longest run of steps within the band above the lowest height.
+  const double band = stroke_band(c);
+  // Of the runs of steps within the band above the lowest height, the one travelling farthest.
   int best0 = 0, best1 = 0;
+  double travel = -1;
   for (int t = 0; t < T;) {
-    if (p[t].z() > zmin + kStrokeBand) { ++t; continue; }
+    if (p[t].z() > zmin + band) { ++t; continue; }
     int u = t;
-    while (u + 1 < T && p[u + 1].z() <= zmin + kStrokeBand) ++u;
-    if (u - t > best1 - best0) best0 = t, best1 = u;
+    while (u + 1 < T && p[u + 1].z() <= zmin + band) ++u;
+    const double run = (p[u] - p[t]).head<2>().norm();
+    if (run > travel) travel = run, best0 = t, best1 = u;
     t = u + 1;
   }
   const Eigen::Vector3d d = p[best1] - p[best0];

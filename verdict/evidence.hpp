@@ -23,7 +23,9 @@
 //              move", a ball that moved "rolls", else "slides toward" when -dx >= |dy|, else "slides
 //              sideways". Images do not show a tilt, so "falls over" is never read from them.
 //   motion     the generated joint angles through the arm's forward kinematics: the stroke is the
-//              longest run of steps with the grip within kStrokeBand of its lowest height; a stroke
+//              run of steps with the grip within stroke_band() of its lowest height that travels
+//              farthest (the band is half the smallest gap between the actions' hand heights, so a
+//              stroke at one height never reaches into another's: 5 cm in the default world); a stroke
 //              drawing the grip back (-dx >= |dy|) is a pull, one sweeping sideways (|dy| > |dx|) a
 //              push, one of under kMinStroke an undecided motion; its height (median over the stroke,
 //              above the table) picks the action of that kind with the nearest hand height.
@@ -49,7 +51,7 @@ inline constexpr double kLatentMargin = 1.25;
 inline constexpr double kToolPixelRatio = 2.0;
 inline constexpr int kMinPixels = 3;            // as cslens decode --min-pixels
 inline constexpr double kPixelFloor = 2.0;      // px: the decoded final frames' centroid tolerance (bench/RESULTS.md)
-inline constexpr double kStrokeBand = 0.02;     // m
+inline constexpr double kStrokeBand = 0.02;     // m, when the world has a single hand height
 inline constexpr double kMinStroke = 0.05;      // m of horizontal travel
 inline const std::vector<std::string> kFactors = {"tool", "object_class", "action", "effect"};
 
@@ -90,6 +92,9 @@ Evidence motion_evidence(const world::WorldConfig& c, const world::Robot& robot,
 // trained tool like the one held; detected_tool: the combined tool detection.
 Evidence execution_evidence(const std::optional<std::string>& effect, const std::string& missing,
                             const std::string& in_hand, const std::string& detected_tool);
+
+// Half the smallest gap between two of the world's hand heights (kStrokeBand if there is one height).
+double stroke_band(const world::WorldConfig& c);
 
 // The world's effect label from an object's displacement on the table (m; dx < 0 toward the robot).
 std::string effect_from_displacement(double dx, double dy, bool sphere);
