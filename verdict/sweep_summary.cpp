@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "render/plot.hpp"
+#include "verdict/verdict.hpp"
 
 namespace cslens::verdict {
 
@@ -167,21 +168,7 @@ std::string summary_markdown(const nlohmann::json& s) {
   }
   if (!s["confusion"].empty()) {
     o << "\n## Detection grid: confusion per factor (rows: truth, columns: detected; over all seeds)\n";
-    for (const auto& [f, m] : s["confusion"].items()) {
-      std::map<std::string, int> cols;
-      for (const auto& [truth, row] : m.items())
-        for (const auto& [det, n] : row.items()) cols[det] = 0;
-      o << "\n**" << f << "**\n\n| truth |";
-      for (auto& [c, z] : cols) o << " " << c << " |";
-      o << "\n|---|";
-      for (size_t i = 0; i < cols.size(); ++i) o << "---|";
-      o << "\n";
-      for (const auto& [truth, row] : m.items()) {
-        o << "| " << truth << " |";
-        for (auto& [c, z] : cols) o << " " << (row.contains(c) ? row[c].get<int>() : 0) << " |";
-        o << "\n";
-      }
-    }
+    o << confusion_markdown(s["confusion"]);
   }
   auto stat_table = [&](const char* title, const nlohmann::json& m) {
     o << "\n## " << title << "\n\n| measure | mean | sd | min | max |\n|---|---|---|---|---|\n";

@@ -290,6 +290,44 @@ nlohmann::json combos_json(const std::vector<Combination>& v) {
 
 }  // namespace
 
+std::string confusion_markdown(const nlohmann::json& confusion) {
+  std::ostringstream o;
+  for (const auto& [f, m] : confusion.items()) {
+    std::map<std::string, int> cols;  // every detected label, in order
+    for (const auto& [truth, row] : m.items())
+      for (const auto& [det, n] : row.items()) cols[det] = 0;
+    o << "\n**" << f << "**\n\n| truth |";
+    for (auto& [c, z] : cols) o << " " << c << " |";
+    o << "\n|---|";
+    for (size_t i = 0; i < cols.size(); ++i) o << "---|";
+    o << "\n";
+    for (const auto& [truth, row] : m.items()) {
+      o << "| " << truth << " |";
+      for (auto& [c, z] : cols) o << " " << (row.contains(c) ? row[c].get<int>() : 0) << " |";
+      o << "\n";
+    }
+  }
+  return o.str();
+}
+
+nlohmann::json grid_confusion(const RunVerdict& v) {
+  nlohmann::json m = nlohmann::json::object();
+  for (const auto& s : v.sequences) {
+    if (s.in.set != "grid") continue;
+    const auto label = [&](const char* f) {
+      const Combined& c = s.detected.at(f);
+      return c.label.empty() ? c.status : c.label;
+    };
+    const std::pair<const char*, std::string> truth[] = {
+        {"tool", s.in.tool_in_hand}, {"action", s.in.performed_action}, {"effect", s.in.observed_effect}};
+    for (const auto& [f, t] : truth) {
+      auto& cell = m[f][t][label(f)];
+      cell = cell.is_null() ? 1 : cell.get<int>() + 1;
+    }
+  }
+  return m;
+}
+
 nlohmann::json to_json(const RunVerdict& v) {
   nlohmann::json seqs = nlohmann::json::array();
   for (const auto& s : v.sequences) {
@@ -322,7 +360,7 @@ nlohmann::json to_json(const RunVerdict& v) {
           {"latent", {{"pull_purity", v.latent.pull_purity}, {"pull_height_loo", v.latent.pull_height_loo},
                       {"pull_height_majority", v.latent.pull_height_majority}, {"pull_tasks", v.latent.pull_tasks},
                       {"separation", v.latent.separation}}},
-          {"sequences", seqs}, {"notes", v.notes}};
+          {"sequences", seqs}, {"grid_confusion", grid_confusion(v)}, {"notes", v.notes}};
 }
 
 namespace {
@@ -396,6 +434,13 @@ std::string to_markdown(const RunVerdict& v) {
     }
   }
   o << "Cells in parentheses are readings that were not decided (evidence.hpp states the rules).\n\n";
+  // The detection grid's confusion per factor: truth (the task recorded) against the detection.
+  const nlohmann::json conf = grid_confusion(v);
+  if (!conf.empty()) {
+    o << "## Detection grid: confusion per factor (rows: the recorded task, columns: the detection)\n";
+    o << confusion_markdown(conf);
+    o << "\n";
+  }
   o << "## Latent structure of the trained Cs(0)\n\n";
   std::snprintf(buf, sizeof buf,
                 "Pull tasks (%d): k-means (k = 4) purity against (tool, pull height) %.2f; leave-one-out "

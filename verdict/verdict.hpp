@@ -75,6 +75,10 @@ struct RunVerdict {
 // naming a missing file and the command that makes it.
 RunVerdict judge_run(const std::string& dir, int threads = 1);
 
+// The detection grid's confusion per factor (tool, action, effect): {factor: {truth: {detected: n}}}.
+nlohmann::json grid_confusion(const RunVerdict& v);
+// Markdown tables of such a confusion, one per factor.
+std::string confusion_markdown(const nlohmann::json& confusion);
 nlohmann::json to_json(const RunVerdict& v);
 std::string to_markdown(const RunVerdict& v);
 
