@@ -1,5 +1,6 @@
 #include "verdict/sweep_summary.hpp"
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -47,6 +48,8 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
   std::map<std::string, std::vector<double>> metrics;
   std::map<std::string, std::vector<double>> agreement;  // evidence kind -> per sequence-seed share
   std::map<std::string, int> spoke;                      // evidence kind -> sequence-seeds where it decided something
+  // evidence kind -> factor -> [sequences, decided, correct] on the grid and validation (truth known)
+  std::map<std::string, std::map<std::string, std::array<int, 3>>> accuracy;
   for (const auto& s : seeds) {
     out["seeds"].push_back(s.seed);
     for (const auto& q : s.verdict.at("sequences")) {
@@ -67,6 +70,18 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
       const auto& d = q.at("detected");
       auto label = [&](const char* f) { return d.at(f).at("label").is_null() ? d.at(f).at("status").get<std::string>() : d.at(f).at("label").get<std::string>(); };
       t.tool_action += label("tool") == q.at("tool_in_hand").get<std::string>() && label("action") == q.at("performed_action").get<std::string>();
+      if (t.set != "experiment") {
+        const std::map<std::string, std::string> truth = {{"tool", q.at("tool_in_hand")}, {"action", q.at("performed_action")},
+                                                          {"object_class", q.at("object_class")}, {"effect", q.at("observed_effect")}};
+        for (const auto& [kind, ev] : q.at("evidence").items())
+          for (const auto& [f, r] : ev.at("factors").items()) {
+            auto& a = accuracy[t.set + "/" + kind][f];
+            a[0]++;
+            if (!r.at("decided").get<bool>()) continue;
+            a[1]++;
+            a[2] += r.at("label").get<std::string>() == truth.at(f);
+          }
+      }
       if (t.set == "grid") {
         confusion["tool"][q.at("tool_in_hand")][label("tool")]++;
         confusion["action"][q.at("performed_action")][label("action")]++;
@@ -115,6 +130,10 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
     aj[kind] = {{"decided_in", n}, {"mean_agreement", v.empty() ? nlohmann::json() : nlohmann::json(mean / v.size())}};
   }
   out["evidence_agreement"] = aj;
+  nlohmann::json acc = nlohmann::json::object();
+  for (const auto& [kind, fs] : accuracy)
+    for (const auto& [f, a] : fs) acc[kind][f] = {{"sequences", a[0]}, {"decided", a[1]}, {"correct", a[2]}};
+  out["evidence_accuracy"] = acc;
   nlohmann::json lj = nlohmann::json::object(), mj = nlohmann::json::object();
   for (const auto& [k, v] : latent) lj[k] = stats(v);
   for (const auto& [k, v] : metrics) mj[k] = stats(v);
@@ -165,6 +184,17 @@ std::string summary_markdown(const nlohmann::json& s) {
     std::snprintf(buf, sizeof buf, "| %s | %d | %s |\n", kind.c_str(), a["decided_in"].get<int>(),
                   a["mean_agreement"].is_null() ? "–" : std::to_string(a["mean_agreement"].get<double>()).substr(0, 4).c_str());
     o << buf;
+  }
+  o << "\n## Each evidence kind against the truth (grid and validation: the task recorded is known)\n\n"
+       "Cells: correct / decided / sequence-seeds.\n\n| set / evidence | tool | object class | action | effect |\n|---|---|---|---|---|\n";
+  for (const auto& [kind, fs] : s["evidence_accuracy"].items()) {
+    o << "| " << kind;
+    for (const char* f : {"tool", "object_class", "action", "effect"}) {
+      if (!fs.contains(f)) { o << " | "; continue; }
+      const auto& a = fs[f];
+      o << " | " << a["correct"].get<int>() << " / " << a["decided"].get<int>() << " / " << a["sequences"].get<int>();
+    }
+    o << " |\n";
   }
   if (!s["confusion"].empty()) {
     o << "\n## Detection grid: confusion per factor (rows: truth, columns: detected; over all seeds)\n";
