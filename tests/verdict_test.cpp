@@ -13,6 +13,7 @@
 #include "world/config.hpp"
 #include "world/simulate.hpp"
 #include "mtrnn/recognition.hpp"
+#include "nn/quality.hpp"
 
 using namespace cslens;
 
@@ -174,4 +175,24 @@ TEST(VerdictValidation, LeftOutCandidateDoesNotDrawThePrior) {
   EXPECT_NEAR(P[1], 1.0, 1e-6);                 // only candidate 1 remains, at distance 1
   EXPECT_NEAR(grad(0, 0), 0.0, 1e-6);
   EXPECT_NEAR(grad(1, 0), -2.0, 1e-5);          // 2 (c - c_1) pulls it toward candidate 1
+}
+
+TEST(VerdictEvidence, OnePassPaletteEqualsOneTargetAtATime) {
+  const Dataset& d = training();
+  const auto& c = world::default_config();
+  std::vector<nn::Rgb> palette = {{204, 189, 158}, {128, 128, 128}};
+  for (const auto& t : c.tools) palette.push_back({uint8_t(255 * t.rgb.x()), uint8_t(255 * t.rgb.y()), uint8_t(255 * t.rgb.z())});
+  for (const auto& o : c.objects) palette.push_back({uint8_t(255 * o.rgb.x()), uint8_t(255 * o.rgb.y()), uint8_t(255 * o.rgb.z())});
+  const uint8_t* frame = d.frame(task("rake/short box/pull low"), 100);
+  const auto all = nn::palette_centroids(frame, d.H, d.W, palette);
+  long total = 0;
+  for (int k = 0; k < int(palette.size()); ++k) {
+    const nn::Centroid one = nn::palette_centroid(frame, d.H, d.W, palette, k);
+    EXPECT_EQ(all[k].pixels, one.pixels) << k;
+    EXPECT_DOUBLE_EQ(all[k].x, one.x) << k;
+    EXPECT_DOUBLE_EQ(all[k].y, one.y) << k;
+    total += all[k].pixels;
+  }
+  EXPECT_GT(all[2 + 1].pixels, 0);  // the rake is in the frame
+  EXPECT_LE(total, long(d.H) * d.W);
 }

@@ -141,16 +141,21 @@ Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int 
   for (const auto* o : objects) palette.push_back(rgb8(o->rgb)), tool_of.push_back(""), object_of.push_back(o->name);
   const int P = int(palette.size());
   const size_t fs = size_t(H) * W * 3;
+  std::vector<std::string> trained_of(P), class_of(P);  // palette index -> trained tool, object class
+  for (int k = 0; k < P; ++k) {
+    if (!tool_of[k].empty()) trained_of[k] = trained_tool_like(c, tool_of[k]);
+    if (!object_of[k].empty()) class_of[k] = object_class(c, object_of[k]);
+  }
+  std::vector<std::vector<nn::Centroid>> cen(T);  // (T, P): every entry's pixels, one pass per frame
+  for (int t = 0; t < T; ++t) cen[t] = nn::palette_centroids(frames + t * fs, H, W, palette);
   // Tool: pixels and frames seen, per trained tool.
   std::map<std::string, long> pixels, seen;
   for (const auto& t : c.training_tools) pixels[t] = 0, seen[t] = 0;
   for (int t = 1; t < T; ++t)
     for (int k = 0; k < P; ++k) {
-      if (tool_of[k].empty()) continue;
-      const nn::Centroid cc = nn::palette_centroid(frames + t * fs, H, W, palette, k);
-      const std::string trained = trained_tool_like(c, tool_of[k]);
-      pixels[trained] += cc.pixels;
-      if (cc.pixels >= kMinPixels) seen[trained]++;
+      if (trained_of[k].empty()) continue;
+      pixels[trained_of[k]] += cen[t][k].pixels;
+      if (cen[t][k].pixels >= kMinPixels) seen[trained_of[k]]++;
     }
   {
     std::vector<std::pair<long, std::string>> order;
@@ -174,13 +179,10 @@ Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int 
   // centroid of that class's pixels in the last frame that shows at least kMinPixels of them (a
   // pulled object may end hidden under the rake's head), against the given state (frame 0).
   std::map<std::string, long> class_pixels, object_pixels;
-  std::vector<std::vector<nn::Centroid>> cen(T, std::vector<nn::Centroid>(P));  // (T, P)
-  for (int t = 0; t < T; ++t)
+  for (int t = 1; t < T; ++t)
     for (int k = 0; k < P; ++k) {
       if (object_of[k].empty()) continue;
-      cen[t][k] = nn::palette_centroid(frames + t * fs, H, W, palette, k);
-      if (t == 0) continue;
-      class_pixels[object_class(c, object_of[k])] += cen[t][k].pixels;
+      class_pixels[class_of[k]] += cen[t][k].pixels;
       object_pixels[object_of[k]] += cen[t][k].pixels;
     }
   Reading cls, eff;
@@ -208,7 +210,7 @@ Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int 
   const auto union_at = [&](int t) {  // centroid of the class's pixels in frame t
     nn::Centroid u;
     for (int k = 0; k < P; ++k) {
-      if (object_of[k].empty() || object_class(c, object_of[k]) != cls.label || cen[t][k].pixels == 0) continue;
+      if (class_of[k] != cls.label || cen[t][k].pixels == 0) continue;
       u.x = (u.x * u.pixels + cen[t][k].x * cen[t][k].pixels) / double(u.pixels + cen[t][k].pixels);
       u.y = (u.y * u.pixels + cen[t][k].y * cen[t][k].pixels) / double(u.pixels + cen[t][k].pixels);
       u.pixels += cen[t][k].pixels;

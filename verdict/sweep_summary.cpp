@@ -82,12 +82,11 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
             a[2] += r.at("label").get<std::string>() == truth.at(f);
           }
       }
-      if (t.set == "grid") {
-        confusion["tool"][q.at("tool_in_hand")][label("tool")]++;
-        confusion["action"][q.at("performed_action")][label("action")]++;
-        confusion["effect"][q.at("observed_effect")][label("effect")]++;
-      }
     }
+    const nlohmann::json grid = s.verdict.value("grid_confusion", nlohmann::json::object());
+    for (const auto& [f, rows] : grid.items())
+      for (const auto& [truth, row] : rows.items())
+        for (const auto& [det, n] : row.items()) confusion[f][truth][det] += n.get<int>();
     const auto& l = s.verdict.at("latent");
     latent["pull_purity"].push_back(l.at("pull_purity"));
     latent["pull_height_loo"].push_back(l.at("pull_height_loo"));

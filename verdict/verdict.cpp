@@ -131,8 +131,15 @@ Played read_played(const figures::RunDir& run, const std::string& file, const st
     p.missing = run.path(file) + " is missing (make it with: " + command + ")";
     return p;
   }
-  const Dataset d = read_dataset(run.path(file));
-  for (int n = 0; n < d.N; ++n) p.effect[d.labels.name[n]] = d.labels.effect[n];
+  Labels l;  // the labels alone: the recording's frames are not needed
+  try {
+    H5::H5File f = h5::open_read(run.path(file));
+    h5::check_format(f, run.path(file), kDatasetFormat, kDatasetVersion);
+    l = read_labels(f);
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(run.path(file) + ": " + e.getDetailMsg());
+  }
+  for (size_t n = 0; n < l.name.size(); ++n) p.effect[l.name[n]] = l.effect[n];
   p.present = true;
   return p;
 }

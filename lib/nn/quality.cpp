@@ -41,24 +41,22 @@ Centroid colour_centroid(const uint8_t* frame, int H, int W, Rgb c, int tol) {
   return r;
 }
 
-Centroid palette_centroid(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette, int target,
-                          double tol, double min_brightness) {
-  if (target < 0 || target >= int(palette.size()))
-    throw std::invalid_argument("palette_centroid: target " + std::to_string(target) + " outside the palette");
+std::vector<Centroid> palette_centroids(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette,
+                                        double tol, double min_brightness) {
   std::vector<std::array<double, 3>> chroma(palette.size());
+  std::vector<double> sum(palette.size());
   for (size_t k = 0; k < palette.size(); ++k) {
-    const double s = std::max(1.0, double(palette[k][0]) + palette[k][1] + palette[k][2]);
+    sum[k] = double(palette[k][0]) + palette[k][1] + palette[k][2];
+    const double s = std::max(1.0, sum[k]);
     for (int c = 0; c < 3; ++c) chroma[k][c] = palette[k][c] / s;
   }
-  const Rgb& t = palette[target];
-  const double target_sum = double(t[0]) + t[1] + t[2];
-  Centroid r;
-  double sx = 0, sy = 0;
+  std::vector<Centroid> r(palette.size());
+  std::vector<double> sx(palette.size(), 0.0), sy(palette.size(), 0.0);
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
       const uint8_t* p = frame + (long(y) * W + x) * 3;
       const double s = double(p[0]) + p[1] + p[2];
-      if (s < min_brightness * target_sum || s <= 0) continue;
+      if (s <= 0) continue;
       const double q[3] = {p[0] / s, p[1] / s, p[2] / s};  // chroma(p)
       int best = -1;
       double best_d = 1e9;
@@ -67,17 +65,24 @@ Centroid palette_centroid(const uint8_t* frame, int H, int W, const std::vector<
                                    std::abs(q[2] - chroma[k][2])});
         if (d < best_d) { best_d = d; best = int(k); }
       }
-      if (best == target && best_d <= tol) {
-        ++r.pixels;
-        sx += x;
-        sy += y;
-      }
+      if (best < 0 || best_d > tol || s < min_brightness * sum[best]) continue;
+      ++r[best].pixels;
+      sx[best] += x;
+      sy[best] += y;
     }
-  if (r.pixels > 0) {
-    r.x = sx / double(r.pixels);
-    r.y = sy / double(r.pixels);
-  }
+  for (size_t k = 0; k < palette.size(); ++k)
+    if (r[k].pixels > 0) {
+      r[k].x = sx[k] / double(r[k].pixels);
+      r[k].y = sy[k] / double(r[k].pixels);
+    }
   return r;
+}
+
+Centroid palette_centroid(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette, int target,
+                          double tol, double min_brightness) {
+  if (target < 0 || target >= int(palette.size()))
+    throw std::invalid_argument("palette_centroid: target " + std::to_string(target) + " outside the palette");
+  return palette_centroids(frame, H, W, palette, tol, min_brightness)[target];
 }
 
 double median(std::vector<double> v) {

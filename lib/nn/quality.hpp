@@ -28,6 +28,9 @@ using Rgb = std::array<uint8_t, 3>;
 Centroid colour_centroid(const uint8_t* frame, int H, int W, Rgb colour, int tolerance);
 Centroid palette_centroid(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette, int target,
                           double chroma_tolerance = 0.05, double min_brightness = 0.3);
+// Every entry's centroid from one pass over the frame: entry k of the result is palette_centroid(..., k, ...).
+std::vector<Centroid> palette_centroids(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette,
+                                        double chroma_tolerance = 0.05, double min_brightness = 0.3);
 
 // Median of v (copied); NaN for an empty vector.
 double median(std::vector<double> v);
