@@ -22,11 +22,11 @@ add_executable(cslens
   cmd_frames.cpp
   cmd_verdict.cpp
   cmd_sweep.cpp
-  text_output.cpp
+  cmd_export.cpp
   child_process.cpp
 )
 target_link_libraries(cslens PRIVATE cslens_core cslens_analysis cslens_world cslens_render CLI11::CLI11 cslens_warnings)
 target_link_libraries(cslens PRIVATE cslens_mtrnn)
 target_link_libraries(cslens PRIVATE cslens_nn OpenCV::imgcodecs OpenCV::imgproc)
-target_link_libraries(cslens PRIVATE cslens_figures cslens_verdict)
+target_link_libraries(cslens PRIVATE cslens_figures cslens_verdict cslens_exports)
 install(TARGETS cslens RUNTIME DESTINATION bin)

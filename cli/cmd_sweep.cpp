@@ -17,7 +17,7 @@
 
 #include "child_process.hpp"
 #include "commands.hpp"
-#include "text_output.hpp"
+#include "core/text_file.hpp"
 #include "verdict/sweep_summary.hpp"
 
 namespace cslens::cli {

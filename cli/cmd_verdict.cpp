@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "text_output.hpp"
+#include "core/text_file.hpp"
 #include "verdict/verdict.hpp"
 
 namespace cslens::cli {

@@ -23,6 +23,7 @@ void add_figures(CLI::App& app);    // figures: cmd_figures.cpp
 void add_frames(CLI::App& app);     // figures: cmd_frames.cpp
 void add_verdict(CLI::App& app);    // verdict: cmd_verdict.cpp
 void add_sweep(CLI::App& app);      // seeds: cmd_sweep.cpp
+void add_export(CLI::App& app);     // notebooks-export: cmd_export.cpp
 
 
 }  // namespace cslens::cli

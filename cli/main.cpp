@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   cslens::cli::add_frames(app);
   cslens::cli::add_verdict(app);
   cslens::cli::add_sweep(app);
+  cslens::cli::add_export(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

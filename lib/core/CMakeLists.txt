@@ -4,6 +4,7 @@ add_library(cslens_core
   h5.cpp
   npy.cpp
   progress.cpp
+  text_file.cpp
 )
 target_include_directories(cslens_core PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(cslens_core PUBLIC Eigen3::Eigen cslens_hdf5 nlohmann_json::nlohmann_json

@@ -70,6 +70,11 @@ Recognized read_recognized(const std::string& path) {
   r.cs0 = Eigen::Map<MatR<double>>(c.data(), E, long(cs[1]));
   for (double v : c)
     if (!std::isfinite(v)) throw std::runtime_error(path + ": /cs0 holds NaN or infinite values");
+  h5::Shape is;
+  std::vector<double> io = h5::read<double>(f, "io0", &is);
+  if (is.size() != 2 || long(is[0]) != E)
+    throw std::runtime_error(path + ": /io0 has shape " + h5::shape_str(is) + ", expected [" + std::to_string(E) + ", IO]");
+  r.io0 = Eigen::Map<MatR<double>>(io.data(), E, long(is[1]));
   r.names = h5::read_strings(f, "experiments/name");
   std::vector<int32_t> seq = h5::read<int32_t>(f, "experiments/sequence");
   r.sequence.assign(seq.begin(), seq.end());

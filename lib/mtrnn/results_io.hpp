@@ -47,6 +47,7 @@ struct Recognized {
   std::vector<std::string> names;  // (E)
   std::vector<int> sequence;       // (E) evaluation sequence giving IO(0)
   MatR<double> cs0;                // (E, Cs)
+  MatR<double> io0;                // (E, IO) scaled IO(0) the generation started from
   std::vector<double> loss, prior; // (E) eq. (7) error, prior term
   int T = 0, F = 0, D = 0;
   std::vector<float> features;     // (E, T, F) raw CAE code

@@ -3,8 +3,11 @@
 #pragma once
 #include <string>
 
-namespace cslens::cli {
+namespace cslens {
 
 void write_text_file(const std::string& path, const std::string& text);
 
-}  // namespace cslens::cli
+// RFC 4648 base64 of `n` bytes (for images inlined in notebooks and pages).
+std::string base64(const unsigned char* data, size_t n);
+
+}  // namespace cslens
