@@ -91,6 +91,10 @@ void run(const ReproduceOptions& o) {
   stages.push_back({"place", {"place", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--json"}, d + "/placement.json", d + "/placement.json"});
   stages.push_back({"verdict", {"verdict", "--run", d, "--threads", threads}, d + "/verdict.json", ""});
   stages.push_back({"figures", {"figures", "--run", d, "--out", d + "/figures"}, d + "/figures/README.md", ""});
+  // The exports last: the notebook and the page inline the figures.
+  stages.push_back({"export-notebook", {"export", "notebook", "--run", d}, d + "/report.ipynb", ""});
+  stages.push_back({"export-projector", {"export", "projector", "--run", d, "--threads", threads}, d + "/projector/projector_config.pbtxt", ""});
+  stages.push_back({"export-html", {"export", "html", "--run", d, "--threads", threads}, d + "/report.html", ""});
 
   auto t_all = std::chrono::steady_clock::now();
   for (const auto& s : stages) {

@@ -39,6 +39,14 @@ std::string command_for(const std::string& file, const std::string& d) {
                                        "/features.h5 --out " + d + "/recognized_validation.h5"},
       {"executed_validation.h5", "cslens execute --generated " + d + "/recognized_validation.h5 --out " + d + "/executed_validation.h5"},
       {"verdict.json", "cslens verdict --run " + d},
+      {"verdict.md", "cslens verdict --run " + d},
+      {"report.md", "cslens report --model " + d + "/model.h5 --purity --json-out " + d + "/report.json > " + d + "/report.md"},
+      {"placement.json", "cslens place --model " + d + "/model.h5 --recognized " + d + "/recognized.h5 --json > " + d +
+                             "/placement.json"},
+      {"figures/README.md", "cslens figures --run " + d + " --out " + d + "/figures"},
+      {"report.ipynb", "cslens export notebook --run " + d},
+      {"report.html", "cslens export html --run " + d},
+      {"projector/projector_config.pbtxt", "cslens export projector --run " + d},
       {"report.json", "cslens report --model " + d + "/model.h5 --purity --json-out " + d + "/report.json"},
       {"generated.h5", "cslens generate --model " + d + "/model.h5 --recognized " + d + "/recognized.h5 --cae " + d +
                            "/cae.h5 --out " + d + "/generated.h5"},

@@ -299,14 +299,15 @@ std::string notebook_json(const figures::RunDir& run, const std::string& noteboo
   Builder nb;
   const std::string fig = run.path("figures") + "/";
   auto need = [&](const std::string& part, std::initializer_list<const char*> files) {
+    std::string md;
     for (const char* f : files)
       if (!run.has(f)) {
         const std::string why = part + " left out: " + run.path(f) + " is missing; make it with: " + figures::command_for(f, run.dir());
         res.left_out.push_back(why);
-        nb.markdown("left-out-" + std::to_string(res.left_out.size()), "*" + why + "*\n");
-        return false;
+        md += "*" + why + "*\n\n";
       }
-    return true;
+    if (!md.empty()) nb.markdown("left-out-" + std::to_string(res.left_out.size()), md);
+    return md.empty();
   };
 
   // The model gives T and the labels; everything else is optional.

@@ -1,5 +1,6 @@
 // End-to-end test of `cslens reproduce` on a small world (2 tools x 2 objects, the whole evaluation set),
-// with a few epochs and iterations: every stage runs, writes its file, and a rerun resumes.
+// with a few epochs and iterations: every stage runs, writes its file, and a rerun resumes. Its run
+// directory (build/test-runs/small) is the CTest fixture "small_run" that the export tests read.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -20,13 +21,15 @@ static std::string slurp(const std::string& p) {
 }
 
 TEST(Reproduce, SmallWorldEndToEnd) {
-  std::string dir = (fs::temp_directory_path() / ("cslens-reproduce-" + std::to_string(::getpid()))).string();
+  const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/small";
+  fs::remove_all(dir);
+  fs::create_directories(fs::path(dir).parent_path());
   std::string cmd = std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
                     "/tests/data/small_world.json --cae-epochs 1 --mtrnn-iterations 200 --recognition-iterations 30 --play 3";
   ASSERT_EQ(std::system((cmd + " > " + dir + ".log 2>&1").c_str()), 0) << slurp(dir + ".log");
   for (const char* f : {"world.h5", "eval.h5", "play.h5", "cae.h5", "features.h5", "eval_features.h5", "model.h5",
                         "recognized.h5", "generated.h5", "executed.h5", "report.json", "report.md", "placement.json",
-                        "figures/README.md"})
+                        "figures/README.md", "report.ipynb", "projector/projector_config.pbtxt", "report.html"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
   cslens::Dataset w = cslens::read_dataset(dir + "/world.h5");
   EXPECT_EQ(w.N, 14);  // 2 tools x 2 objects x 4 actions, minus the tall box's low pull with each tool

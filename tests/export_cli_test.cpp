@@ -1,0 +1,139 @@
+// The exports of the small end-to-end run (fixture "small_run": build/test-runs/small, made by
+// test_reproduce), checked with the peers that define their formats (tests/export_check.py):
+// nbformat and nbclient for the notebook, the projector's file conventions, headless Chromium for
+// the page. Also: the same run gives the same notebook byte for byte; a moved run directory still
+// works; a run lacking files is exported without those parts, each named with its command.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kRun = std::string(CSLENS_BINARY_DIR) + "/test-runs/small";
+
+std::string slurp(const std::string& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Result {
+  int code;
+  std::string out;
+};
+Result sh(const std::string& cmd) {
+  const std::string log = fs::temp_directory_path() / ("cslens-export-test-" + std::to_string(::getpid()) + ".log");
+  const int rc = std::system((cmd + " > " + log + " 2>&1").c_str());
+  Result r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(log)};
+  fs::remove(log);
+  return r;
+}
+std::string cli() { return std::string(CSLENS_CLI); }
+std::string check() { return std::string(CSLENS_PYTHON) + " " + CSLENS_SOURCE_DIR + "/tests/export_check.py"; }
+
+int lines(const std::string& path) {
+  std::ifstream in(path);
+  std::string l;
+  int n = 0;
+  while (std::getline(in, l)) ++n;
+  return n;
+}
+
+class Export : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kRun + "/report.html")) GTEST_FAIL() << kRun << " is missing: run the fixture test_reproduce first";
+  }
+};
+
+}  // namespace
+
+TEST_F(Export, NotebookValidatesExecutesAndAgreesWithPca) {
+  const Result r = sh(check() + " notebook " + kRun + "/report.ipynb " + cli() + " " + kRun);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("as cslens pca --json says"), std::string::npos) << r.out;
+}
+
+TEST_F(Export, NotebookIsTheSameByteForByte) {
+  const std::string again = kRun + "/report_again.ipynb";
+  const Result r = sh(cli() + " export notebook --run " + kRun + " --out " + again);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(slurp(again), slurp(kRun + "/report.ipynb"));
+  fs::remove(again);
+}
+
+TEST_F(Export, ProjectorFilesParseBack) {
+  const Result r = sh(check() + " projector " + kRun + "/projector");
+  EXPECT_EQ(r.code, 0) << r.out;
+  // One row per trained and recognised Cs(0): 14 trained tasks, 4 experiments, the 8 tasks of the
+  // detection grid, the 14 of the validation set.
+  EXPECT_EQ(lines(kRun + "/projector/tensors.tsv"), 14 + 4 + 8 + 14);
+  EXPECT_EQ(lines(kRun + "/projector/metadata.tsv"), 1 + 14 + 4 + 8 + 14);
+  EXPECT_EQ(lines(kRun + "/projector/steps_metadata.tsv"), 1 + (14 + 4 + 8 + 14) * 144);
+}
+
+TEST_F(Export, PageLoadsInChromiumWithEveryPoint) {
+  const int points = lines(kRun + "/projector/tensors.tsv");
+  const std::string shot = kRun + "/report_screenshot.png";
+  const Result r = sh(check() + " html " + kRun + "/report.html " + std::to_string(points) + " " + shot);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(shot));
+}
+
+TEST_F(Export, MovedRunDirectoryStillWorks) {
+  const std::string moved = fs::temp_directory_path() / ("cslens-moved-run-" + std::to_string(::getpid()));
+  fs::remove_all(moved);
+  fs::copy(kRun, moved, fs::copy_options::recursive);
+  // The notebook written in the original folder runs in the copy: its paths are relative.
+  const Result r = sh(check() + " notebook " + moved + "/report.ipynb " + cli() + " " + moved);
+  EXPECT_EQ(r.code, 0) << r.out;
+  fs::remove_all(moved);
+}
+
+TEST_F(Export, MissingFilesAreLeftOutAndNamed) {
+  const std::string part = fs::temp_directory_path() / ("cslens-partial-run-" + std::to_string(::getpid()));
+  fs::remove_all(part);
+  fs::create_directories(part);
+  fs::copy_file(kRun + "/model.h5", part + "/model.h5");
+  fs::copy_file(kRun + "/world.h5", part + "/world.h5");
+  Result r = sh(cli() + " export notebook --run " + part);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Fig. 5 left out: " + part + "/recognized.h5 is missing; make it with: cslens recognize"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(part + "/verdict.md is missing; make it with: cslens verdict --run " + part), std::string::npos) << r.out;
+  EXPECT_NE(slurp(part + "/report.ipynb").find("is missing; make it with"), std::string::npos);
+  r = sh(check() + " notebook " + part + "/report.ipynb " + cli() + " " + part);
+  EXPECT_EQ(r.code, 0) << r.out;  // never a notebook that fails to execute
+
+  r = sh(cli() + " export projector --run " + part);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("cae.h5 is missing; make it with: cslens train-cae"), std::string::npos) << r.out;
+  EXPECT_EQ(lines(part + "/projector/tensors.tsv"), 14);
+  r = sh(cli() + " export html --run " + part);
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = sh(check() + " html " + part + "/report.html 14 " + part + "/shot.png");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(slurp(part + "/report.html").find("No verdict: " + part + "/verdict.json is missing"), std::string::npos);
+  fs::remove_all(part);
+}
+
+TEST_F(Export, RunWithoutModelIsRefused) {
+  Result r = sh(cli() + " export html --run /nonexistent/run");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("run directory /nonexistent/run does not exist"), std::string::npos) << r.out;
+  const std::string empty = fs::temp_directory_path() / ("cslens-empty-run-" + std::to_string(::getpid()));
+  fs::create_directories(empty);
+  for (const char* kind : {"notebook", "projector", "html"}) {
+    r = sh(cli() + " export " + kind + " --run " + empty);
+    EXPECT_NE(r.code, 0) << kind;
+    EXPECT_NE(r.out.find(empty + "/model.h5 is missing; make it with: cslens train-mtrnn"), std::string::npos) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(empty + "/report.html"));
+  EXPECT_FALSE(fs::exists(empty + "/report.ipynb"));
+  fs::remove_all(empty);
+}
