@@ -5,7 +5,8 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "core/npy.hpp"
+#include "core/eipl_layout.hpp"
+#include "world/robot.hpp"
 #include "render/composite.hpp"
 #include "world/config.hpp"
 #include "world/play.hpp"
@@ -35,32 +36,6 @@ void print_table(const char* title, const std::vector<world::Recording>& recs) {
                 r.task.object.c_str(), r.task.action.c_str(), r.effect.effect.c_str(), r.effect.dx * 100,
                 r.effect.dy * 100, r.effect.tilt_deg, r.motion_seconds);
   }
-}
-
-// (2, D): row 0 the minimum, row 1 the maximum of each joint over all sequences and steps.
-std::vector<float> joint_bounds(const Dataset& d) {
-  std::vector<float> bounds(2 * d.D);
-  const size_t NT = size_t(d.N) * d.T;
-  for (int j = 0; j < d.D; ++j) {
-    float lo = 1e30f, hi = -1e30f;
-    for (size_t i = 0; i < NT; ++i) {
-      lo = std::min(lo, d.joints[i * d.D + j]);
-      hi = std::max(hi, d.joints[i * d.D + j]);
-    }
-    bounds[j] = lo;
-    bounds[d.D + j] = hi;
-  }
-  return bounds;
-}
-
-// EIPL's layout: images uint8 [N, T, H, W, C], joints float32 [N, T, D], joint_bounds float32
-// [2, D] (the training set's, in both folders, as EIPL normalises test data with them).
-void write_eipl(const std::string& dir, const Dataset& d, const std::vector<float>& bounds) {
-  std::filesystem::create_directories(dir);
-  const size_t N = d.N, T = d.T;
-  npy::write_u8(dir + "/images.npy", d.images.data(), {N, T, size_t(d.H), size_t(d.W), size_t(d.C)});
-  npy::write_f32(dir + "/joints.npy", d.joints.data(), {N, T, size_t(d.D)});
-  npy::write_f32(dir + "/joint_bounds.npy", bounds.data(), {2, size_t(d.D)});
 }
 
 void write_preview(const std::string& path, const Dataset& d) {
@@ -98,9 +73,18 @@ void run(const SimulateOptions& o) {
     write_dataset(o.out + "/eval.h5", eval);
   }
   if (o.format == "eipl" || o.format == "both") {
-    const std::vector<float> bounds = joint_bounds(train);
-    write_eipl(o.out + "/eipl/train", train, bounds);
-    write_eipl(o.out + "/eipl/test", eval, bounds);
+    // EIPL's test/ is held-out data of the trained tasks (its early stopping selects on it): the
+    // same tasks recorded again with the object placed anew (seeded, +-1 cm or the config's jitter).
+    world::WorldConfig held = c;
+    held.object_jitter = std::max(c.object_jitter, 0.01);
+    held.seed = c.seed + 1;
+    std::vector<world::Recording> test_recs;
+    const Dataset test = world::simulate_training(held, threads, &test_recs);
+    write_eipl(o.out + "/eipl", {{"train", &train}, {"test", &test}, {"eval", &eval}},
+               world::Robot::nextage().joint_names());
+    std::printf("EIPL layout: %s/eipl/{train,test,eval}, joint_bounds.npy, meta.json, labels.csv (test: the %d trained "
+                "tasks recorded again with the object placed within %.1f cm)\n", o.out.c_str(), test.N,
+                held.object_jitter * 100);
   }
   if (o.play > 0) write_dataset(o.out + "/play.h5", play);  // last: its presence means the job finished
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -128,7 +112,7 @@ void add_simulate(CLI::App& app) {
   sub->add_option("--out", o->out, "Output directory (world.h5, eval.h5)")->capture_default_str();
   sub->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
   sub->add_option("--preview", o->preview, "Also write contact sheets (PNG) to this directory");
-  sub->add_option("--format", o->format, "hdf5, eipl (also EIPL .npy files) or both")
+  sub->add_option("--format", o->format, "hdf5, eipl (also EIPL's layout in OUT/eipl) or both")
       ->check(CLI::IsMember({"hdf5", "eipl", "both"}))->capture_default_str();
   sub->add_option("--threads", o->threads, "Worker threads (default: all cores)");
   sub->add_option("--seed", o->seed, "Override the config's seed");

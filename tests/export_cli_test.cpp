@@ -137,3 +137,34 @@ TEST_F(Export, RunWithoutModelIsRefused) {
   EXPECT_FALSE(fs::exists(empty + "/report.ipynb"));
   fs::remove_all(empty);
 }
+
+// EIPL's layout loads as the README's snippet loads it (numpy and EIPL's normalisation convention).
+TEST(Eipl, ReadmeSnippetLoadsTheLayout) {
+  const std::string out = fs::temp_directory_path() / ("cslens-eipl-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  Result r = sh(cli() + " simulate --quiet --play 0 --format eipl --config " + CSLENS_SOURCE_DIR +
+                "/tests/data/small_world.json --out " + out);
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"joint_bounds.npy", "meta.json", "labels.csv", "train/images.npy", "train/joints.npy",
+                        "test/images.npy", "test/joints.npy", "eval/images.npy", "eval/joints.npy"})
+    EXPECT_TRUE(fs::exists(out + "/eipl/" + f)) << f;
+  EXPECT_FALSE(fs::exists(out + "/eipl/train/joint_bounds.npy"));  // one, beside train/ and test/
+  const std::string readme = slurp(std::string(CSLENS_SOURCE_DIR) + "/README.md");
+  const size_t a = readme.find("<!-- eipl-snippet -->\n```python\n"), b = readme.find("```\n<!-- /eipl-snippet -->");
+  ASSERT_NE(a, std::string::npos);
+  ASSERT_NE(b, std::string::npos);
+  std::string code = readme.substr(a + 32, b - a - 32);
+  const std::string from = "d = \"runs/world/eipl\"";
+  ASSERT_NE(code.find(from), std::string::npos) << code;
+  code.replace(code.find(from), from.size(), "d = \"" + out + "/eipl\"");
+  code += "assert x_joint.min() >= 0.1 - 1e-6 and x_joint.max() <= 0.9 + 1e-6\n"
+          "assert len(labels) == 14 and images.dtype == np.uint8\n"
+          "test = np.load(f\"{d}/test/joints.npy\")\n"
+          "assert normalization(test, bounds, minmax).min() >= 0.1 - 1e-6  # the bounds cover test/ too\n"
+          "assert not np.array_equal(np.load(f\"{d}/test/images.npy\"), images)  # held-out recordings, not a copy\n";
+  std::ofstream(out + "/snippet.py") << code;
+  r = sh(std::string(CSLENS_PYTHON) + " " + out + "/snippet.py");
+  EXPECT_EQ(r.code, 0) << r.out << code;
+  EXPECT_NE(r.out.find("(14, 144, 3, 48, 64) (14, 144, 6)"), std::string::npos) << r.out;
+  fs::remove_all(out);
+}

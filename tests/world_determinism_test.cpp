@@ -61,7 +61,8 @@ TEST(Cli, SimulateWritesBitIdenticalFilesAndReadsBack) {
   EXPECT_EQ(d.labels.name.size(), 36u);
   EXPECT_NE(d.config_json.find("cslens-world-config"), std::string::npos);
   EXPECT_TRUE(fs::exists(b + "/eipl/train/images.npy"));
-  EXPECT_TRUE(fs::exists(b + "/eipl/test/joint_bounds.npy"));
+  EXPECT_TRUE(fs::exists(b + "/eipl/joint_bounds.npy"));
+  EXPECT_TRUE(fs::exists(b + "/eipl/eval/images.npy"));
   EXPECT_EQ(read_dataset(a + "/play.h5").N, 6);
 }
 
