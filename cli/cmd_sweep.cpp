@@ -85,7 +85,7 @@ void run(const SweepOptions& o) {
     a.insert(a.end(), common.begin(), common.end());
     for (const char* s : {"train-mtrnn", "recognize", "recognize-grid", "recognize-validation", "generate",
                           "generate-training", "execute", "execute-grid", "execute-validation", "report", "place",
-                          "verdict", "figures"})
+                          "verdict", "figures", "export-notebook", "export-projector", "export-html"})
       a.insert(a.end(), {"--skip", s});
     std::printf("[shared-cae] $ %s\n", command_line(a).c_str());
     if (run_child(a, "") != 0) throw std::runtime_error("the shared CAE stages failed; rerun the same cslens sweep to resume");

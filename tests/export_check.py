@@ -123,9 +123,21 @@ def check_html(page, points, shot):
     errors = re.search(r'<div id="errors">(.*?)</div>', dom, re.S).group(1)
     if errors.strip():
         fail("script errors: " + errors)
-    plotted = len(re.findall(r'class="pt"', dom))
+    plotted = len(re.findall(r'<path [^>]*class="pt"', dom))
     if plotted != int(points):
         fail(f"{plotted} points plotted, the run has {points}")
+    # The view's state from the URL, the selected point's frames, the trajectories, the exports.
+    dom = chromium("--virtual-time-budget=5000", "--dump-dom", url + "#sel=experiment/A_X&traj=1&t=50&selftest=1").stdout
+    m = re.search(r'<pre id="selftest" hidden="">(.*?)</pre>', dom, re.S)
+    if not m:
+        fail("the self-test of the page's exports did not run")
+    st = json.loads(m.group(1).replace("&amp;", "&"))
+    if st["csv_rows"] != int(points) or st["svg_points"] != int(points) or st["trajectories"] != int(points):
+        fail(f"exports of the view: {st}, expected {points} rows, points and trajectories")
+    if (st["selected"] and st["details_images"] < 2) or "t=50" not in st["hash"] or "traj=1" not in st["hash"]:
+        fail(f"the URL's state was not applied: {st}")
+    print(f"html: from the URL, A_X selected ({st['details_images']} frames shown), trajectories at t = 50; "
+          f"CSV {st['csv_rows']} rows, SVG {st['svg_points']} points")
     if "http://" in open(page).read().replace("http://www.w3.org/2000/svg", ""):
         fail("the page refers to the network")
     chromium("--window-size=1300,1500", "--virtual-time-budget=5000", "--screenshot=" + shot,

@@ -8,6 +8,8 @@
   const DATA = JSON.parse(document.getElementById("cslens-data").textContent);
   const SVGNS = "http://www.w3.org/2000/svg";
   const $ = (id) => document.getElementById(id);
+  // #selftest=1 (the test suite's): after drawing, the exports' text is summarised in a hidden element #selftest.
+  const SELFTEST = new URLSearchParams(location.hash.slice(1)).get("selftest") === "1";
   const SIZE = 560, SHAPES = { trained: "circle", experiment: "diamond", grid: "square", validation: "triangle" };
   const state = {
     basis: DATA.bases.length ? DATA.bases[0].name : "", x: DATA.axes[0], y: DATA.axes[1], z: DATA.axes[2], color: "tool",
@@ -354,6 +356,20 @@
     controls();
     details();
     draw();
+  }
+  if (SELFTEST) {
+    const pre = document.createElement("pre");
+    pre.id = "selftest";
+    pre.hidden = true;
+    pre.textContent = JSON.stringify({
+      csv_rows: csv().trim().split("\n").length - 1,
+      svg_points: (svgText().match(/class="pt"/g) || []).length,
+      details_images: document.querySelectorAll("#details img").length,
+      selected: DATA.points.some((q) => q.id === state.sel),
+      trajectories: document.querySelectorAll("#scatter polyline").length,
+      hash: location.hash,
+    });
+    document.body.appendChild(pre);
   }
   document.body.dataset.status = "ready";
 })();
