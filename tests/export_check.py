@@ -134,10 +134,12 @@ def check_html(page, points, shot):
     st = json.loads(m.group(1).replace("&amp;", "&"))
     if st["csv_rows"] != int(points) or st["svg_points"] != int(points) or st["trajectories"] != int(points):
         fail(f"exports of the view: {st}, expected {points} rows, points and trajectories")
+    if st["png_bytes"] < 1000:
+        fail(f"the view's PNG export gave {st['png_bytes']} bytes")
     if (st["selected"] and st["details_images"] < 2) or "t=50" not in st["hash"] or "traj=1" not in st["hash"]:
         fail(f"the URL's state was not applied: {st}")
     print(f"html: from the URL, A_X selected ({st['details_images']} frames shown), trajectories at t = 50; "
-          f"CSV {st['csv_rows']} rows, SVG {st['svg_points']} points")
+          f"CSV {st['csv_rows']} rows, SVG {st['svg_points']} points, PNG {st['png_bytes']} bytes")
     if "http://" in open(page).read().replace("http://www.w3.org/2000/svg", ""):
         fail("the page refers to the network")
     chromium("--window-size=1300,1500", "--virtual-time-budget=5000", "--screenshot=" + shot,

@@ -238,7 +238,7 @@
     return new XMLSerializer().serializeToString(s);
   }
   function exportSvg() { download("cs0_view.svg", new Blob([svgText()], { type: "image/svg+xml" })); }
-  function exportPng() {
+  function renderPng(done) {  // the view's SVG drawn on a canvas at twice its size
     const img = new Image();
     img.onload = () => {
       const c = document.createElement("canvas");
@@ -246,10 +246,12 @@
       const ctx = c.getContext("2d");
       ctx.scale(2, 2);
       ctx.drawImage(img, 0, 0);
-      c.toBlob((b) => download("cs0_view.png", b), "image/png");
+      c.toBlob(done, "image/png");
     };
+    img.onerror = () => done(null);
     img.src = "data:image/svg+xml;charset=utf-8," + encodeURIComponent(svgText());
   }
+  function exportPng() { renderPng((b) => download("cs0_view.png", b)); }
   function csv() {  // every visible point, the shown coordinates and all components of the basis
     const b = basis(), C = b.ratio.length, q = (s) => `"${String(s).replace(/"/g, '""')}"`;
     const head = ["name", "kind", "set", "tool", "object", "action", "effect", "detected_tool", "detected_object_class",
@@ -358,18 +360,24 @@
     draw();
   }
   if (SELFTEST) {
-    const pre = document.createElement("pre");
-    pre.id = "selftest";
-    pre.hidden = true;
-    pre.textContent = JSON.stringify({
+    const summary = {
       csv_rows: csv().trim().split("\n").length - 1,
       svg_points: (svgText().match(/class="pt"/g) || []).length,
       details_images: document.querySelectorAll("#details img").length,
       selected: DATA.points.some((q) => q.id === state.sel),
       trajectories: document.querySelectorAll("#scatter polyline").length,
       hash: location.hash,
+    };
+    renderPng((b) => {
+      summary.png_bytes = b ? b.size : 0;
+      const pre = document.createElement("pre");
+      pre.id = "selftest";
+      pre.hidden = true;
+      pre.textContent = JSON.stringify(summary);
+      document.body.appendChild(pre);
+      document.body.dataset.status = "ready";
     });
-    document.body.appendChild(pre);
+  } else {
+    document.body.dataset.status = "ready";
   }
-  document.body.dataset.status = "ready";
 })();
