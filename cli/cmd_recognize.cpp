@@ -147,6 +147,7 @@ void add_recognize(CLI::App& app) {
   o->cfg.prior = 30.0;
   o->cfg.prior_sigma = 0.1;
   o->cfg.lr_end = 0.1;
+  o->cfg.threads = 2;
   CLI::App* c = app.add_subcommand("recognize", "Recognise Cs(0) of unknown tasks from initial state and goal image");
   c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();
   c->add_option("--eval", o->eval, "evaluation features file with /experiments (cslens encode --bounds)")->required();
@@ -170,6 +171,8 @@ void add_recognize(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--prior-sigma", o->cfg.prior_sigma, "width of that prior, in Cs(0) units (0: the trained points' median nearest-neighbour distance)")
       ->capture_default_str();
+  c->add_option("--threads", o->cfg.threads, "threads; the tasks are split over them (the same result for any count)")
+      ->capture_default_str()->check(CLI::Range(1, 256));
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--json", o->json, "print the results as one JSON object");
   c->callback([o] { run(*o); });

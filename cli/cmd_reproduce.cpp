@@ -58,7 +58,7 @@ void run(const ReproduceOptions& o) {
   stages.push_back({"encode", {"encode", "--cae", d + "/cae.h5", "--data", d + "/world.h5", "--out", d + "/features.h5", "--threads", threads}, d + "/features.h5", ""});
   stages.push_back({"encode-eval", {"encode", "--cae", d + "/cae.h5", "--data", d + "/eval.h5", "--bounds", d + "/features.h5", "--out", d + "/eval_features.h5", "--threads", threads}, d + "/eval_features.h5", ""});
   {
-    Stage s{"train-mtrnn", {"train-mtrnn", "--features", d + "/features.h5", "--out", d + "/model.h5", "--seed", seed, "--resume"}, d + "/model.h5", ""};
+    Stage s{"train-mtrnn", {"train-mtrnn", "--features", d + "/features.h5", "--out", d + "/model.h5", "--seed", seed, "--threads", threads, "--resume"}, d + "/model.h5", ""};
     if (o.mtrnn_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.mtrnn_iterations)); }
     if (!o.io0_noise.empty()) { s.args.push_back("--io0-noise"); s.args.push_back(o.io0_noise); }
     stages.push_back(s);
@@ -70,7 +70,7 @@ void run(const ReproduceOptions& o) {
   for (const std::string which : {"", "grid", "validation"}) {
     const std::string out = d + "/recognized" + (which.empty() ? "" : "_" + which) + ".h5";
     const std::string from = d + (which == "validation" ? "/features.h5" : "/eval_features.h5");
-    Stage s{which.empty() ? "recognize" : "recognize-" + which, {"recognize", "--model", d + "/model.h5", "--eval", from, "--out", out}, out, ""};
+    Stage s{which.empty() ? "recognize" : "recognize-" + which, {"recognize", "--model", d + "/model.h5", "--eval", from, "--out", out, "--threads", threads}, out, ""};
     if (!which.empty()) { s.args.push_back("--targets"); s.args.push_back("recorded"); }
     if (which == "validation") s.args.push_back("--leave-one-out");
     if (o.recognition_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.recognition_iterations)); }

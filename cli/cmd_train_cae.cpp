@@ -22,7 +22,7 @@ struct TrainCaeOptions {
   std::vector<std::string> extra;  // more frames, e.g. play.h5
   int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
-  double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5;
+  double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };
@@ -49,6 +49,7 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     check_same(app, "--holdout", std::to_string(o.holdout), std::to_string(ck.holdout), o.out);
     check_same(app, "--augment-hue", std::to_string(o.augment_hue), std::to_string(ck.augment_hue), o.out);
     check_same(app, "--object-weight", std::to_string(o.object_weight), std::to_string(ck.object_weight), o.out);
+    check_same(app, "--epoch-fraction", std::to_string(o.epoch_fraction), std::to_string(ck.epoch_fraction), o.out);
     check_same(app, "--conv-channels", o.conv_channels, c.conv_channels_str(), o.out);
     for (auto [opt, v, s] : {std::tuple{"--height", o.height, c.height}, {"--width", o.width, c.width},
                              {"--kernel", o.kernel, c.kernel}, {"--stride", o.stride, c.stride},
@@ -79,6 +80,7 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     ck.holdout = o.holdout;
     ck.augment_hue = o.augment_hue;
     ck.object_weight = o.object_weight;
+    ck.epoch_fraction = o.epoch_fraction;
   }
   ck.dataset = o.data;
   const nn::CaeConfig& c = ck.config;
@@ -162,6 +164,9 @@ void add_train_cae(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0.0, 0.9));
   c->add_option("--augment-hue", o->augment_hue, "probability that a training frame's tool and object hues are rotated")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  c->add_option("--epoch-fraction", o->epoch_fraction,
+                "share of the training frames each epoch visits, a seeded subset drawn anew every epoch")
+      ->capture_default_str()->check(CLI::Range(1e-6, 1.0));
   c->add_option("--object-weight", o->object_weight,
                 "extra loss weight lambda of tool and object pixels: each weighs 1 + lambda (0: plain MSE)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);

@@ -17,7 +17,7 @@ namespace {
 struct TrainMtrnnOptions {
   std::string features, out, optimizer = "adam", mask = "full";
   long iterations = 50000, checkpoint_every = 1000, log_every = 50;
-  int cf = 50, cs = 6;
+  int cf = 50, cs = 6, threads = 2;
   double tau_io = 1, tau_cf = 5, tau_cs = 40;
   double decay = 0.3;  // fraction of the iterations that forms the final phase
   mtrnn::TrainConfig cfg;
@@ -40,7 +40,7 @@ void run(const TrainMtrnnOptions& o) {
   if (!(o.decay >= 0 && o.decay <= 1)) throw std::invalid_argument("--decay must lie in [0, 1]");
   cfg.decay_end = o.decay > 0 ? o.iterations : 0;  // the final phase: the last `decay` of the run
   cfg.decay_begin = o.decay > 0 ? o.iterations - std::lround(o.decay * double(o.iterations)) : 0;
-  mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T);
+  mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T, o.threads);
   std::vector<double> log;
   if (o.resume && std::filesystem::exists(o.out)) {
     mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.out);
@@ -115,6 +115,9 @@ void add_train_mtrnn(CLI::App& app) {
   // Noise on IO(0)'s image nodes (bench/RESULTS.md, "Experiment A"): without it, generation from a
   // trained Cs(0) but the first frame of an unknown scene leaves the trained motions.
   o->cfg.io0_noise = 0.6;
+  // Four fixed parts: two threads compute the batch 1.8x as fast as one (bench/RESULTS.md), and the
+  // model is the same for 1, 2 or 4 threads.
+  o->cfg.parts = 4;
   CLI::App* c = app.add_subcommand("train-mtrnn", "Train the MTRNN on a features file (BPTT, per-sequence Cs(0))");
   c->add_option("--features", o->features, "features.h5 written by `cslens encode`")->required();
   c->add_option("--out", o->out, "model.h5 to write (checkpointed atomically)")->required();
@@ -138,6 +141,10 @@ void add_train_mtrnn(CLI::App& app) {
                 "sigma of Gaussian noise on IO(0)'s image nodes as input (the scene goes into Cs(0); 0 = off)")
       ->capture_default_str();
   c->add_option("--seed", o->cfg.seed, "seed of the initial weights")->capture_default_str();
+  c->add_option("--parts", o->cfg.parts, "fixed slices of the batch whose gradients are added in order (the result depends on this, not on --threads)")
+      ->capture_default_str()->check(CLI::Range(1, 4096));
+  c->add_option("--threads", o->threads, "threads computing the parts side by side (the same model for any count)")
+      ->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--init-scale", o->cfg.init_scale, "initial weights ~ N(0, s^2)")->capture_default_str();
   c->add_option("--cf", o->cf, "fast context nodes")->capture_default_str();
   c->add_option("--cs", o->cs, "slow context nodes")->capture_default_str();

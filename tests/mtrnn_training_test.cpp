@@ -79,6 +79,70 @@ TEST(MtrnnRecognition, RecoversHeldOutCs0) {
   EXPECT_THROW(recognize(arch, p, bad, candidates, rc), std::invalid_argument);
 }
 
+// Recognition split over threads by task: the same result, bit for bit, for any thread count.
+TEST(MtrnnRecognition, ThreadsChangeNothing) {
+  const mtrnn_test::HeldOutTask h;
+  RecognitionTask task;
+  const int E = 5;
+  task.T = h.task.T;
+  task.io0.resize(E, h.task.io0.cols());
+  task.first.resize(E, h.task.first.cols());
+  task.goal.resize(E, h.task.goal.cols());
+  for (int e = 0; e < E; ++e) {  // the held-out task with goals moved a little, one per task
+    task.io0.row(e) = h.task.io0.row(0);
+    task.first.row(e) = h.task.first.row(0);
+    task.goal.row(e) = h.task.goal.row(0).array() + 0.02f * float(e);
+  }
+  MatR<float> candidates(3, 2);
+  candidates << -1.0f, 1.0f, 0.0f, 0.5f, 1.5f, 1.5f;
+  RecognitionConfig rc;
+  rc.iterations = 200;
+  rc.restarts = 3;
+  rc.prior = 0.5;
+  const RecognitionResult one = recognize(h.arch, h.params(), task, candidates, rc);
+  for (int threads : {2, 3, 8}) {
+    rc.threads = threads;
+    const RecognitionResult r = recognize(h.arch, h.params(), task, candidates, rc);
+    EXPECT_TRUE(bit_equal(r.cs0, one.cs0)) << threads;
+    EXPECT_TRUE(bit_equal(r.loss, one.loss)) << threads;
+    EXPECT_TRUE(bit_equal(r.restart_loss, one.restart_loss)) << threads;
+    EXPECT_EQ(r.best_restart, one.best_restart);
+  }
+}
+
+// The batch split into parts: the same gradient as the whole batch (to float rounding), and for a
+// given number of parts the same model bit for bit whatever the number of threads.
+TEST(MtrnnTraining, PartsGiveTheWholeBatchGradientAndThreadsChangeNothing) {
+  mtrnn_test::SyntheticFeatures sf;
+  sf.write(tmp("parts_features.h5"));
+  TrainingData data = read_training_data(tmp("parts_features.h5"));
+  Architecture arch = Architecture::grouped(data.F + data.D, 7, 3, 1.0, 4.0, 20.0, data.F);
+  TrainConfig cfg;
+  cfg.optimizer = OptimizerKind::Sgd;  // theta moves by lr * gradient: compares the gradients
+  cfg.lr = 1e-3;
+  cfg.io0_noise = 0.3;
+  cfg.cs0_l2 = 0.1;
+  cfg.final_weight = 3;
+  cfg.mixing = 0.4;
+  Trainer whole(arch, cfg, data.io(), data.N, data.T);
+  cfg.parts = 3;
+  Trainer one(arch, cfg, data.io(), data.N, data.T, 1), two(arch, cfg, data.io(), data.N, data.T, 2),
+      three(arch, cfg, data.io(), data.N, data.T, 3);
+  for (int i = 0; i < 5; ++i) {
+    const StepResult rw = whole.step(), r1 = one.step(), r2 = two.step(), r3 = three.step();
+    EXPECT_NEAR(r1.loss, rw.loss, 1e-5 * rw.loss);
+    EXPECT_NEAR(r1.grad_norm, rw.grad_norm, 1e-4 * rw.grad_norm);
+    EXPECT_EQ(r1.loss, r2.loss);
+    EXPECT_EQ(r1.loss, r3.loss);
+  }
+  EXPECT_LT((one.theta() - whole.theta()).cwiseAbs().maxCoeff(), 1e-6f);
+  EXPECT_TRUE(bit_equal(one.theta(), two.theta()));
+  EXPECT_TRUE(bit_equal(one.theta(), three.theta()));
+  cfg.parts = data.N + 1;
+  EXPECT_NE(message_of([&] { Trainer t(arch, cfg, data.io(), data.N, data.T); }).find("cannot be split"),
+            std::string::npos);
+}
+
 TEST(MtrnnCheckpoint, RoundTrip) {
   mtrnn_test::SyntheticFeatures sf;
   sf.write(tmp("rt_features.h5"));

@@ -80,6 +80,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck) {
     h5::set_attr(f, "final_weight", t.final_weight);
     h5::set_attr(f, "cs0_l2", t.cs0_l2);
     h5::set_attr(f, "io0_noise", t.io0_noise);
+    h5::set_attr(f, "parts", t.parts);
     H5::Group tg = h5::require_group(f, "train");
     const hsize_t Pt = ck.theta.size();
     Vec<float> m = ck.adam.m.size() == long(Pt) ? ck.adam.m : Vec<float>::Zero(Pt);
@@ -170,6 +171,7 @@ Checkpoint load_checkpoint(const std::string& path) {
     t.final_weight = opt_dbl("final_weight", 1.0);
     t.cs0_l2 = opt_dbl("cs0_l2", 0.0);
     t.io0_noise = opt_dbl("io0_noise", 0.0);
+    t.parts = int(opt_int("parts", 1));
     H5::Group tg = f.openGroup("train");
     const hsize_t Pt = hsize_t(ck.theta.size());
     auto m = read_as_float(tg, "adam_m", {Pt});

@@ -13,7 +13,7 @@
 //   /train/loss float64 [K, 2] (iteration, E of eq. (4)) every logged iteration
 //   root attrs: format, format_version, steps (T), iteration, loss, features, cae, dataset, scalar
 //      ("float32"), optimizer, lr, beta1, beta2, eps, mixing, clip_norm, init_scale, seed,
-//      decay_begin, decay_end, lr_end, mixing_end, final_weight, cs0_l2, io0_noise (trainer.hpp; absent in
+//      decay_begin, decay_end, lr_end, mixing_end, final_weight, cs0_l2, io0_noise, parts (trainer.hpp; absent in
 //      older files: read as no final phase and plain eq. (4))
 #pragma once
 #include <string>

@@ -62,6 +62,7 @@ void row_block(int n, int k, const float* A, long ar, long ap, const float* B, l
 // Rows of C six at a time; A(i, p) = A[i*ar + p*ap].
 void gemm(int m, int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc) {
   int i = 0;
+  static_assert(kRowBlock == 6, "the blocks below are of six rows");
   for (; i + 6 <= m; i += 6) row_block<6>(n, k, A + i * ar, ar, ap, B, ldb, C + long(i) * ldc, ldc);
   const float* Ai = A + i * ar;
   float* Ci = C + long(i) * ldc;

@@ -8,6 +8,10 @@
 
 namespace cslens::mtrnn::kernel {
 
+// The GEMMs compute rows of C six at a time, the last (m mod 6) rows by a shorter block whose
+// rounding may differ: a batch split at multiples of kRowBlock rows gives the same rows bit for bit.
+inline constexpr int kRowBlock = 6;
+
 // C += A B          A (m, k) row-major, B (k, n) row-major
 void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
 // C += A^T B        A (k, m) row-major, B (k, n) row-major

@@ -5,9 +5,11 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <thread>
 #include <stdexcept>
 
 #include "core/optim.hpp"
+#include "mtrnn/kernels.hpp"
 
 namespace cslens::mtrnn {
 namespace {
@@ -133,48 +135,71 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
       for (long c = 0; c < Cs; ++c) start(e * R + r, c) = S(normal(rng));
 
   const long B = E * R;
-  const LossSpec<S> spec = recognition_spec(arch, task, R);
-  const MatR<S> io0 = repeat_rows(task.io0, R);  // (B, IO)
-  Vec<S> cs = Eigen::Map<const Vec<S>>(start.data(), B * Cs);  // flat (B*Cs), row-major rows
-  Vec<S> grad(B * Cs);
-  MatR<S> best_cs = start;                       // (B, Cs)
   const double inf = std::numeric_limits<double>::infinity();
-  Vec<double> best = Vec<double>::Constant(B, inf), best7 = best, bestP = Vec<double>::Zero(B), per;
+  MatR<S> best_cs = start;                       // (B, Cs)
+  Vec<double> best = Vec<double>::Constant(B, inf), best7 = best, bestP = Vec<double>::Zero(B);
   const bool with_prior = cfg.prior > 0 && K > 0;
   const double sigma = cfg.prior_sigma > 0 ? cfg.prior_sigma : candidate_spacing(candidates);
-  std::vector<int> exclude_rows;  // (B) per restart row
-  if (!task.exclude.empty())
-    for (long b = 0; b < B; ++b) exclude_rows.push_back(task.exclude[b / R]);
-  MatR<S> prior_grad;  // (B, Cs) prior * dP/dCs(0)
-  Adam<S> adam;
-  Trajectory<S> tr;
-  BackwardWorkspace<S> ws;
-  const int every = std::max(1, cfg.iterations / 100);
-  for (int it = 0; it <= cfg.iterations; ++it) {
-    Eigen::Map<const MatR<S>> csm(cs.data(), B, Cs);
-    forward<S>(arch, p, csm, io0, 0.0, T, tr);     // closed loop from IO(0), Cs(0)
-    loss<S>(tr, spec, arch.n_io, &per);            // eq. (7) per row
-    grad.setZero();
-    Eigen::Map<MatR<S>> dcs(grad.data(), B, Cs);
-    const bool last = it == cfg.iterations;
-    if (with_prior) prior_grad.setZero(B, Cs);
-    const Vec<double> P = with_prior ? soft_min_prior(csm, candidates, sigma, cfg.prior, last ? nullptr : &prior_grad,
-                                                     exclude_rows.empty() ? nullptr : &exclude_rows)
-                                     : Vec<double>::Zero(B);
-    if (with_prior && !last) dcs += prior_grad;
-    for (long b = 0; b < B; ++b) {
-      const double obj = per[b] + cfg.prior * P[b];  // eq. (7) + prior P
-      if (obj < best[b]) { best[b] = obj; best7[b] = per[b]; bestP[b] = P[b]; best_cs.row(b) = csm.row(b); }
+
+  // Tasks [e0, e1) with all their restarts; every row's descent is its own (weights frozen, Adam
+  // elementwise), so the tasks can be split over threads.
+  auto optimise = [&](long e0, long e1, bool report) {
+    const long Bc = (e1 - e0) * R;
+    RecognitionTask sub;
+    sub.io0 = task.io0.middleRows(e0, e1 - e0);
+    sub.first = task.first.middleRows(e0, e1 - e0);
+    sub.goal = task.goal.middleRows(e0, e1 - e0);
+    sub.T = T;
+    const LossSpec<S> spec = recognition_spec(arch, sub, R);
+    const MatR<S> io0 = repeat_rows(sub.io0, R);  // (Bc, IO)
+    Vec<S> cs = Eigen::Map<const Vec<S>>(start.data() + e0 * R * Cs, Bc * Cs);  // flat (Bc*Cs), row-major rows
+    Vec<S> grad(Bc * Cs);
+    Vec<double> per;
+    std::vector<int> exclude_rows;  // (Bc) per restart row
+    if (!task.exclude.empty())
+      for (long b = 0; b < Bc; ++b) exclude_rows.push_back(task.exclude[e0 + b / R]);
+    MatR<S> prior_grad;  // (Bc, Cs) prior * dP/dCs(0)
+    Adam<S> adam;
+    Trajectory<S> tr;
+    BackwardWorkspace<S> ws;
+    const int every = std::max(1, cfg.iterations / 100);
+    for (int it = 0; it <= cfg.iterations; ++it) {
+      Eigen::Map<const MatR<S>> csm(cs.data(), Bc, Cs);
+      forward<S>(arch, p, csm, io0, 0.0, T, tr);     // closed loop from IO(0), Cs(0)
+      loss<S>(tr, spec, arch.n_io, &per);            // eq. (7) per row
+      grad.setZero();
+      Eigen::Map<MatR<S>> dcs(grad.data(), Bc, Cs);
+      const bool last = it == cfg.iterations;
+      if (with_prior) prior_grad.setZero(Bc, Cs);
+      const Vec<double> P = with_prior ? soft_min_prior(csm, candidates, sigma, cfg.prior, last ? nullptr : &prior_grad,
+                                                       exclude_rows.empty() ? nullptr : &exclude_rows)
+                                       : Vec<double>::Zero(Bc);
+      if (with_prior && !last) dcs += prior_grad;
+      for (long b = 0; b < Bc; ++b) {
+        const double obj = per[b] + cfg.prior * P[b];  // eq. (7) + prior P
+        const long g = e0 * R + b;
+        if (obj < best[g]) { best[g] = obj; best7[g] = per[b]; bestP[g] = P[b]; best_cs.row(g) = csm.row(b); }
+      }
+      if (report && progress && (it % every == 0 || last)) progress(it, best7.segment(e0 * R, Bc).mean());
+      if (last) break;
+      backward<S>(arch, p, tr, spec, nullptr, dcs, ws);  // += dE/dCs(0) only; weights frozen
+      for (long k = 0; k < grad.size(); ++k)
+        if (!std::isfinite(grad[k])) grad[k] = 0;        // a diverged restart stops moving
+      const double q = cfg.iterations > 1 ? double(it) / double(cfg.iterations - 1) : 0.0;
+      adam.lr = half_cosine_lr(cfg.lr, cfg.lr_end, q);
+      adam.step(cs, grad);                               // Cs(0) -= Adam(dE/dCs(0))
     }
-    if (progress && (it % every == 0 || last)) progress(it, best7.mean());
-    if (last) break;
-    backward<S>(arch, p, tr, spec, nullptr, dcs, ws);  // += dE/dCs(0) only; weights frozen
-    for (long k = 0; k < grad.size(); ++k)
-      if (!std::isfinite(grad[k])) grad[k] = 0;        // a diverged restart stops moving
-    const double q = cfg.iterations > 1 ? double(it) / double(cfg.iterations - 1) : 0.0;
-    adam.lr = half_cosine_lr(cfg.lr, cfg.lr_end, q);
-    adam.step(cs, grad);                               // Cs(0) -= Adam(dE/dCs(0))
-  }
+  };
+  // Chunks of whole tasks that start at multiples of the GEMM's row block, so that every row is
+  // computed exactly as in one batch of all tasks (kernels.hpp): the same result for any count.
+  const long unit = kernel::kRowBlock / std::gcd(long(R), long(kernel::kRowBlock));  // tasks per aligned step
+  const long steps = (E + unit - 1) / unit;
+  const int nt = int(std::min<long>(std::max(1, cfg.threads), steps));
+  auto bound = [&](int t) { return std::min(E, unit * (steps * t / nt)); };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nt; ++t) pool.emplace_back(optimise, bound(t), bound(t + 1), false);
+  optimise(0, bound(1), true);
+  for (auto& th : pool) th.join();
 
   RecognitionResult res;
   res.sigma = with_prior ? sigma : 0.0;

@@ -42,6 +42,7 @@ void restore(Trainer& tr, const Checkpoint& ck) {
   same(x.final_weight == y.final_weight, "final-frame image weight");
   same(x.cs0_l2 == y.cs0_l2, "Cs(0) L2 prior weight");
   same(x.io0_noise == y.io0_noise, "IO(0) noise sigma");
+  same(x.parts == y.parts, "number of batch parts (--parts)");
   same(tr.theta().size() == ck.theta.size(), "parameter count");
   tr.theta() = ck.theta;
   tr.adam_state() = ck.adam;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 namespace cslens::mtrnn {
 
@@ -28,6 +29,7 @@ void TrainConfig::validate() const {
   if (!(final_weight >= 0)) throw std::invalid_argument("final-frame image weight must be >= 0");
   if (!(cs0_l2 >= 0)) throw std::invalid_argument("Cs(0) L2 prior weight must be >= 0");
   if (!(io0_noise >= 0)) throw std::invalid_argument("IO(0) noise sigma must be >= 0");
+  if (parts < 1) throw std::invalid_argument("the batch must be split into at least 1 part");
 }
 
 namespace {
@@ -48,28 +50,42 @@ double TrainConfig::mixing_at(long it) const {
   return mixing_end < 0 || p == 0.0 ? mixing : mixing + (mixing_end - mixing) * p;
 }
 
-Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T)
-    : arch_(std::move(arch)), cfg_(cfg), teacher_(std::move(teacher)), B_(B), T_(T) {
+Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T, int threads)
+    : arch_(std::move(arch)), cfg_(cfg), teacher_(std::move(teacher)), B_(B), T_(T), threads_(threads) {
   arch_.validate();
   cfg_.validate();
   if (B < 1 || T < 2) throw std::invalid_argument("training needs B >= 1 sequences of T >= 2 frames");
+  if (cfg_.parts > B)
+    throw std::invalid_argument("the batch of " + std::to_string(B) + " sequences cannot be split into " +
+                                std::to_string(cfg_.parts) + " parts");
+  if (threads < 1) throw std::invalid_argument("training needs at least 1 thread");
   if (teacher_.rows() != long(T) * B || teacher_.cols() != arch_.n_io)
     throw std::invalid_argument("teacher is (" + std::to_string(teacher_.rows()) + ", " +
                                 std::to_string(teacher_.cols()) + "), expected (T*B, IO) = (" +
                                 std::to_string(long(T) * B) + ", " + std::to_string(arch_.n_io) + ")");
-  spec_ = LossSpec<S>::training(teacher_, T, arch_.n_io);
-  if (cfg_.final_weight != 1.0) {  // w(T-1, image nodes) = final_weight
-    spec_.uniform = false;
-    spec_.weight.row(T - 1).head(arch_.n_image).setConstant(S(cfg_.final_weight));
-  }
   const long P = param_count(arch_), N = arch_.N();
+  for (int k = 0; k < cfg_.parts; ++k) {
+    Part q;
+    q.b0 = int(long(k) * B / cfg_.parts);
+    q.B = int(long(k + 1) * B / cfg_.parts) - q.b0;
+    q.teacher.resize(long(T) * q.B, arch_.n_io);
+    for (int s = 0; s < T; ++s) q.teacher.middleRows(long(s) * q.B, q.B) = teacher_.middleRows(long(s) * B + q.b0, q.B);
+    q.spec = LossSpec<S>::training(q.teacher, T, arch_.n_io);
+    if (cfg_.final_weight != 1.0) {  // w(T-1, image nodes) = final_weight
+      q.spec.uniform = false;
+      q.spec.weight.row(T - 1).head(arch_.n_image).setConstant(S(cfg_.final_weight));
+    }
+    if (cfg_.io0_noise > 0) q.input = q.teacher;
+    q.grad = Vec<S>::Zero(P);
+    parts_.push_back(std::move(q));
+  }
   theta_ = Vec<S>::Zero(P + long(B) * arch_.n_cs);
   grad_ = Vec<S>::Zero(theta_.size());
   std::mt19937_64 rng(cfg_.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (long k = 0; k < N * N; ++k)  // W ~ N(0, s^2) on kept connections; b = 0; Cs(0) = 0
     theta_[k] = (arch_.masked() && !arch_.mask[k]) ? S(0) : S(cfg_.init_scale * normal(rng));
-  if (cfg_.io0_noise > 0) input_ = teacher_;
+  if (cfg_.io0_noise > 0) input_ = teacher_.topRows(B);
   adam_.lr = cfg_.lr;
   adam_.beta1 = cfg_.beta1;
   adam_.beta2 = cfg_.beta2;
@@ -82,18 +98,33 @@ double Trainer::prior() const {  // cs0_l2 sum_n |Cs_n(0)|^2
 }
 
 double Trainer::loss() const {
+  const LossSpec<S>& first = parts_[0].spec;  // the whole batch's spec: the same weights
+  LossSpec<S> spec = LossSpec<S>::training(teacher_, T_, arch_.n_io);
+  spec.uniform = first.uniform;
+  spec.weight = first.weight;
   Trajectory<S> tr;
   forward<S>(arch_, params(), cs0(), teacher_, cfg_.mixing_at(iteration_), T_, tr);
-  return mtrnn::loss<S>(tr, spec_, arch_.n_io) + prior();
+  return mtrnn::loss<S>(tr, spec, arch_.n_io) + prior();
 }
 
-// input_'s first B rows: T(0) + sigma z on the image nodes, z drawn from (seed, iteration).
+// input_: T(0) + sigma z on the image nodes, z drawn from (seed, iteration), sequence by sequence.
 void Trainer::draw_io0_noise() {
   std::seed_seq seq{uint64_t(cfg_.seed), uint64_t(iteration_), uint64_t(0x10a0)};
   std::mt19937_64 rng(seq);
   std::normal_distribution<double> normal(0.0, cfg_.io0_noise);
   for (int n = 0; n < B_; ++n)
     for (int i = 0; i < arch_.n_image; ++i) input_(n, i) = teacher_(n, i) + S(normal(rng));
+  for (Part& q : parts_) q.input.topRows(q.B) = input_.middleRows(q.b0, q.B);
+}
+
+// Forward, loss and BPTT of one part; dcs0 (B, Cs) receives its rows [b0, b0 + B).
+void Trainer::run_part(Part& q, const ParamsView<S>& p, double a, S* dcs0) {
+  const Eigen::Map<const MatR<S>> cs0(theta_.data() + param_count(arch_) + long(q.b0) * arch_.n_cs, q.B, arch_.n_cs);
+  forward<S>(arch_, p, cs0, cfg_.io0_noise > 0 ? q.input : q.teacher, a, T_, q.traj);
+  q.loss = mtrnn::loss<S>(q.traj, q.spec, arch_.n_io);
+  q.grad.setZero();
+  Eigen::Map<MatR<S>> d(dcs0 + long(q.b0) * arch_.n_cs, q.B, arch_.n_cs);
+  backward<S>(arch_, p, q.traj, q.spec, q.grad.data(), d, q.ws);
 }
 
 StepResult Trainer::step() {
@@ -101,12 +132,25 @@ StepResult Trainer::step() {
   const long P = param_count(arch_);
   const ParamsView<S> p = params();
   if (cfg_.io0_noise > 0) draw_io0_noise();
-  const MatR<S>& input = cfg_.io0_noise > 0 ? input_ : teacher_;
-  forward<S>(arch_, p, cs0(), input, cfg_.mixing_at(iteration_), T_, traj_);
-  r.loss = mtrnn::loss<S>(traj_, spec_, arch_.n_io) + prior();       // eq. (4) (+ weighting, prior)
+  const double a = cfg_.mixing_at(iteration_);
   grad_.setZero();                                                   // zero_grad
-  Eigen::Map<MatR<S>> dcs0(grad_.data() + P, B_, arch_.n_cs);
-  backward<S>(arch_, p, traj_, spec_, grad_.data(), dcs0, ws_);      // dE/dtheta
+  S* dcs0_ptr = grad_.data() + P;
+  // Parts t, t + threads, ... on thread t; the sums below are in part order whatever the count.
+  const int nt = std::min<int>(threads_, int(parts_.size()));
+  auto work = [&](int t) {
+    for (size_t k = size_t(t); k < parts_.size(); k += size_t(nt)) run_part(parts_[k], p, a, dcs0_ptr);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < nt; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  r.loss = 0;
+  for (const Part& q : parts_) {                                     // eq. (4) (+ weighting), dE/d[W | b]
+    r.loss += q.loss;
+    grad_.head(P) += q.grad;
+  }
+  r.loss += prior();
+  Eigen::Map<MatR<S>> dcs0(dcs0_ptr, B_, arch_.n_cs);
   if (cfg_.cs0_l2 != 0.0) dcs0 += S(2 * cfg_.cs0_l2) * cs0();        // d/dCs(0) cs0_l2 |Cs(0)|^2
   r.grad_norm = double(grad_.template cast<double>().norm());
   r.finite = std::isfinite(r.loss) && std::isfinite(r.grad_norm);

@@ -7,6 +7,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/optim.hpp"
 #include "mtrnn/bptt.hpp"
@@ -48,6 +49,11 @@ struct TrainConfig {
   double final_weight = 1.0; // w of the last frame's image nodes
   double cs0_l2 = 0.0;       // L2 prior weight on Cs(0)
   double io0_noise = 0.0;    // sigma of the noise on IO(0)'s image nodes (input only)
+  // The batch is split into `parts` fixed slices of consecutive sequences (part k: sequences
+  // [k B / parts, (k + 1) B / parts)); each part's forward and BPTT run on their own and their
+  // gradients and losses are added in part order, so the result depends on `parts` alone, never on
+  // how many threads (or ranks) compute them. 1 is the whole batch at once.
+  int parts = 1;
   void validate() const;     // throws std::invalid_argument naming the field
   double lr_at(long it) const;
   double mixing_at(long it) const;
@@ -63,7 +69,8 @@ class Trainer {
  public:
   using S = TrainScalar;
   // teacher: (T*B, IO) step-major scaled data (bptt.hpp); initialises theta from cfg.seed.
-  Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T);
+  // `threads` compute the parts side by side (the result is the same for any count).
+  Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T, int threads = 1);
 
   StepResult step();  // forward, eq. (4), BPTT, clip, optimiser step
 
@@ -85,18 +92,27 @@ class Trainer {
 
  private:
   void draw_io0_noise();
+  // One slice of the batch: its sequences' teacher, loss and state.
+  struct Part {
+    int b0 = 0, B = 0;          // sequences [b0, b0 + B)
+    MatR<S> teacher, input;     // (T*B, IO) step-major; input: IO(0)'s image nodes carry this step's noise
+    LossSpec<S> spec;
+    Trajectory<S> traj;
+    BackwardWorkspace<S> ws;
+    Vec<S> grad;                // (P) dE/d[W | b] of this part
+    double loss = 0;
+  };
+  void run_part(Part& q, const ParamsView<S>& p, double a, S* dcs0);
   Architecture arch_;
   TrainConfig cfg_;
   MatR<S> teacher_;  // (T*B, IO)
-  MatR<S> input_;    // (T*B, IO) the teacher as fed in: IO(0)'s image nodes carry this step's noise
-  int B_, T_;
-  LossSpec<S> spec_;
+  MatR<S> input_;    // (B, IO) this step's IO(0), image nodes with noise
+  int B_, T_, threads_;
   Vec<S> theta_, grad_;  // (P + B*Cs)
   Adam<S> adam_;
   Sgd<S> sgd_;
   long iteration_ = 0;
-  Trajectory<S> traj_;
-  BackwardWorkspace<S> ws_;
+  std::vector<Part> parts_;
 };
 
 }  // namespace cslens::mtrnn

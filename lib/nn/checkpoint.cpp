@@ -70,6 +70,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck) {
   h5::set_attr(t, "holdout", ck.holdout);
   h5::set_attr(t, "augment_hue", ck.augment_hue);
   h5::set_attr(t, "object_weight", ck.object_weight);
+  h5::set_attr(t, "epoch_fraction", ck.epoch_fraction);
   h5::set_attr(t, "frames", int64_t(ck.frames));
   h5::set_attr(t, "dataset", ck.dataset);
   h5::set_attr(t, "epochs_done", ck.epochs_done());
@@ -142,6 +143,10 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     ck.holdout = h5::attr_double(t, "holdout");
     ck.augment_hue = h5::has_attr(t, "augment_hue") ? h5::attr_double(t, "augment_hue") : 0.0;
     ck.object_weight = h5::has_attr(t, "object_weight") ? h5::attr_double(t, "object_weight") : 0.0;
+    ck.epoch_fraction = h5::has_attr(t, "epoch_fraction") ? h5::attr_double(t, "epoch_fraction") : 1.0;
+    if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
+      throw std::runtime_error(path + ": /training attribute epoch_fraction " + std::to_string(ck.epoch_fraction) +
+                               " is outside (0, 1]");
     ck.frames = long(h5::attr_int(t, "frames"));
     ck.dataset = h5::attr_string(t, "dataset");
     ck.adam_step = long(h5::attr_int(t, "adam_step"));

@@ -41,6 +41,7 @@ struct CaeCheckpoint {
   double holdout = 0.05;           // fraction of frames held out
   double augment_hue = 0;          // probability that a training frame's hues are rotated (augment.hpp)
   double object_weight = 0;        // lambda of the object-weighted loss (augment.hpp; 0: plain MSE)
+  double epoch_fraction = 1;       // share of the training frames each epoch visits (trainer.hpp)
   long frames = 0;                 // frames of the training dataset (checked on resume)
   std::string dataset;             // path it was trained on
   std::vector<EpochRecord> history;

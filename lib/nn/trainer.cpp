@@ -73,12 +73,16 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   for (size_t i = 0; i < held.size(); ++i) frames_to_float(frames + held[i] * fs, fs, xh.data() + i * fs);
 
   TrainResult result;
-  const long nb = (long(train.size()) + ck.batch - 1) / ck.batch;
+  if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
+    throw std::invalid_argument("train_cae: epoch fraction " + std::to_string(ck.epoch_fraction) + " is outside (0, 1]");
+  const long per_epoch = std::max<long>(1, long(std::ceil(ck.epoch_fraction * double(train.size()))));
+  const long nb = (per_epoch + ck.batch - 1) / ck.batch;
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
     adam.lr = learning_rate(ck, e);
     std::vector<long> order = train;
     shuffle(order, ck.seed + 1000003ull * uint64_t(e + 1));
+    order.resize(size_t(std::min<long>(per_epoch, long(order.size()))));
     std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state
     Eigen::Map<Eigen::VectorXf> p(params.data(), P);
     Eigen::Map<const Eigen::VectorXf> g(grad.data(), P);

@@ -4,8 +4,11 @@
 // The split and every epoch's order come from the seed alone (mt19937_64), so a run resumed
 // after epoch e continues exactly as the uninterrupted run would, for the same thread count:
 //   split    : frames shuffled with seed; the last round(holdout * M) are held out
-//   epoch e  : the training frames shuffled with seed + 1000003 (e + 1); minibatches of B in
-//              that order, the last one smaller when B does not divide the count
+//   epoch e  : the training frames shuffled with seed + 1000003 (e + 1); the first
+//              ceil(ck.epoch_fraction * count) of that order (consecutive frames of a task are
+//              nearly alike, so an epoch may visit a seeded share of them; over the epochs every
+//              frame is visited); minibatches of B in that order, the last one smaller when B does
+//              not divide the number
 //   rate     : Adam's learning rate in epoch e (0-based) is ck.lr, times ck.lr_step_factor from
 //              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none)
 //   augment  : the j-th frame of epoch e gets its hues rotated (augment.hpp) with probability
