@@ -25,7 +25,7 @@ static double cpu_seconds() {
 
 int main(int argc, char** argv) {
   long iterations = 1000, warmup = 20, rec_iterations = 300;
-  int B = 36, T = 144, E = 4, R = 8;
+  int B = 36, T = 144, E = 4, R = 8, threads = 1, parts = 4;  // parts: train-mtrnn's default
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const long v = std::atol(argv[i + 1]);
@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
     else if (k == "--sequences") B = int(v);
     else if (k == "--steps") T = int(v);
     else if (k == "--recognition-iterations") rec_iterations = v;
+    else if (k == "--threads") threads = int(v);
+    else if (k == "--parts") parts = int(v);
     else { std::fprintf(stderr, "bench_mtrnn: unknown option %s\n", k.c_str()); return 2; }
   }
   const Architecture arch = Architecture::paper();
@@ -42,7 +44,8 @@ int main(int argc, char** argv) {
   MatR<float> teacher(long(T) * B, arch.n_io);  // random data in [-0.8, 0.8], as torch_mtrnn.py
   for (long k = 0; k < teacher.size(); ++k) teacher.data()[k] = u(rng);
   TrainConfig cfg;  // Adam, lr 1e-3, open loop: the work torch_mtrnn.py times
-  Trainer tr(arch, cfg, teacher, B, T);
+  cfg.parts = parts;
+  Trainer tr(arch, cfg, teacher, B, T, threads);
   for (long i = 0; i < warmup; ++i) tr.step();
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
@@ -50,11 +53,11 @@ int main(int argc, char** argv) {
   for (long i = 0; i < iterations; ++i) last = tr.step().loss;
   const double dt = std::chrono::duration<double>(Clock::now() - t0).count() / double(iterations);
   const double dc = (cpu_seconds() - c0) / double(iterations);
-  std::printf("{\"impl\": \"cslens\", \"what\": \"train\", \"scalar\": \"float32\", \"threads\": 1, \"sequences\": %d, "
+  std::printf("{\"impl\": \"cslens\", \"what\": \"train\", \"scalar\": \"float32\", \"threads\": %d, \"parts\": %d, \"sequences\": %d, "
               "\"steps\": %d, \"iterations\": %ld, \"seconds_per_iteration\": %.6g, \"iterations_per_second\": %.6g, "
               "\"minutes_for_150000\": %.4g, \"cpu_seconds_per_iteration\": %.6g, \"cpu_minutes_for_150000\": %.4g, "
               "\"final_loss\": %.6g}\n",
-              B, T, iterations, dt, 1.0 / dt, dt * 150000 / 60, dc, dc * 150000 / 60, last);
+              threads, parts, B, T, iterations, dt, 1.0 / dt, dt * 150000 / 60, dc, dc * 150000 / 60, last);
 
   // Recognition: E tasks x R restarts batched, weights frozen, Cs(0) only.
   RecognitionTask task;
@@ -65,6 +68,7 @@ int main(int argc, char** argv) {
   RecognitionConfig rc;
   rc.iterations = int(rec_iterations);
   rc.restarts = R;
+  rc.threads = threads;
   MatR<float> cand = tr.cs0();
   const auto t1 = Clock::now();
   const double c1 = cpu_seconds();

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# MTRNN training speed side by side with the PyTorch reference, both on one thread, same machine:
-#   bash bench/bench_mtrnn.sh [build-dir] [cslens-iterations] [torch-iterations] [rounds]
+# MTRNN training speed side by side with the PyTorch reference, both on the same thread count (1 by
+# default), same machine:
+#   bash bench/bench_mtrnn.sh [build-dir] [cslens-iterations] [torch-iterations] [rounds] [threads]
 # With rounds > 1 (default 3) the two run alternately that many times and the summary gives every
 # round's wall-time ratio and the ratio of the medians, so one noisy call does not decide.
 # Prints both JSON lines, the wall-clock ratio, and a CPU-time ratio (robust when other processes
@@ -12,6 +13,7 @@ build=${1:-build}
 iters=${2:-1000}
 titers=${3:-200}
 rounds=${4:-3}
+threads=${5:-1}
 here=$(cd "$(dirname "$0")" && pwd)
 torch_script=${TORCH_MTRNN:-$here/../../shared/bench/torch_mtrnn.py}
 py=${PYTHON:-/usr/bin/python3}
@@ -21,13 +23,13 @@ if ! "$py" -c "import torch" 2>/dev/null; then
 fi
 tmp=$(mktemp -d)
 torch_run() {  # $1 iterations, $2 round -> JSON on stdout, CPU seconds (user + sys) in $tmp/cpu_$1_$2
-  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OMP_NUM_THREADS=1 /usr/bin/time -f "%U %S" -o "$tmp/t_$1_$2" \
-    "$py" "$torch_script" --threads 1 --iterations "$1" --json-only | tail -1
+  env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OMP_NUM_THREADS=$threads /usr/bin/time -f "%U %S" -o "$tmp/t_$1_$2" \
+    "$py" "$torch_script" --threads "$threads" --iterations "$1" --json-only | tail -1
   awk '{print $1 + $2}' "$tmp/t_$1_$2" > "$tmp/cpu_$1_$2"
 }
 short=$((titers / 4))
 for r in $(seq 1 "$rounds"); do
-  OMP_NUM_THREADS=1 /usr/bin/time -v -o "$tmp/mem_$r" "$build/bench/bench_mtrnn" --iterations "$iters" > "$tmp/cs_$r"
+  OMP_NUM_THREADS=1 /usr/bin/time -v -o "$tmp/mem_$r" "$build/bench/bench_mtrnn" --iterations "$iters" --threads "$threads" > "$tmp/cs_$r"
   cat "$tmp/cs_$r"
   torch_run "$short" "$r" > /dev/null
   torch_run "$titers" "$r" > "$tmp/torch_$r"

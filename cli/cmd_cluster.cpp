@@ -1,12 +1,14 @@
 // cslens cluster: k-means, Ward or spectral clustering of Cs(0) (or any points).
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "analysis/label_metrics.hpp"
 #include "analysis/pca.hpp"
 #include "cluster_run.hpp"
 #include "commands.hpp"
 #include "core/atomic_file.hpp"
+#include "core/text_file.hpp"
 #include "points_input.hpp"
 
 namespace cslens::cli {
@@ -27,21 +29,16 @@ std::string csv_quote(const std::string& v) {
 }
 
 void write_assignments(const std::string& path, const LoadedPoints& lp, const std::vector<int>& labels) {
-  ensure_parent_dir(path);
-  AtomicFile f(path);
-  {
-    std::ofstream o(f.temp_path());
-    o << "index,cluster";
-    for (const auto& n : lp.labels.names) o << "," << n;
+  std::ostringstream o;
+  o << "index,cluster";
+  for (const auto& n : lp.labels.names) o << "," << n;
+  o << "\n";
+  for (size_t i = 0; i < labels.size(); ++i) {
+    o << i << "," << labels[i];
+    for (const auto& n : lp.labels.names) o << "," << csv_quote(lp.labels.columns.at(n)[i]);
     o << "\n";
-    for (size_t i = 0; i < labels.size(); ++i) {
-      o << i << "," << labels[i];
-      for (const auto& n : lp.labels.names) o << "," << csv_quote(lp.labels.columns.at(n)[i]);
-      o << "\n";
-    }
-    if (!o) throw std::runtime_error("cannot write " + f.temp_path());
   }
-  f.commit();
+  write_text_file(path, o.str());  // checked and atomic: a failed write keeps the previous file
 }
 
 void run_cluster(const ClusterCmdArgs& a) {

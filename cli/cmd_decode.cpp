@@ -136,6 +136,7 @@ void run(const DecodeOptions& o) {
       h5::set_attr(h, "source", o.features.empty() ? o.data : o.features);
       h5::write(h, "images", rec.data(),
                 {hsize_t(N), hsize_t(T), hsize_t(c.height), hsize_t(c.width), hsize_t(c.channels)}, 1);
+      h5::close(h, af.target_path());  // surfaces write errors before the rename
     }
     af.commit();
   }

@@ -56,6 +56,7 @@ void write_recognized(const RecognizeOptions& o, const std::vector<std::string>&
     h5::set_attr(f, "steps", int64_t(g.T));
     h5::set_attr(f, "targets", o.targets);
     h5::set_attr(f, "leave_one_out", int64_t(o.leave_one_out));
+    h5::close(f, af.target_path());  // surfaces write errors before the rename
   }
   af.commit();
 }

@@ -10,6 +10,7 @@
 #include "cluster_run.hpp"
 #include "commands.hpp"
 #include "core/atomic_file.hpp"
+#include "core/text_file.hpp"
 #include "points_input.hpp"
 
 namespace cslens::cli {
@@ -67,10 +68,7 @@ void run_report(const ReportArgs& a) {
     j["factors"].push_back(fj);
   }
   if (!a.json_out.empty()) {
-    ensure_parent_dir(a.json_out);
-    AtomicFile f(a.json_out);
-    std::ofstream(f.temp_path()) << j.dump(2) << "\n";
-    f.commit();
+    write_text_file(a.json_out, j.dump(2) + "\n");  // checked and atomic
   }
   if (a.json) {
     std::printf("%s\n", j.dump().c_str());

@@ -3,6 +3,7 @@
 // whose output exists is skipped (the run resumes) unless --force.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -22,7 +23,9 @@ struct ReproduceOptions {
   int threads = 2;
   long seed = 0;
   bool force = false;
-  int cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0;  // 0: the command's default
+  std::string preset = "default";  // or "quick": fewer epochs and iterations, for trying things out
+  int cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0;  // 0: the command's default (or the preset's)
+  std::string cae_epoch_fraction;  // "" = train-cae's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
@@ -35,8 +38,24 @@ struct Stage {
   std::string stdout_to;          // optional: capture the stage's stdout in this file
 };
 
-void run(const ReproduceOptions& o) {
+// --preset quick: the CAE's 90 epochs of every frame become 24 epochs of a third of the frames (the
+// step decay after 16, as 60 of 90), the MTRNN's 50,000 iterations 15,000 and recognition's 3,000
+// steps 1,000 (bench/RESULTS.md states what that costs in quality). Explicit options still win.
+ReproduceOptions with_preset(ReproduceOptions o) {
+  if (o.preset == "quick") {
+    if (o.cae_epochs == 0) o.cae_epochs = 24;
+    if (o.cae_epoch_fraction.empty()) o.cae_epoch_fraction = "0.33";
+    if (o.mtrnn_iterations == 0) o.mtrnn_iterations = 15000;
+    if (o.recognition_iterations == 0) o.recognition_iterations = 1000;
+  } else if (o.preset != "default") {
+    throw std::invalid_argument("--preset must be default or quick, not '" + o.preset + "'");
+  }
+  return o;
+}
+
+void run(const ReproduceOptions& given) {
   namespace fs = std::filesystem;
+  const ReproduceOptions o = with_preset(given);
   const std::string d = o.out;
   fs::create_directories(d);
   const std::string threads = std::to_string(o.threads), seed = std::to_string(o.seed);
@@ -51,7 +70,11 @@ void run(const ReproduceOptions& o) {
   }
   {
     Stage s{"train-cae", {"train-cae", "--data", d + "/world.h5", "--out", d + "/cae.h5", "--seed", seed, "--threads", threads, "--resume"}, d + "/cae.h5", ""};
-    if (o.cae_epochs > 0) { s.args.push_back("--epochs"); s.args.push_back(std::to_string(o.cae_epochs)); }
+    if (o.cae_epochs > 0) {  // the step decay after two thirds of the epochs, as the default's 60 of 90
+      s.args.insert(s.args.end(), {"--epochs", std::to_string(o.cae_epochs), "--lr-step-epoch",
+                                   std::to_string(std::max(1L, std::lround(2.0 * o.cae_epochs / 3)))});
+    }
+    if (!o.cae_epoch_fraction.empty()) s.args.insert(s.args.end(), {"--epoch-fraction", o.cae_epoch_fraction});
     if (o.play != 0) { s.args.push_back("--extra"); s.args.push_back(d + "/play.h5"); }
     stages.push_back(s);
   }
@@ -139,7 +162,10 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
   c->add_option("--threads", o->threads, "threads for the stages that use them")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--seed", o->seed, "seed of every stage")->capture_default_str();
-  c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's)");
+  c->add_option("--preset", o->preset, "default, or quick: fewer CAE epochs, MTRNN and recognition iterations, for trying things out")
+      ->capture_default_str()->check(CLI::IsMember({"default", "quick"}));
+  c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's); the rate steps down after two thirds");
+  c->add_option("--cae-epoch-fraction", o->cae_epoch_fraction, "share of the frames each CAE epoch visits (default: train-cae's)");
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");

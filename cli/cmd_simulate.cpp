@@ -64,6 +64,9 @@ void run(const SimulateOptions& o) {
   auto t0 = std::chrono::steady_clock::now();
   std::vector<world::Recording> train_recs, eval_recs;
   Dataset train = world::simulate_training(c, threads, &train_recs);
+  if (train.N == 0)
+    throw std::invalid_argument("the world config leaves no training task (check training_tools, training_objects, "
+                                "actions and excluded); nothing was written");
   Dataset eval = world::simulate_evaluation(c, threads, &eval_recs);
   Dataset play;
   if (o.play > 0) play = world::simulate_play(c, {o.play, o.play_stride, c.seed}, threads);

@@ -27,7 +27,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SweepOptions {
-  std::string out, config, models_from, prior, prior_sigma, io0_noise;
+  std::string out, config, models_from, prior, prior_sigma, io0_noise, preset, cae_epoch_fraction;
   int seeds = 0, jobs = 2, threads = 2, cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0, play = -1;
   long cae_seed = 0;
   std::vector<long> seed_list;
@@ -55,6 +55,8 @@ void link_input(const fs::path& from, const fs::path& dir, const std::string& na
 std::vector<std::string> common_args(const SweepOptions& o) {
   std::vector<std::string> a;
   if (!o.config.empty()) a.insert(a.end(), {"--config", o.config});
+  if (!o.preset.empty()) a.insert(a.end(), {"--preset", o.preset});
+  if (!o.cae_epoch_fraction.empty()) a.insert(a.end(), {"--cae-epoch-fraction", o.cae_epoch_fraction});
   if (o.cae_epochs > 0) a.insert(a.end(), {"--cae-epochs", std::to_string(o.cae_epochs)});
   if (o.mtrnn_iterations > 0) a.insert(a.end(), {"--mtrnn-iterations", std::to_string(o.mtrnn_iterations)});
   if (o.recognition_iterations > 0) a.insert(a.end(), {"--recognition-iterations", std::to_string(o.recognition_iterations)});
@@ -171,7 +173,9 @@ void add_sweep(CLI::App& app) {
   c->add_option("--jobs", o->jobs, "seeds run at once")->capture_default_str()->check(CLI::Range(1, 64));
   c->add_option("--threads", o->threads, "threads in all (each job gets threads / jobs)")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
+  c->add_option("--preset", o->preset, "reproduce's preset: default or quick")->check(CLI::IsMember({"default", "quick"}));
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's)");
+  c->add_option("--cae-epoch-fraction", o->cae_epoch_fraction, "share of the frames each CAE epoch visits (default: train-cae's)");
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
   c->add_option("--recognition-iterations", o->recognition_iterations, "recognition iterations (default: recognize's)");
   c->add_option("--play", o->play, "play episodes (default: simulate's)")->check(CLI::Range(0, 100000));

@@ -40,6 +40,7 @@ void run(const TrainMtrnnOptions& o) {
   if (!(o.decay >= 0 && o.decay <= 1)) throw std::invalid_argument("--decay must lie in [0, 1]");
   cfg.decay_end = o.decay > 0 ? o.iterations : 0;  // the final phase: the last `decay` of the run
   cfg.decay_begin = o.decay > 0 ? o.iterations - std::lround(o.decay * double(o.iterations)) : 0;
+  cfg.parts = std::min(cfg.parts, data.N);  // no more parts than sequences (stored in model.h5)
   mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T, o.threads);
   std::vector<double> log;
   if (o.resume && std::filesystem::exists(o.out)) {

@@ -1,6 +1,10 @@
 // cslens: train, analyse and visualise the CAE + MTRNN tool-use model.
+#include <H5Cpp.h>
+
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
 
@@ -27,14 +31,27 @@ int main(int argc, char** argv) {
   cslens::cli::add_verdict(app);
   cslens::cli::add_sweep(app);
   cslens::cli::add_export(app);
+  // Every error ends here as one message and exit code 1, whatever threw it: HDF5's C++ exceptions
+  // do not derive from std::exception. The exit skips the libraries' clean-up: a file whose writing
+  // failed (a full disk) stays open inside HDF5, and its clean-up at exit would flush it again and
+  // crash. Every output is renamed into place only after a clean close, so nothing is lost.
+  auto fail = [&](const std::string& what) {
+    const std::string cmd = app.get_subcommands().empty() ? "" : " " + app.get_subcommands()[0]->get_name();
+    std::fprintf(stderr, "cslens%s: error: %s\n", cmd.c_str(), what.c_str());
+    std::fflush(nullptr);
+    std::_Exit(1);
+    return 1;
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const std::exception& e) {
-    std::string cmd = app.get_subcommands().empty() ? "" : " " + app.get_subcommands()[0]->get_name();
-    std::fprintf(stderr, "cslens%s: error: %s\n", cmd.c_str(), e.what());
-    return 1;
+    return fail(e.what());
+  } catch (const H5::Exception& e) {
+    return fail("HDF5: " + e.getDetailMsg() + (e.getFuncName().empty() ? "" : " (in " + e.getFuncName() + ")"));
+  } catch (...) {
+    return fail("an unexpected error that carries no message");
   }
   return 0;
 }

@@ -8,6 +8,7 @@
 #include "analysis/io.hpp"
 #include "analysis/pca.hpp"
 #include "core/atomic_file.hpp"
+#include "core/text_file.hpp"
 #include "figures/csv.hpp"
 #include "figures/inputs.hpp"
 #include "world/simulate.hpp"
@@ -77,13 +78,7 @@ void write_index(const std::string& out_dir, const std::string& run, const std::
       else md += "- [" + name + "](" + name + ")\n";
     }
   }
-  AtomicFile af(out_dir + "/README.md");
-  {
-    std::ofstream f(af.temp_path());
-    f << md;
-    if (!f) throw std::runtime_error("cannot write " + out_dir + "/README.md");
-  }
-  af.commit();
+  write_text_file(out_dir + "/README.md", md);
 }
 
 }  // namespace

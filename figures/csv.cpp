@@ -39,7 +39,8 @@ void Csv::write(const std::string& path) const {
     };
     line(header_);
     for (auto& r : rows_) line(r);
-    if (!f) throw std::runtime_error("short write to " + path);
+    f.close();
+    if (f.fail()) throw std::runtime_error("cannot write " + path + " (disk full or not writable)");
   }
   af.commit();
 }

@@ -53,9 +53,9 @@ void write_png(const std::string& path, const cv::Mat& img) {
   if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG for " + path);
   FILE* f = std::fopen(af.temp_path().c_str(), "wb");
   if (!f) throw std::runtime_error("cannot write " + path);
-  size_t n = std::fwrite(buf.data(), 1, buf.size(), f);
-  std::fclose(f);
-  if (n != buf.size()) throw std::runtime_error("short write to " + path);
+  const size_t n = std::fwrite(buf.data(), 1, buf.size(), f);
+  const bool closed = std::fclose(f) == 0;
+  if (n != buf.size() || !closed) throw std::runtime_error("cannot write " + path + " (disk full or not writable)");
   af.commit();
 }
 

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 
@@ -429,6 +430,9 @@ void draw(const Figure& fig, const std::string& path) {
       draw_legend(p, painter, entries, fig.legend_title, strip, ncol, sample_frac * legend_scale, legend_scale, Wmm, Hmm);
     }
   }  // ~plstream ends the stream and closes the file
+  std::error_code ec;  // PLplot reports no write errors: an empty or missing file is one
+  if (std::filesystem::file_size(af.temp_path(), ec) == 0 || ec)
+    throw std::runtime_error("cannot write " + path + " (disk full or not writable)");
   af.commit();
 }
 

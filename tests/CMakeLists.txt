@@ -49,3 +49,4 @@ cslens_test(test_reproduce SOURCES reproduce_test.cpp LIBS cslens_core LABEL slo
 cslens_test(test_export_cli SOURCES export_cli_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
 cslens_test(test_verdict SOURCES verdict_test.cpp LIBS cslens_verdict)
 cslens_test(test_verdict_cli SOURCES verdict_cli_test.cpp LIBS cslens_core LABEL slow)
+cslens_test(test_reliability_cli SOURCES reliability_cli_test.cpp LIBS cslens_mtrnn)

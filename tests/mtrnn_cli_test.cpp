@@ -131,8 +131,9 @@ TEST(MtrnnCli, BadInputMessages) {
               " --optimizer sgd --lr 1e37 --clip 0 --checkpoint-every 1 --iterations 20 --cf 5 --cs 2 --quiet");
   EXPECT_EQ(d.code, 1) << d.out;
   EXPECT_NE(d.out.find("diverged"), std::string::npos) << d.out;
-  EXPECT_NE(d.out.find("last good checkpoint"), std::string::npos) << d.out;
-  EXPECT_NO_THROW(cslens::mtrnn::load_checkpoint(tmp("div.h5")));
+  // Its first step already takes the weights to infinity: no checkpoint of infinite weights.
+  EXPECT_NE(d.out.find("no checkpoint was written"), std::string::npos) << d.out;
+  EXPECT_FALSE(std::filesystem::exists(tmp("div.h5")));
 }
 
 TEST(MtrnnCli, GenerateDecodesFramesWithTheCae) {

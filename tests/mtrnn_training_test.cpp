@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <limits>
 #include <random>
 
 #include "mtrnn/generation.hpp"
@@ -221,21 +223,31 @@ TEST(MtrnnCheckpoint, DivergenceKeepsLastGoodCheckpoint) {
   TrainingData data = read_training_data(tmp("nan_features.h5"));
   Architecture arch = Architecture::grouped(data.F + data.D, 7, 3, 1.0, 4.0, 20.0, data.F);
   TrainConfig cfg;
-  cfg.optimizer = OptimizerKind::Sgd;
-  cfg.lr = 1e37;  // the first step overflows the weights to inf; the next loss is NaN
   Trainer tr(arch, cfg, data.io(), data.N, data.T);
   SessionOptions so;
-  so.iterations = 50;
+  so.iterations = 3;
   so.checkpoint_every = 1;
   so.out = tmp("nan_model.h5");
   std::vector<double> log;
+  ASSERT_EQ(run_session(tr, data, so, log).status, SessionStatus::Finished);
+  tr.theta()[0] = std::numeric_limits<float>::infinity();  // the weights blow up: the next loss is not finite
+  so.iterations = 10;
   SessionResult r = run_session(tr, data, so, log);
   ASSERT_EQ(r.status, SessionStatus::Diverged);
-  ASSERT_GE(r.saved_iteration, 0);
-  EXPECT_EQ(r.saved_iteration, r.iteration);
+  EXPECT_EQ(r.iteration, 3);
   Checkpoint ck = load_checkpoint(so.out);  // readable, and from before the divergence
-  EXPECT_EQ(ck.iteration, r.saved_iteration);
+  EXPECT_EQ(ck.iteration, 3);
   EXPECT_TRUE(std::isfinite(ck.loss));
+
+  // A step that takes the weights to infinity from a finite loss: nothing is written.
+  cfg.optimizer = OptimizerKind::Sgd;
+  cfg.lr = 1e37;
+  Trainer wild(arch, cfg, data.io(), data.N, data.T);
+  so.out = tmp("nan_model_wild.h5");
+  r = run_session(wild, data, so, log);
+  EXPECT_EQ(r.status, SessionStatus::Diverged);
+  EXPECT_EQ(r.saved_iteration, -1);
+  EXPECT_FALSE(std::filesystem::exists(so.out));
 }
 
 TEST(MtrnnTraining, MaskedConnectionsStayZeroAndSurviveTheCheckpoint) {

@@ -75,6 +75,7 @@ void write_dataset(const std::string& path, const Dataset& d) {
       const char* names[5] = {"experiment", "tool", "object", "action", "effect"};
       for (int i = 0; i < 5; ++i) h5::write_strings(f, std::string("experiments/expected/") + names[i], cols[i]);
     }
+    h5::close(f, af.target_path());  // surfaces write errors before the rename
   }
   af.commit();
 }
@@ -89,6 +90,14 @@ Dataset read_dataset(const std::string& path) {
     d.seed = static_cast<uint64_t>(h5::attr_int(f, "seed"));
     d.config_json = h5::attr_string(f, "config");
     h5::Shape s;
+    // Frames are uint8 RGB: floats in [0, 1] cast to uint8 would be trained on as black frames.
+    for (const char* name : {"images", "experiments/goal"}) {
+      if (!h5::exists(f, name)) continue;
+      const H5::DataSet ds = f.openDataSet(name);
+      if (ds.getTypeClass() != H5T_INTEGER || ds.getIntType().getSize() != 1 || ds.getIntType().getSign() != H5T_SGN_NONE)
+        throw std::runtime_error(std::string("/") + name + " must be uint8 (0 to 255 RGB); convert float frames in [0, 1] with "
+                                 "np.round(x * 255).astype(np.uint8)");
+    }
     d.images = h5::read<uint8_t>(f, "images", &s);
     if (s.size() != 5)
       throw std::runtime_error("/images has shape " + h5::shape_str(s) + ", expected [N, T, H, W, C]");

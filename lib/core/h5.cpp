@@ -25,6 +25,16 @@ H5::H5File create(const std::string& path) {
   }
 }
 
+void close(H5::H5File& f, const std::string& target) {
+  try {
+    f.flush(H5F_SCOPE_GLOBAL);
+    f.close();
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot write " + target + ": " + e.getDetailMsg() +
+                             " (the disk may be full; the previous file, if any, is kept)");
+  }
+}
+
 bool exists(const H5::Group& g, const std::string& path) {
   // Walk the path so that a missing intermediate group is "false", not an error.
   std::string prefix;
@@ -58,6 +68,23 @@ H5::Group require_group(H5::Group& g, const std::string& path) {
   return g.openGroup(path);
 }
 
+// Creates, writes and closes one dataset with the C API: a failure (a full disk shows at the
+// close) throws once, naming the file and the dataset, instead of a destructor printing it.
+static void write_dataset_c(H5::Group& g, const std::string& name, hid_t type, hid_t space, hid_t props,
+                            const void* data) {
+  const hid_t ds = H5Dcreate2(g.getId(), name.c_str(), type, space, H5P_DEFAULT, props, H5P_DEFAULT);
+  bool ok = ds >= 0;
+  if (ok && data) ok = H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
+  if (ds >= 0) ok = H5Dclose(ds) >= 0 && ok;
+  if (!ok) {
+    std::string file = g.getFileName();  // the target, not the temporary it is written to (AtomicFile)
+    const size_t tmp = file.rfind(".tmp-");
+    if (tmp != std::string::npos) file.erase(tmp);
+    throw std::runtime_error("cannot write " + file + " (dataset /" + name +
+                             "; the disk may be full; the previous file, if any, is kept)");
+  }
+}
+
 template <class T>
 void write(H5::Group& g, const std::string& name, const T* data, const Shape& shape,
            hsize_t chunk_rows) {
@@ -71,9 +98,12 @@ void write(H5::Group& g, const std::string& name, const T* data, const Shape& sh
     props.setDeflate(4);
   }
   auto slash = name.rfind('/');
-  if (slash != std::string::npos && slash > 0) require_group(g, name.substr(0, slash));
-  H5::DataSet ds = g.createDataSet(name, native_type<T>(), space, props);
-  ds.write(data, native_type<T>());
+  try {
+    if (slash != std::string::npos && slash > 0) require_group(g, name.substr(0, slash));
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error("cannot write " + g.getFileName() + ":/" + name + ": " + e.getDetailMsg());
+  }
+  write_dataset_c(g, name, native_type<T>().getId(), space.getId(), props.getId(), data);
 }
 
 Shape shape_of(const H5::Group& g, const std::string& name) {
@@ -131,8 +161,8 @@ void write_strings(H5::Group& g, const std::string& name, const std::vector<std:
   if (slash != std::string::npos && slash > 0) require_group(g, name.substr(0, slash));
   H5::DSetCreatPropList props;
   H5Pset_obj_track_times(props.getId(), 0);
-  H5::DataSet ds = g.createDataSet(name, utf8_vlen(), space, props);
-  if (n > 0) ds.write(ptrs.data(), utf8_vlen());
+  const H5::StrType type = utf8_vlen();
+  write_dataset_c(g, name, type.getId(), space.getId(), props.getId(), n > 0 ? ptrs.data() : nullptr);
 }
 
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {

@@ -23,6 +23,9 @@ template <> inline const H5::PredType& native_type<int64_t>() { return H5::PredT
 void quiet();                                    // turn off HDF5's automatic error printing
 H5::H5File open_read(const std::string& path);   // throws "cannot open <path> as HDF5: ..."
 H5::H5File create(const std::string& path);      // truncates
+// Closes a file being written, so that an error of the last writes (HDF5 flushes at close; a full
+// disk shows here) throws std::runtime_error naming `target` instead of being lost in a destructor.
+void close(H5::H5File& f, const std::string& target);
 
 bool exists(const H5::Group& g, const std::string& path);  // link exists (nested paths allowed)
 H5::Group require_group(H5::Group& g, const std::string& path);  // creates intermediate groups

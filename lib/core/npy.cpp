@@ -28,7 +28,8 @@ static void write_raw(const std::string& path, const char* descr, const void* da
     out.write(le, 2);
     out.write(header.data(), static_cast<std::streamsize>(header.size()));
     out.write(static_cast<const char*>(data), static_cast<std::streamsize>(bytes));
-    if (!out) throw std::runtime_error("error while writing " + path);
+    out.close();
+    if (out.fail()) throw std::runtime_error("cannot write " + path + " (disk full or not writable)");
   }
   af.commit();
 }

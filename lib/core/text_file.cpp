@@ -1,5 +1,7 @@
 #include "core/text_file.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -11,10 +13,13 @@ void write_text_file(const std::string& path, const std::string& text) {
   ensure_parent_dir(path);
   AtomicFile af(path);
   {
+    errno = 0;
     std::ofstream f(af.temp_path(), std::ios::binary);
     f << text;
-    f.flush();
-    if (!f) throw std::runtime_error("cannot write " + path);
+    f.close();  // the last buffered bytes are written here: a full disk shows as a failed close
+    if (f.fail())
+      throw std::runtime_error("cannot write " + path + (errno ? std::string(": ") + std::strerror(errno) : std::string()) +
+                               " (the previous file, if any, is kept)");
   }
   af.commit();
 }

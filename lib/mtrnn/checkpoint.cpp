@@ -1,5 +1,7 @@
 #include "mtrnn/checkpoint.hpp"
 
+#include <cmath>
+
 #include <stdexcept>
 
 #include "core/atomic_file.hpp"
@@ -89,6 +91,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck) {
     write_f64(tg, "adam_v", v, {Pt});
     h5::set_attr(tg, "adam_t", int64_t(ck.adam.m.size() == long(Pt) ? ck.adam.t : 0));
     h5::write<double>(tg, "loss", ck.loss_log.data(), {ck.loss_log.size() / 2, 2});
+    h5::close(f, af.target_path());  // surfaces write errors before the rename
   }
   af.commit();
 }
@@ -118,6 +121,8 @@ Checkpoint load_checkpoint(const std::string& path) {
     const hsize_t Cs = hsize_t(a.n_cs), IO = hsize_t(a.n_io);
     ck.S = int(h5::shape_of(f, "cs0").at(0));
     ck.T = int(h5::attr_int(f, "steps"));
+    if (ck.T < 2) throw std::runtime_error("attribute steps is " + std::to_string(ck.T) + "; a model needs at least 2 steps");
+    if (ck.S < 1) throw std::runtime_error("/cs0 holds no sequence");
     const hsize_t S = hsize_t(ck.S), P = hsize_t(param_count(a));
     ck.theta.resize(long(P + S * Cs));
     auto W = read_as_float(f, "W", {N, N});
@@ -126,11 +131,22 @@ Checkpoint load_checkpoint(const std::string& path) {
     std::copy(W.begin(), W.end(), ck.theta.data());
     std::copy(b.begin(), b.end(), ck.theta.data() + N * N);
     std::copy(cs0.begin(), cs0.end(), ck.theta.data() + P);
+    for (auto [name, v] : {std::pair<const char*, const std::vector<float>*>{"W", &W}, {"b", &b}, {"cs0", &cs0}})
+      for (size_t i = 0; i < v->size(); ++i)
+        if (!std::isfinite((*v)[i]))
+          throw std::runtime_error("/" + std::string(name) + " holds a NaN or infinite value (entry " + std::to_string(i) +
+                                   "); the model is unusable");
     auto io0 = h5::read<double>(f, "io0", &s);
     if (s != h5::Shape{S, IO}) throw std::runtime_error("/io0 has shape " + h5::shape_str(s) + ", expected [S, IO]");
     ck.io0 = Eigen::Map<MatR<double>>(io0.data(), long(S), long(IO));
     if (h5::exists(f, "labels/name")) {
       ck.labels = read_labels(f);
+      for (auto [name, col] : {std::pair<const char*, const std::vector<std::string>*>{"tool", &ck.labels.tool},
+                               {"object", &ck.labels.object}, {"action", &ck.labels.action},
+                               {"effect", &ck.labels.effect}, {"name", &ck.labels.name}})
+        if (long(col->size()) != ck.S)
+          throw std::runtime_error("/labels/" + std::string(name) + " has " + std::to_string(col->size()) +
+                                   " entries, but /cs0 has " + std::to_string(ck.S) + " rows");
     }
     Normalisation& n = ck.norm;
     n.features_min = h5::read<float>(f, "bounds/features_min");

@@ -55,6 +55,7 @@ void write_generated(const std::string& path, const Generated& g, const std::str
     h5::set_attr(f, "model", model);
     h5::set_attr(f, "cae", cae);
     h5::set_attr(f, "steps", int64_t(g.T));
+    h5::close(f, af.target_path());  // surfaces write errors before the rename
   }
   af.commit();
 }

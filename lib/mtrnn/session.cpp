@@ -58,7 +58,8 @@ SessionResult run_session(Trainer& tr, const TrainingData& data, const SessionOp
   while (tr.iteration() < opts.iterations) {
     const long it = tr.iteration();
     const StepResult s = tr.step();  // E(theta_it), then theta_it -> theta_it+1
-    if (!s.finite) {
+    // A finite loss can still take a step to infinite weights: those are never written either.
+    if (!s.finite || !tr.theta().allFinite()) {
       r.status = SessionStatus::Diverged;
       r.iteration = it;
       return r;  // the file on disk still holds the last checkpoint written

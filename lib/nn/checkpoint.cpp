@@ -1,5 +1,6 @@
 #include "nn/checkpoint.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "core/atomic_file.hpp"
@@ -99,7 +100,7 @@ void save_checkpoint(const std::string& path, const CaeCheckpoint& ck) {
   try {
     H5::H5File f = h5::create(out.temp_path());
     write_checkpoint(f, ck);
-    f.close();
+    h5::close(f, out.target_path());  // surfaces write errors before the rename
   } catch (const H5::Exception& e) {
     throw std::runtime_error("cannot write CAE checkpoint " + path + ": " + e.getDetailMsg());
   }
@@ -125,7 +126,12 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     ck.params.resize(size_t(model.num_params()));
     for (int i = 0; i < model.num_layers(); ++i)
       for (const ParamView& v : model.layer(i).params()) {
-        auto data = read_exact(f, model.layer_name(i) + "/" + v.name, to_h5(v.shape));
+        const std::string name = model.layer_name(i) + "/" + v.name;
+        auto data = read_exact(f, name, to_h5(v.shape));
+        for (size_t k = 0; k < data.size(); ++k)
+          if (!std::isfinite(data[k]))
+            throw std::runtime_error("/" + name + " holds a NaN or infinite weight (entry " + std::to_string(k) +
+                                     "); the CAE is unusable");
         std::copy(data.begin(), data.end(), ck.params.data() + model.offset(i) + v.offset);
       }
     const auto tr = h5::read<double>(f, "history/train_loss");

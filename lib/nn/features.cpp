@@ -69,7 +69,7 @@ void write_features(const std::string& path, const FeaturesFile& ff) {
       h5::write(f, "experiments/sequence", ff.experiment_sequence.data(), S{E});
       h5::write(f, "experiments/goal_features", ff.goal_features.data(), S{E, F});
     }
-    f.close();
+    h5::close(f, af.target_path());  // surfaces write errors before the rename
   } catch (const H5::Exception& e) {
     throw std::runtime_error("cannot write features file " + path + ": " + e.getDetailMsg());
   }
