@@ -50,3 +50,4 @@ cslens_test(test_export_cli SOURCES export_cli_test.cpp LIBS cslens_core LABEL s
 cslens_test(test_verdict SOURCES verdict_test.cpp LIBS cslens_verdict)
 cslens_test(test_verdict_cli SOURCES verdict_cli_test.cpp LIBS cslens_core LABEL slow)
 cslens_test(test_reliability_cli SOURCES reliability_cli_test.cpp LIBS cslens_mtrnn)
+cslens_test(test_fuzz_readers SOURCES fuzz_readers_test.cpp LIBS cslens_mtrnn LABEL slow)
