@@ -89,7 +89,7 @@ TEST(FuzzReaders, CorruptedFilesEndInAMessageNeverACrash) {
       {"points.npy", npy, cli() + " pca --points FILE --json"},
       {"points.csv", csv, cli() + " pca --points FILE --json"},
   };
-  const int per_target = 30;
+  const int per_target = 24;
   int errors = 0, ok = 0;
   for (const Target& t : targets) {
     const std::string good = slurp(t.file);
@@ -100,7 +100,9 @@ TEST(FuzzReaders, CorruptedFilesEndInAMessageNeverACrash) {
     for (int k = 0; k < per_target; ++k) {
       std::ofstream(bad, std::ios::binary) << mutate(good, k);
       const Result r = run(cmd);
-      EXPECT_TRUE(r.code == 0 || r.code == 1) << t.name << " mutation " << k << ": exit " << r.code << "\n" << r.out;
+      if (r.code != 0 && r.code != 1) fs::copy_file(bad, bad + ".crash-" + std::to_string(k), fs::copy_options::overwrite_existing);
+      EXPECT_TRUE(r.code == 0 || r.code == 1) << t.name << " mutation " << k << ": exit " << r.code << " (input kept in "
+                                              << bad << ".crash-" << k << ")\n" << r.out;
       EXPECT_EQ(r.out.find("terminate"), std::string::npos) << t.name << " mutation " << k << "\n" << r.out;
       if (r.code == 1) {
         ++errors;

@@ -1,9 +1,57 @@
 #include "core/h5.hpp"
 
+#include <csetjmp>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 namespace cslens::h5 {
+namespace {
+
+// HDF5 1.10 follows the offsets of a corrupted global heap (where variable-length strings live)
+// without checking them and faults. Reading such strings runs under a guard: on a fault the
+// library's state is no longer to be trusted (even its destructors may crash), so the program ends
+// here with a message naming the file and the dataset and exit code 1, as main() does for errors.
+thread_local sigjmp_buf* g_guard = nullptr;
+
+void on_fault(int sig) {
+  if (g_guard) siglongjmp(*g_guard, sig);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+template <class F>
+void guarded(const std::string& file, const std::string& what, F&& read) {
+  sigjmp_buf env;
+  struct sigaction act {}, old_segv {}, old_bus {};
+  act.sa_handler = on_fault;
+  sigemptyset(&act.sa_mask);
+  sigaction(SIGSEGV, &act, &old_segv);
+  sigaction(SIGBUS, &act, &old_bus);
+  auto restore = [&] {
+    g_guard = nullptr;
+    sigaction(SIGSEGV, &old_segv, nullptr);
+    sigaction(SIGBUS, &old_bus, nullptr);
+  };
+  if (sigsetjmp(env, 1) != 0) {
+    std::fprintf(stderr, "cslens: error: %s: %s is corrupted (its strings point outside the file's string heap)\n",
+                 file.c_str(), what.c_str());
+    std::fflush(nullptr);
+    std::_Exit(1);
+  }
+  g_guard = &env;
+  try {
+    read();
+  } catch (...) {
+    restore();
+    throw;
+  }
+  restore();
+}
+
+}  // namespace
 
 void quiet() { H5::Exception::dontPrint(); }
 
@@ -178,7 +226,7 @@ std::vector<std::string> read_strings(const H5::Group& g, const std::string& nam
     std::vector<char*> ptrs(n, nullptr);
     H5::StrType mt(H5::PredType::C_S1, H5T_VARIABLE);
     mt.setCset(ft.getCset());
-    if (n > 0) ds.read(ptrs.data(), mt);
+    if (n > 0) guarded(g.getFileName(), "dataset /" + name, [&] { ds.read(ptrs.data(), mt); });
     for (auto* p : ptrs) out.emplace_back(p ? p : "");
     if (n > 0) H5Dvlen_reclaim(mt.getId(), space.getId(), H5P_DEFAULT, ptrs.data());
   } else {
@@ -226,7 +274,7 @@ std::string attr_string(const H5::H5Object& o, const std::string& name) {
   if (a.getTypeClass() != H5T_STRING) throw std::runtime_error("attribute " + name + " is not a string");
   H5::StrType t = a.getStrType();
   std::string out;
-  a.read(t, out);
+  guarded(o.getFileName(), "attribute " + name, [&] { a.read(t, out); });
   return out;
 }
 
