@@ -117,7 +117,7 @@ void run(const ExecuteOptions& o) {
 void add_execute(CLI::App& app) {
   auto o = std::make_shared<ExecuteOptions>();
   auto* c = app.add_subcommand("execute", "Play generated joint angles in the world and measure the effect");
-  c->add_option("--generated", o->generated, "generated.h5 (cslens generate) or recognized.h5 (cslens recognize)")
+  c->add_option("--generated,--recognized", o->generated, "generated.h5 (cslens generate) or recognized.h5 (cslens recognize)")
       ->required()->check(CLI::ExistingFile);
   c->add_option("--name", o->names, "sequence to play (repeatable; default: all)");
   c->add_option("--tool", o->tool, "tool to hold (default: the evaluation tool for an experiment)");

@@ -128,7 +128,7 @@ void add_place(CLI::App& app) {
   cmd->add_option("--clusters", a->clusters, "kmeans:K to cluster the trained points instead");
   cmd->add_option("--factors", a->factors, "label columns to propagate, e.g. tool,object,action,effect");
   cmd->add_option("--k", a->opt.k_nearest, "nearest trained tasks to list");
-  cmd->add_option("--graph-k", a->opt.harmonic.k, "neighbours of the label-propagation graph");
+  cmd->add_option("--neighbors,--graph-k", a->opt.harmonic.k, "neighbours of the label-propagation graph (as cluster and report name it)");
   cmd->add_option("--sigma", a->opt.harmonic.sigma, "edge weight scale (default: median neighbour distance)");
   cmd->add_option("--level", a->opt.level, "share of a cluster's spread counted as inside (chi-square quantile)");
   cmd->add_flag("--json", a->json, "print one JSON object");
