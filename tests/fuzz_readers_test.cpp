@@ -80,6 +80,9 @@ TEST(FuzzReaders, CorruptedFilesEndInAMessageNeverACrash) {
     for (int i = 0; i < 30; ++i) c << i * 0.1 << "," << (i % 3) * 0.7 << "," << (i % 5) * 0.2 << "\n";
   }
   ASSERT_EQ(run("/usr/bin/python3 -c \"import numpy as np; np.save('" + npy + "', np.arange(60.0).reshape(20, 3))\"").code, 0);
+  const std::string world_dir = tmp("fz_world");
+  ASSERT_EQ(run(cli() + " simulate --quiet --play 0 --config " + CSLENS_SOURCE_DIR + "/tests/data/small_world.json --out " +
+                world_dir).code, 0);
 
   const std::vector<Target> targets{
       {"features.h5", features, cli() + " train-mtrnn --features FILE --cf 6 --cs 2 --iterations 2 --quiet --out " + tmp("fz_out.h5")},
@@ -88,8 +91,12 @@ TEST(FuzzReaders, CorruptedFilesEndInAMessageNeverACrash) {
       {"recognized.h5", rec, cli() + " generate --model " + model + " --recognized FILE --cae none --out " + tmp("fz_gen2.h5")},
       {"points.npy", npy, cli() + " pca --points FILE --json"},
       {"points.csv", csv, cli() + " pca --points FILE --json"},
+      {"world.h5", world_dir + "/world.h5",
+       cli() + " frames --predicted FILE:0 --reference FILE:1 --steps 0,60 --out " + tmp("fz_frames.png")},
+      {"eval.h5", world_dir + "/eval.h5",
+       cli() + " frames --predicted FILE:A_X --reference FILE:goal:A_X --steps 0,60 --out " + tmp("fz_frames2.png")},
   };
-  const int per_target = 24;
+  const int per_target = 20;
   int errors = 0, ok = 0;
   for (const Target& t : targets) {
     const std::string good = slurp(t.file);
