@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "core/paths.hpp"
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
 #include "mtrnn/results_io.hpp"
@@ -114,8 +115,11 @@ void run(const GenerateOptions& o) {
     }
   }
   mtrnn::Generated g = mtrnn::generate_unscaled(ck, cs0, io0, T, names);
-  std::string cae = o.cae.empty() ? ck.cae : o.cae;
-  if (cae == "none" || (o.cae.empty() && !std::filesystem::exists(cae))) cae.clear();
+  std::string cae = o.cae.empty() ? resolve_recorded_path(ck.cae, o.model) : o.cae;
+  if (o.cae.empty() && cae.empty() && !ck.cae.empty())  // say so rather than quietly write no frames
+    std::fprintf(stderr, "cslens generate: no frames decoded: the CAE %s that %s records is not found (nor beside it); "
+                 "give --cae FILE\n", ck.cae.c_str(), o.model.c_str());
+  if (cae == "none") cae.clear();
   if (!cae.empty()) decode_frames(cae, g);
   mtrnn::write_generated(o.out, g, o.model, cae);
   nlohmann::json j = {{"out", o.out}, {"sequences", g.B}, {"steps", T}, {"frames", !g.frames.empty()}};

@@ -89,7 +89,11 @@ std::string verdict_section(const figures::RunDir& run) {
   }
   h << "<p>";
   for (auto& [set, c] : per_set) h << esc(set) << ": <b>" << c.first << " of " << c.second << "</b> satisfied. ";
-  h << "(Recognition prior weight " << num(v.contains("recognition") ? real(v["recognition"], "prior_weight") : 0.0, 3) << "; full reasoning in verdict.md.)</p>\n";
+  h << "(Recognition prior weight " << [&] {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", v.contains("recognition") ? real(v["recognition"], "prior_weight") : 0.0);
+    return std::string(b);
+  }() << "; full reasoning in verdict.md.)</p>\n";
   h << "<table><tr><th>sequence</th><th>tool in hand</th><th>object</th><th>observed effect</th><th>detected tool</th>"
        "<th>object class</th><th>action</th><th>effect</th><th>condition</th></tr>\n";
   for (const auto& s : v["sequences"]) {

@@ -13,6 +13,7 @@
 #include "core/h5.hpp"
 #include "core/npy.hpp"
 #include "core/optim.hpp"
+#include "core/paths.hpp"
 
 namespace fs = std::filesystem;
 using namespace cslens;
@@ -122,6 +123,16 @@ TEST(Dataset, ValidateNamesField) {
     EXPECT_NE(std::string(e.what()).find("labels/tool"), std::string::npos);
   }
   EXPECT_FALSE(fs::exists(tmp("bad.h5")));
+}
+
+TEST(Paths, RecordedSourceIsFoundBesideTheRecorder) {
+  const std::string dir = tmp("moved_run");
+  fs::create_directories(dir);
+  std::ofstream(dir + "/cae.h5") << "x";
+  EXPECT_EQ(resolve_recorded_path("runs/old/cae.h5", dir + "/model.h5"), dir + "/cae.h5");
+  EXPECT_EQ(resolve_recorded_path(dir + "/cae.h5", "/elsewhere/model.h5"), dir + "/cae.h5");
+  EXPECT_EQ(resolve_recorded_path("runs/old/none.h5", dir + "/model.h5"), "");
+  EXPECT_EQ(resolve_recorded_path("", dir + "/model.h5"), "");
 }
 
 TEST(AtomicFile, UncommittedLeavesNothing) {

@@ -91,8 +91,21 @@ TEST_F(Export, MovedRunDirectoryStillWorks) {
   fs::remove_all(moved);
   fs::copy(kRun, moved, fs::copy_options::recursive);
   // The notebook written in the original folder runs in the copy: its paths are relative.
-  const Result r = sh(check() + " notebook " + moved + "/report.ipynb " + cli() + " " + moved);
+  Result r = sh(check() + " notebook " + moved + "/report.ipynb " + cli() + " " + moved);
   EXPECT_EQ(r.code, 0) << r.out;
+  // model.h5 records its CAE as a path of the machine that wrote it: generate finds it beside.
+  ASSERT_EQ(sh(std::string(CSLENS_PYTHON) + " -c \"import h5py; f = h5py.File('" + moved +
+               "/model.h5', 'r+'); f.attrs['cae'] = 'elsewhere/gone/cae.h5'\"").code, 0);
+  const std::string gen = cli() + " generate --model " + moved + "/model.h5 --recognized " + moved +
+                          "/recognized.h5 --out " + moved + "/generated_again.h5";
+  r = sh(gen);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(sh(std::string(CSLENS_PYTHON) + " -c \"import h5py, sys; sys.exit(0 if 'frames' in h5py.File('" + moved +
+               "/generated_again.h5', 'r') else 1)\"").code, 0) << "no frames decoded in the moved run";
+  fs::remove(moved + "/cae.h5");  // and when it is nowhere, generate says so
+  r = sh(gen);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("no frames decoded: the CAE elsewhere/gone/cae.h5"), std::string::npos) << r.out;
   fs::remove_all(moved);
 }
 

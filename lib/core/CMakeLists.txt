@@ -4,6 +4,7 @@ add_library(cslens_core
   eipl_layout.cpp
   h5.cpp
   npy.cpp
+  paths.cpp
   progress.cpp
   text_file.cpp
 )
