@@ -10,34 +10,18 @@
 #include <random>
 #include <sstream>
 
+#include "cli_test_util.hpp"
 #include "mtrnn_test_util.hpp"
 
 namespace fs = std::filesystem;
 using mtrnn_test::tmp;
+using cli_test::Result;
+using cli_test::run;
+using cli_test::slurp;
 
 namespace {
 
-struct Result {
-  int code;  // exit code; -1 when the child ended by a signal
-  std::string out;
-};
-Result run(const std::string& cmd) {
-  Result r{0, ""};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
 std::string cli() { return CSLENS_CLI; }
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // The k-th mutation of `good`: a few bytes flipped, a block zeroed, or the file cut short.
 std::string mutate(const std::string& good, int k) {

@@ -9,34 +9,18 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_test_util.hpp"
 #include "mtrnn_test_util.hpp"
 
 namespace fs = std::filesystem;
 using mtrnn_test::tmp;
+using cli_test::Result;
+using cli_test::run;
+using cli_test::slurp;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-Result run(const std::string& cmd) {
-  Result r{0, ""};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
 std::string cli() { return CSLENS_CLI; }
-std::string slurp(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 // The command with files capped at `kb` KiB; SIGXFSZ ignored, so writes fail with EFBIG.
 std::string capped(const std::string& cmd, int kb) {
   return "bash -c \"ulimit -f " + std::to_string(kb) + "; trap '' XFSZ; exec " + cmd + "\"";
