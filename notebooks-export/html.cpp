@@ -1,5 +1,6 @@
 #include "notebooks-export/html.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -68,11 +69,12 @@ std::string num(double v, int digits = 3) {
 // Rows of numbers: at most 6 significant digits, which is what a plot and its CSV need.
 Json rounded(const analysis::Points& m, long row) {
   Json a = Json::array();
-  for (long c = 0; c < m.cols(); ++c) a.push_back(std::stod(num(m(row, c), 6)));
+  for (long c = 0; c < m.cols(); ++c) a.push_back(std::round(m(row, c) * 1e6) / 1e6);
   return a;
 }
 
-std::string verdict_section(const figures::RunDir& run) {
+// `v`: verdict.json parsed (discarded when the run has none or it cannot be read).
+std::string verdict_section(const figures::RunDir& run, const nlohmann::json& v) {
   std::ostringstream h;
   h << "<section id=\"verdict\"><h2>Verdict: was Table II reproduced?</h2>\n";
   if (!run.has("verdict.json")) {
@@ -80,7 +82,6 @@ std::string verdict_section(const figures::RunDir& run) {
       << esc(figures::command_for("verdict.json", run.dir())) << "</code></p></section>\n";
     return h.str();
   }
-  const auto v = read_json(run.path("verdict.json"));
   if (v.is_discarded() || !v.contains("sequences")) return h.str() + "<p class=\"note\">verdict.json could not be read.</p></section>\n";
   std::map<std::string, std::pair<int, int>> per_set;  // satisfied, total
   for (const auto& s : v["sequences"]) {
@@ -111,7 +112,7 @@ std::string verdict_section(const figures::RunDir& run) {
   return h.str();
 }
 
-std::string metrics_panel(const figures::RunDir& run) {
+std::string metrics_panel(const figures::RunDir& run, const nlohmann::json& v) {
   std::ostringstream h;
   h << "<h3>Cluster metrics of trained Cs(0)</h3>";
   if (!run.has("report.json"))
@@ -128,14 +129,11 @@ std::string metrics_panel(const figures::RunDir& run) {
     h << "</td></tr>";
   }
   h << "</table>";
-  if (run.has("verdict.json")) {
-    const auto v = read_json(run.path("verdict.json"));
-    if (!v.is_discarded() && v.contains("latent")) {
-      const auto& l = v["latent"];
-      h << "<p>Pull tasks (" << int(real(l, "pull_tasks")) << "): k-means purity against (tool, pull height) "
-        << num(real(l, "pull_purity"), 2) << "; leave-one-out pull height " << num(real(l, "pull_height_loo"), 2)
-        << " (majority " << num(real(l, "pull_height_majority"), 2) << ").</p>";
-    }
+  if (!v.is_discarded() && v.contains("latent")) {
+    const auto& l = v["latent"];
+    h << "<p>Pull tasks (" << int(real(l, "pull_tasks")) << "): k-means purity against (tool, pull height) "
+      << num(real(l, "pull_purity"), 2) << "; leave-one-out pull height " << num(real(l, "pull_height_loo"), 2)
+      << " (majority " << num(real(l, "pull_height_majority"), 2) << ").</p>";
   }
   return h.str();
 }
@@ -231,7 +229,9 @@ std::string html_page(const RunExport& r, const figures::RunDir& run, const std:
     for (const auto& n : r.notes) h << "<p class=\"note\">" << esc(n) << "</p>";
     h << "</section>\n";
   }
-  h << verdict_section(run);
+  const nlohmann::json verdict =
+      run.has("verdict.json") ? read_json(run.path("verdict.json")) : nlohmann::json(nlohmann::json::value_t::discarded);
+  h << verdict_section(run, verdict);
   h << "<section id=\"explorer\"><h2>The Cs(0) space</h2>\n"
     << "<p>" << r.count("trained") << " trained and " << r.count("recognised") << " recognised points, in the PCA basis "
        "and sign rule of the figures (scikit-learn's PCA; each axis's largest entry positive); no sampling and no "
@@ -248,7 +248,7 @@ std::string html_page(const RunExport& r, const figures::RunDir& run, const std:
        "<button id=\"play\">play</button><button id=\"reset\">reset view</button>"
        "<button id=\"export-png\">PNG</button><button id=\"export-svg\">SVG</button><button id=\"export-csv\">CSV</button></div>\n"
     << "<div class=\"explorer-row\"><svg id=\"scatter\" width=\"560\" height=\"560\" viewBox=\"0 0 560 560\"></svg>"
-       "<div class=\"side\"><div id=\"legend\"></div><div id=\"metrics\">" << metrics_panel(run) << "</div></div></div>\n"
+       "<div class=\"side\"><div id=\"legend\"></div><div id=\"metrics\">" << metrics_panel(run, verdict) << "</div></div></div>\n"
     << "<div id=\"status\"></div><div id=\"details\"></div></section>\n";
   h << gallery(run);
   h << "<div id=\"tooltip\"></div>\n<script type=\"application/json\" id=\"cslens-data\">";

@@ -142,6 +142,9 @@ TEST(AtomicFile, UncommittedLeavesNothing) {
     std::ofstream(af.temp_path()) << "half";
   }
   EXPECT_FALSE(fs::exists(p));
+  EXPECT_EQ(target_of("runs/a/model.h5.tmp-4242"), "runs/a/model.h5");
+  EXPECT_EQ(target_of("runs/a/model.h5"), "runs/a/model.h5");
+  EXPECT_EQ(target_of("runs/x.tmp-old/model.h5"), "runs/x.tmp-old/model.h5");
 }
 
 TEST(Adam, MatchesHandComputedSteps) {

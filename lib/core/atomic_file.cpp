@@ -16,6 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+constexpr const char* kTempInfix = ".tmp-";  // "<target>.tmp-<pid>"
+
 std::string cause() { return std::strerror(errno); }
 
 void fsync_path(const std::string& path, bool directory, const std::string& what) {
@@ -33,7 +35,7 @@ void fsync_path(const std::string& path, bool directory, const std::string& what
 void remove_stale_temporaries(const std::string& target) {
   const fs::path t(target);
   const fs::path dir = t.parent_path().empty() ? fs::path(".") : t.parent_path();
-  const std::string prefix = t.filename().string() + ".tmp-";
+  const std::string prefix = t.filename().string() + kTempInfix;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
@@ -64,11 +66,10 @@ AtomicFile::AtomicFile(std::string target) : target_(std::move(target)) {
                              ") is writing it; wait for it to finish or give another output");
   }
   const std::string me = std::to_string(::getpid());
-  if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, me.data(), me.size(), 0) != ssize_t(me.size())) {
-    // The lock holds without the PID; only the message of a refused second writer would lack it.
-  }
+  // Best effort: without the PID the lock still holds; only a refused writer's message lacks it.
+  if (::ftruncate(lock_fd_, 0) == 0) (void)::pwrite(lock_fd_, me.data(), me.size(), 0);
   remove_stale_temporaries(target_);
-  temp_ = target_ + ".tmp-" + me;
+  temp_ = target_ + kTempInfix + me;
 }
 
 AtomicFile::~AtomicFile() {
@@ -89,6 +90,14 @@ void AtomicFile::commit() {
   committed_ = true;
   const fs::path parent = fs::path(target_).parent_path();
   fsync_path(parent.empty() ? "." : parent.string(), true, "the folder of");
+}
+
+std::string target_of(const std::string& path) {
+  const size_t at = path.rfind(kTempInfix);
+  if (at == std::string::npos) return path;
+  const std::string pid = path.substr(at + std::strlen(kTempInfix));
+  if (pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos) return path;
+  return path.substr(0, at);
 }
 
 void ensure_parent_dir(const std::string& path) {

@@ -32,6 +32,10 @@ class AtomicFile {
   bool committed_ = false;
 };
 
+// The target of a temporary "<target>.tmp-<pid>" (for messages from code that only sees the file
+// being written); any other path unchanged.
+std::string target_of(const std::string& path);
+
 // Creates the parent directory of `path` if it is missing (no-op for a bare file name).
 void ensure_parent_dir(const std::string& path);
 

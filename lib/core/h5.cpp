@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/atomic_file.hpp"
+
 namespace cslens::h5 {
 namespace {
 
@@ -125,10 +127,7 @@ static void write_dataset_c(H5::Group& g, const std::string& name, hid_t type, h
   if (ok && data) ok = H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0;
   if (ds >= 0) ok = H5Dclose(ds) >= 0 && ok;
   if (!ok) {
-    std::string file = g.getFileName();  // the target, not the temporary it is written to (AtomicFile)
-    const size_t tmp = file.rfind(".tmp-");
-    if (tmp != std::string::npos) file.erase(tmp);
-    throw std::runtime_error("cannot write " + file + " (dataset /" + name +
+    throw std::runtime_error("cannot write " + target_of(g.getFileName()) + " (dataset /" + name +
                              "; the disk may be full; the previous file, if any, is kept)");
   }
 }
