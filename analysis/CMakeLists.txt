@@ -19,5 +19,5 @@ add_library(cslens_analysis
 )
 target_include_directories(cslens_analysis PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(cslens_analysis SYSTEM PRIVATE ${CSLENS_SPECTRA_INCLUDE_DIR})
-target_link_libraries(cslens_analysis PUBLIC cslens_core Eigen3::Eigen SuiteSparse::CHOLMOD Threads::Threads
+target_link_libraries(cslens_analysis PUBLIC cslens_core cslens_mtrnn Eigen3::Eigen SuiteSparse::CHOLMOD Threads::Threads
                       PRIVATE cslens_warnings)

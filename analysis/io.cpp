@@ -1,5 +1,7 @@
 #include "analysis/io.hpp"
 
+#include "mtrnn/results_io.hpp"
+
 #include <fstream>
 #include <stdexcept>
 
@@ -200,18 +202,10 @@ ModelPoints load_model(const std::string& path) {
 }
 
 RecognizedPoints load_recognized(const std::string& path) {
-  H5::H5File f = h5::open_read(path);
+  mtrnn::Recognized rec = mtrnn::read_recognized(path);  // format, version, shapes and finiteness
   RecognizedPoints r;
-  r.points = load_h5_points(path, "/cs0");
-  check_finite(r.points, path + ":/cs0");
-  if (h5::exists(f, "/experiments/name")) {
-    r.names = h5::read_strings(f, "/experiments/name");
-    if (r.names.size() != size_t(r.points.rows()))
-      throw std::runtime_error(path + ": /experiments/name holds " + std::to_string(r.names.size()) +
-                               " names but /cs0 has " + std::to_string(r.points.rows()) + " rows");
-  } else {
-    for (Eigen::Index i = 0; i < r.points.rows(); ++i) r.names.push_back(std::to_string(i));
-  }
+  r.points = rec.cs0;
+  r.names = std::move(rec.names);
   return r;
 }
 

@@ -3,7 +3,7 @@
 // Adam at lr 1e-3; one warm-up of 4 minibatches, then one timed epoch. Prints one JSON object last.
 // With --torch SCRIPT it then runs that PyTorch reference with the same arguments (OPENBLAS_CORETYPE
 // and OPENBLAS_L2_SIZE unset, as its README asks) and prints both figures and their ratio.
-// --conv im2col runs every convolution on the im2col reference path (as CSLENS_NN_CONV=im2col);
+// --conv im2col runs every convolution on the im2col reference path (as cslens --conv im2col);
 // the default, auto, runs the kernel-4 stride-2 layers with >= 8 channels on Winograd.
 // --object-weight L times train-cae's object-weighted loss instead: each minibatch's weights are
 // computed (augment.hpp) inside the timed epoch, as the trainer does; 0, the default, is plain MSE
@@ -58,8 +58,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_cae: --conv must be auto or im2col\n");
     return 2;
   }
-  ::setenv("CSLENS_NN_CONV", conv.c_str(), 1);  // read by the layers' constructors
-  Cae<float> model(CaeConfig{});
+  CaeConfig config;
+  config.conv = parse_conv_algorithm(conv);
+  Cae<float> model(config);
   int winograd_layers = 0;  // convolutions the model runs on Winograd
   for (int i = 0; i < model.num_layers(); ++i) {
     const auto* c = dynamic_cast<const Conv2d<float>*>(&model.layer(i));

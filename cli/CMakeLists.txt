@@ -24,6 +24,7 @@ add_executable(cslens
   cmd_sweep.cpp
   cmd_export.cpp
   child_process.cpp
+  options.cpp
 )
 target_link_libraries(cslens PRIVATE cslens_core cslens_analysis cslens_world cslens_render CLI11::CLI11 cslens_warnings)
 target_link_libraries(cslens PRIVATE cslens_mtrnn)

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
@@ -23,7 +24,7 @@ namespace cslens::cli {
 namespace {
 
 struct DecodeOptions {
-  std::string cae, features, data, compare, out, grid;
+  std::string cae, features, data, compare, out, grid, conv;
   int threads = 2, grid_rows = 12, min_pixels = 3;
   bool json = false;
 };
@@ -102,7 +103,7 @@ void write_grid(const std::string& path, const Dataset* orig, const std::vector<
 
 void run(const DecodeOptions& o) {
   if (o.features.empty() == o.data.empty()) throw std::invalid_argument("give exactly one of --features and --data");
-  const nn::CaeCodec codec = nn::CaeCodec::load(o.cae);
+  const nn::CaeCodec codec = nn::CaeCodec::load(o.cae, conv_algorithm(o.conv));
   const nn::CaeConfig& c = codec.config();
   int N = 0, T = 0;
   std::vector<float> f;
@@ -170,6 +171,7 @@ void add_decode(CLI::App& app) {
   c->add_option("--min-pixels", o->min_pixels, "object pixels that make it visible in an original")
       ->capture_default_str();
   c->add_option("--threads", o->threads, "threads")->capture_default_str()->check(CLI::Range(1, 256));
+  add_conv_option(c, &o->conv);
   c->add_flag("--json", o->json, "print the measurements as JSON on stdout");
   c->callback([o]() { run(*o); });
 }

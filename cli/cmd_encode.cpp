@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "core/dataset.hpp"
 #include "nn/codec.hpp"
 #include "nn/features.hpp"
@@ -13,13 +14,13 @@ namespace cslens::cli {
 namespace {
 
 struct EncodeOptions {
-  std::string cae, data, out, bounds;
+  std::string cae, data, out, bounds, conv;
   int threads = 2;
   bool json = false;
 };
 
 void run(const EncodeOptions& o) {
-  const nn::CaeCodec codec = nn::CaeCodec::load(o.cae);
+  const nn::CaeCodec codec = nn::CaeCodec::load(o.cae, conv_algorithm(o.conv));
   const Dataset d = read_dataset(o.data);
   nn::check_frame_shape(codec.config(), d.H, d.W, d.C, o.data);
   nn::FeaturesFile ff;
@@ -69,6 +70,7 @@ void add_encode(CLI::App& app) {
   c->add_option("--out", o->out, "features file to write")->required();
   c->add_option("--bounds", o->bounds, "reuse this features file's bounds (e.g. the training set's, for eval.h5)");
   c->add_option("--threads", o->threads, "threads")->capture_default_str()->check(CLI::Range(1, 256));
+  add_conv_option(c, &o->conv);
   c->add_flag("--json", o->json, "print a JSON summary on stdout");
   c->callback([o]() { run(*o); });
 }

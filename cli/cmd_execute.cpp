@@ -7,7 +7,7 @@
 
 #include "commands.hpp"
 #include "core/dataset.hpp"
-#include "core/h5.hpp"
+#include "mtrnn/results_io.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
 
@@ -27,28 +27,24 @@ struct Motions {
   int B = 0, T = 0;
 };
 
-// Reads joint angles from generated.h5 (/joints, /names) or recognized.h5 (/generated/joints,
-// /experiments/name).
+// The joint angles of generated.h5 or recognized.h5, read by their formats' readers.
 Motions read_motions(const std::string& path) {
-  H5::H5File f = h5::open_read(path);
+  const std::string format = mtrnn::format_of(path);
   Motions m;
-  std::string jpath = h5::exists(f, "joints") ? "joints" : "generated/joints";
-  std::string npath = h5::exists(f, "names") ? "names" : "experiments/name";
-  if (!h5::exists(f, jpath))
-    throw std::runtime_error(path + ": no /joints or /generated/joints (make it with cslens generate or cslens recognize)");
-  h5::Shape s;
-  m.joints = h5::read<float>(f, jpath, &s);
-  if (s.size() != 3 || s[2] != 6)
-    throw std::runtime_error(path + ": /" + jpath + " has shape " + h5::shape_str(s) + ", expected [B, T, 6]");
-  m.B = int(s[0]);
-  m.T = int(s[1]);
-  m.names = h5::exists(f, npath) ? h5::read_strings(f, npath) : std::vector<std::string>{};
-  if (int(m.names.size()) != m.B) {
-    m.names.clear();
-    for (int b = 0; b < m.B; ++b) m.names.push_back("sequence " + std::to_string(b));
+  int D = 0;
+  if (format == mtrnn::kRecognitionFormat) {
+    mtrnn::Recognized r = mtrnn::read_recognized(path);
+    m.names = std::move(r.names), m.joints = std::move(r.joints), m.T = r.T, D = r.D;
+  } else if (format == mtrnn::kGenerationFormat) {
+    mtrnn::GeneratedFile g = mtrnn::read_generated(path);
+    m.names = std::move(g.g.names), m.joints = std::move(g.g.joints), m.T = g.g.T, D = g.g.D;
+  } else {
+    throw std::runtime_error(path + ": format '" + format + "' is neither " + mtrnn::kGenerationFormat + " (cslens generate) nor " +
+                             mtrnn::kRecognitionFormat + " (cslens recognize)");
   }
-  for (float v : m.joints)
-    if (!std::isfinite(v)) throw std::runtime_error(path + ": /" + jpath + " holds NaN or infinite joint angles");
+  m.B = int(m.names.size());
+  if (D != 6)
+    throw std::runtime_error(path + ": its motions have " + std::to_string(D) + " joints, the arm 6");
   return m;
 }
 

@@ -10,9 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "core/paths.hpp"
 #include "core/dataset.hpp"
-#include "core/h5.hpp"
 #include "mtrnn/results_io.hpp"
 #include "nn/codec.hpp"
 #include "nn/quality.hpp"
@@ -22,15 +22,15 @@ namespace cslens::cli {
 namespace {
 
 struct GenerateOptions {
-  std::string model, out, recognized, cae, features, dataset;
+  std::string model, out, recognized, cae, features, dataset, conv;
   std::vector<int> sequences;
   int steps = 0;
   bool json = false;
 };
 
 // Frames (B, T, H, W, 3) of the generated features through the CAE's decoder.
-void decode_frames(const std::string& cae, mtrnn::Generated& g) {
-  const nn::CaeCodec codec = nn::CaeCodec::load(cae);
+void decode_frames(const std::string& cae, nn::ConvAlgorithm conv, mtrnn::Generated& g) {
+  const nn::CaeCodec codec = nn::CaeCodec::load(cae, conv);
   if (codec.features() != g.F)
     throw std::runtime_error("CAE " + cae + " has " + std::to_string(codec.features()) + " features, the model " +
                              std::to_string(g.F));
@@ -87,18 +87,14 @@ void run(const GenerateOptions& o) {
   std::vector<std::string> names;
   if (!o.recognized.empty()) {
     if (!o.sequences.empty()) throw std::invalid_argument("give either --sequence or --recognized, not both");
-    H5::H5File f = h5::open_read(o.recognized);
-    h5::check_format(f, o.recognized, mtrnn::kRecognitionFormat, 1);
-    h5::Shape s, s2;
-    auto c = h5::read<double>(f, "cs0", &s);
-    auto i = h5::read<double>(f, "io0", &s2);
-    if (s.size() != 2 || long(s[1]) != ck.arch.n_cs || s2.size() != 2 || s2[0] != s[0] || long(s2[1]) != ck.arch.n_io)
-      throw std::runtime_error(o.recognized + ": /cs0 " + h5::shape_str(s) + " and /io0 " + h5::shape_str(s2) +
-                               " do not fit the model (Cs " + std::to_string(ck.arch.n_cs) + ", IO " +
-                               std::to_string(ck.arch.n_io) + ")");
-    cs0 = Eigen::Map<mtrnn::MatR<double>>(c.data(), long(s[0]), long(s[1]));
-    io0 = Eigen::Map<mtrnn::MatR<double>>(i.data(), long(s2[0]), long(s2[1]));
-    names = h5::read_strings(f, "experiments/name");
+    mtrnn::Recognized r = mtrnn::read_recognized(o.recognized);
+    if (r.cs0.cols() != ck.arch.n_cs || r.io0.cols() != ck.arch.n_io)
+      throw std::runtime_error(o.recognized + ": Cs(0) of " + std::to_string(r.cs0.cols()) + " and IO(0) of " +
+                               std::to_string(r.io0.cols()) + " nodes do not fit the model " + o.model + " (Cs " +
+                               std::to_string(ck.arch.n_cs) + ", IO " + std::to_string(ck.arch.n_io) + ")");
+    cs0 = std::move(r.cs0);
+    io0 = std::move(r.io0);
+    names = std::move(r.names);
   } else {
     std::vector<int> seq = o.sequences;
     if (seq.empty())
@@ -120,7 +116,7 @@ void run(const GenerateOptions& o) {
     std::fprintf(stderr, "cslens generate: no frames decoded: the CAE %s that %s records is not found (nor beside it); "
                  "give --cae FILE\n", ck.cae.c_str(), o.model.c_str());
   if (cae == "none") cae.clear();
-  if (!cae.empty()) decode_frames(cae, g);
+  if (!cae.empty()) decode_frames(cae, conv_algorithm(o.conv), g);
   mtrnn::write_generated(o.out, g, o.model, cae);
   nlohmann::json j = {{"out", o.out}, {"sequences", g.B}, {"steps", T}, {"frames", !g.frames.empty()}};
   std::vector<int> seq = o.sequences;
@@ -138,7 +134,7 @@ void run(const GenerateOptions& o) {
     const Palette pal = palette_from(d, o.dataset);
     const std::vector<double> e = final_centroid_errors(d, pal, finals.data(), seq);
     // The CAE's own share: its reconstruction of each recorded final frame, all in one batch.
-    const nn::CaeCodec codec = nn::CaeCodec::load(cae);
+    const nn::CaeCodec codec = nn::CaeCodec::load(cae, conv_algorithm(o.conv));
     std::vector<uint8_t> recorded(size_t(g.B) * fs);  // recorded final frames (B, H, W, 3)
     for (int k = 0; k < g.B; ++k) std::copy_n(d.frame(seq[k], d.T - 1), fs, recorded.data() + long(k) * fs);
     const std::vector<float> code = codec.encode(recorded.data(), g.B);
@@ -206,6 +202,7 @@ void add_generate(CLI::App& app) {
   c->add_option("--recognized", o->recognized, "recognized.h5: generate each experiment from its recognised Cs(0)");
   c->add_option("--steps", o->steps, "steps to generate (default: the training length)");
   c->add_option("--cae", o->cae, "CAE checkpoint for decoding frames (default: the model's; 'none' to skip)");
+  add_conv_option(c, &o->conv);
   c->add_option("--features", o->features, "features file of the training data: report joint RMSE per sequence");
   c->add_option("--dataset", o->dataset, "training dataset (world.h5): object centroid error of the decoded final frame");
   c->add_flag("--json", o->json, "print the summary as one JSON object");

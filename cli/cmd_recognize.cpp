@@ -7,8 +7,6 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
-#include "core/atomic_file.hpp"
-#include "core/h5.hpp"
 #include "core/progress.hpp"
 #include "mtrnn/recognition.hpp"
 #include "mtrnn/results_io.hpp"
@@ -23,42 +21,17 @@ struct RecognizeOptions {
   bool quiet = false, json = false, leave_one_out = false;
 };
 
-void write_recognized(const RecognizeOptions& o, const std::vector<std::string>& names, const std::vector<int>& sequence,
-                      const mtrnn::RecognitionResult& r, const mtrnn::Generated& g, const mtrnn::MatR<float>& io0) {
-  ensure_parent_dir(o.out);
-  AtomicFile af(o.out);
-  {
-    H5::H5File f = h5::create(af.temp_path());
-    h5::write_format(f, mtrnn::kRecognitionFormat, 1);
-    const hsize_t E = r.cs0.rows(), Cs = r.cs0.cols(), R = r.restart_loss.cols();
-    h5::write<double>(f, "cs0", r.cs0.data(), {E, Cs});
-    h5::write<double>(f, "loss", r.loss.data(), {E});
-    h5::write<double>(f, "prior", r.prior.data(), {E});
-    h5::write_strings(f, "experiments/name", names);
-    std::vector<int32_t> seq(sequence.begin(), sequence.end());
-    h5::write<int32_t>(f, "experiments/sequence", seq.data(), {E});
-    mtrnn::MatR<double> io0d = io0.cast<double>();
-    h5::write<double>(f, "io0", io0d.data(), {E, hsize_t(io0.cols())});
-    h5::write<double>(f, "restarts/loss", r.restart_loss.data(), {E, R});
-    h5::write<double>(f, "restarts/start", r.restart_cs0.data(), {E, R, Cs});
-    std::vector<int32_t> best(r.best_restart.begin(), r.best_restart.end());
-    h5::write<int32_t>(f, "restarts/best", best.data(), {E});
-    h5::write<double>(f, "generated/io", g.io.data(), {E, hsize_t(g.T), hsize_t(io0.cols())});
-    h5::write<float>(f, "generated/features", g.features.data(), {E, hsize_t(g.T), hsize_t(g.F)});
-    h5::write<float>(f, "generated/joints", g.joints.data(), {E, hsize_t(g.T), hsize_t(g.D)});
-    h5::set_attr(f, "model", o.model);
-    h5::set_attr(f, "eval", o.eval);
-    h5::set_attr(f, "iterations", int64_t(o.cfg.iterations));
-    h5::set_attr(f, "lr", o.cfg.lr);
-    h5::set_attr(f, "lr_end", o.cfg.lr_end);
-    h5::set_attr(f, "prior_weight", o.cfg.prior);
-    h5::set_attr(f, "prior_sigma", r.sigma);
-    h5::set_attr(f, "steps", int64_t(g.T));
-    h5::set_attr(f, "targets", o.targets);
-    h5::set_attr(f, "leave_one_out", int64_t(o.leave_one_out));
-    h5::close(f, af.target_path());  // surfaces write errors before the rename
-  }
-  af.commit();
+mtrnn::RecognitionRun run_record(const RecognizeOptions& o) {
+  mtrnn::RecognitionRun run;
+  run.model = o.model;
+  run.eval = o.eval;
+  run.targets = o.targets;
+  run.iterations = o.cfg.iterations;
+  run.lr = o.cfg.lr;
+  run.lr_end = o.cfg.lr_end;
+  run.prior_weight = o.cfg.prior;
+  run.leave_one_out = o.leave_one_out;
+  return run;
 }
 
 void run(const RecognizeOptions& o) {
@@ -107,7 +80,7 @@ void run(const RecognizeOptions& o) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish();
   const mtrnn::Generated g = mtrnn::generate_unscaled(ck, r.cs0, task.io0.cast<double>(), ck.T, names);
-  write_recognized(o, names, sequence, r, g, task.io0);
+  mtrnn::write_recognized(o.out, names, sequence, r, g, task.io0, run_record(o));
   // Nearest trained Cs(0) for each recognised one: a first reading of what was detected.
   // Distances also relative to the trained points' spacing (median nearest-neighbour distance), so
   // models whose Cs(0) spaces differ in scale compare.

@@ -1,6 +1,7 @@
 // cslens reproduce: the paper end to end in one run directory. Each stage is the documented
 // command, run as a child process and printed first, so any stage can be rerun by hand; a stage
-// whose output exists is skipped (the run resumes) unless --force.
+// whose output exists is skipped (the run resumes) unless --force; the training stages, which
+// checkpoint into their output as they go, always run with --resume and stop at once when finished.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -36,6 +37,9 @@ struct Stage {
   std::vector<std::string> args;  // after "cslens"
   std::string output;             // the file whose presence means the stage is done
   std::string stdout_to;          // optional: capture the stage's stdout in this file
+  // A training stage checkpoints into its output while it runs, so the output's presence does not
+  // mean it finished: such a stage always runs, with --resume, and does nothing when complete.
+  bool resumes = false;
 };
 
 // --preset quick: the CAE's 90 epochs of every frame become 24 epochs of a third of the frames (the
@@ -76,6 +80,7 @@ void run(const ReproduceOptions& given) {
     }
     if (!o.cae_epoch_fraction.empty()) s.args.insert(s.args.end(), {"--epoch-fraction", o.cae_epoch_fraction});
     if (o.play != 0) { s.args.push_back("--extra"); s.args.push_back(d + "/play.h5"); }
+    s.resumes = true;
     stages.push_back(s);
   }
   stages.push_back({"encode", {"encode", "--cae", d + "/cae.h5", "--data", d + "/world.h5", "--out", d + "/features.h5", "--threads", threads}, d + "/features.h5", ""});
@@ -84,6 +89,7 @@ void run(const ReproduceOptions& given) {
     Stage s{"train-mtrnn", {"train-mtrnn", "--features", d + "/features.h5", "--out", d + "/model.h5", "--seed", seed, "--threads", threads, "--resume"}, d + "/model.h5", ""};
     if (o.mtrnn_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.mtrnn_iterations)); }
     if (!o.io0_noise.empty()) { s.args.push_back("--io0-noise"); s.args.push_back(o.io0_noise); }
+    s.resumes = true;
     stages.push_back(s);
   }
   // recognize: the experiments from their goal images; recognize-grid: every recorded evaluation
@@ -122,15 +128,17 @@ void run(const ReproduceOptions& given) {
   auto t_all = std::chrono::steady_clock::now();
   for (const auto& s : stages) {
     if (std::find(o.skip.begin(), o.skip.end(), s.name) != o.skip.end()) continue;
-    std::string line = "$ " + command_line(s.args);
-    if (!s.stdout_to.empty()) line += " > " + s.stdout_to;
-    if (!o.force && fs::exists(s.output)) {
+    std::vector<std::string> args = s.args;
+    if (o.force && s.resumes) args.erase(std::find(args.begin(), args.end(), "--resume"));
+    if (!o.force && fs::exists(s.output) && !s.resumes) {
       std::printf("[%s] %s exists: skipped (--force to redo)\n", s.name.c_str(), s.output.c_str());
       continue;
     }
+    std::string line = "$ " + command_line(args);
+    if (!s.stdout_to.empty()) line += " > " + s.stdout_to;
     std::printf("\n[%s]\n%s\n", s.name.c_str(), line.c_str());
     auto t0 = std::chrono::steady_clock::now();
-    int rc = run_child(s.args, s.stdout_to);
+    int rc = run_child(args, s.stdout_to);
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rc != 0) {
       if (!s.stdout_to.empty()) std::remove(s.stdout_to.c_str());

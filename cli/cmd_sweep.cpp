@@ -113,6 +113,9 @@ void run(const SweepOptions& o) {
     std::vector<std::string> a = {"reproduce", "--out", dir.string(), "--seed", std::to_string(seed), "--threads",
                                   std::to_string(threads_each)};
     a.insert(a.end(), common.begin(), common.end());
+    // The linked models are another folder's: their training stages are not this seed's to resume.
+    if (o.share_cae || !o.models_from.empty()) a.insert(a.end(), {"--skip", "train-cae"});
+    if (!o.models_from.empty()) a.insert(a.end(), {"--skip", "train-mtrnn"});
     const std::string log = dir.string() + ".log";
     std::printf("[seed %ld] $ %s > %s\n", seed, command_line(a).c_str(), log.c_str());
     running[start_child(a, log, true)] = seed;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "core/dataset.hpp"
 #include "core/progress.hpp"
 #include "nn/codec.hpp"
@@ -18,7 +19,7 @@ namespace cslens::cli {
 namespace {
 
 struct TrainCaeOptions {
-  std::string data, out, conv_channels = "32,64,128", init = "he";
+  std::string data, out, conv_channels = "32,64,128", init = "he", conv;
   std::vector<std::string> extra;  // more frames, e.g. play.h5
   int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
@@ -38,7 +39,6 @@ void check_same(const CLI::App& app, const char* opt, const std::string& given, 
 }
 
 void run(const CLI::App& app, const TrainCaeOptions& o) {
-  Dataset d = read_dataset(o.data);
   nn::CaeCheckpoint ck;
   const bool resuming = o.resume && std::filesystem::exists(o.out);
   if (resuming) {
@@ -59,6 +59,14 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     if (app.count("--lr")) ck.lr = o.lr;  // a new learning rate (and step) is allowed
     if (app.count("--lr-step-epoch")) ck.lr_step_epoch = o.lr_step_epoch;
     if (app.count("--lr-step-factor")) ck.lr_step_factor = o.lr_step_factor;
+    if (ck.epochs_done() >= o.epochs) {  // a finished run (reproduce resumes every training stage)
+      if (o.json) {
+        std::printf("%s\n", nlohmann::json{{"out", o.out}, {"epochs", ck.epochs_done()}, {"complete", true}}.dump().c_str());
+      } else if (!o.quiet) {
+        std::fprintf(stderr, "%s already holds %d of %d epochs: nothing to do\n", o.out.c_str(), ck.epochs_done(), o.epochs);
+      }
+      return;
+    }
   } else {
     nn::CaeConfig& c = ck.config;
     c.height = o.height;
@@ -82,6 +90,8 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     ck.object_weight = o.object_weight;
     ck.epoch_fraction = o.epoch_fraction;
   }
+  ck.config.conv = conv_algorithm(o.conv);
+  Dataset d = read_dataset(o.data);
   ck.dataset = o.data;
   const nn::CaeConfig& c = ck.config;
   auto check_shape = [&](const Dataset& x, const std::string& path) {
@@ -111,7 +121,8 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
   nn::TrainHooks hooks;
   hooks.on_batch = [&](int epoch, long done, long total, double loss) {
     if (o.quiet) return;
-    if (done == 1) bar = std::make_unique<Progress>("epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), total);
+    if (done == 1) bar = std::make_unique<Progress>("epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), total, true,
+                                                   Progress::Piped::FinishOnly);  // a log gets one line per epoch
     char s[64];
     std::snprintf(s, sizeof s, "loss %.5f", loss);
     bar->update(done, s);
@@ -180,6 +191,7 @@ void add_train_cae(CLI::App& app) {
   c->add_option("--features", o->features, "image features (the code)")->capture_default_str();
   c->add_option("--init", o->init, "initial weights: he (sqrt(6/fan_in), zero biases) or torch (1/sqrt(fan_in))")
       ->capture_default_str();
+  add_conv_option(c, &o->conv);
   c->add_flag("--resume", o->resume, "continue the checkpoint at --out if it exists");
   c->add_flag("--quiet", o->quiet, "no progress output");
   c->add_flag("--json", o->json, "print a JSON summary on stdout");

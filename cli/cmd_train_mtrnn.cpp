@@ -47,6 +47,14 @@ void run(const TrainMtrnnOptions& o) {
     mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.out);
     mtrnn::restore(tr, ck);
     log = ck.loss_log;
+    if (ck.iteration >= o.iterations) {  // a finished run (reproduce resumes every training stage)
+      if (o.json) {
+        std::printf("%s\n", nlohmann::json{{"model", o.out}, {"iterations", ck.iteration}, {"complete", true}}.dump().c_str());
+      } else {
+        std::printf("%s already holds %ld of %ld iterations: nothing to do\n", o.out.c_str(), ck.iteration, o.iterations);
+      }
+      return;
+    }
     if (!o.quiet) std::fprintf(stderr, "resuming %s at iteration %ld\n", o.out.c_str(), ck.iteration);
   }
   if (!o.quiet)

@@ -14,5 +14,5 @@ add_library(cslens_figures
   synthetic_run.cpp
 )
 target_include_directories(cslens_figures PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(cslens_figures PUBLIC cslens_core cslens_render cslens_world cslens_analysis OpenCV::core
+target_link_libraries(cslens_figures PUBLIC cslens_core cslens_mtrnn cslens_render cslens_world cslens_analysis OpenCV::core
                       PRIVATE OpenCV::imgproc cslens_warnings)

@@ -1,5 +1,7 @@
 #include "figures/inputs.hpp"
 
+#include "mtrnn/results_io.hpp"
+
 #include <algorithm>
 #include <sstream>
 
@@ -96,36 +98,24 @@ int PredictedFrames::index(const std::string& n) const {
 
 GeneratedJoints read_generated_joints(const RunDir& run) {
   const std::string path = run.require("recognized.h5");
-  H5::H5File f = h5::open_read(path);
-  if (!h5::exists(f, "generated/joints"))
-    throw MissingInput(path + " has no /generated/joints; rerun: " + command_for("recognized.h5", run.dir()));
+  mtrnn::Recognized r = mtrnn::read_recognized(path);
   GeneratedJoints g;
-  h5::Shape s;
-  g.joints = h5::read<float>(f, "generated/joints", &s);
-  if (s.size() != 3) throw std::runtime_error(path + ": /generated/joints has shape " + h5::shape_str(s) + ", expected [E, T, D]");
-  g.T = int(s[1]), g.D = int(s[2]);
-  g.names = h5::read_strings(f, "experiments/name");
-  if (g.names.size() != s[0])
-    throw std::runtime_error(path + ": /experiments/name has " + std::to_string(g.names.size()) +
-                             " names for /generated/joints " + h5::shape_str(s));
+  g.names = std::move(r.names);
+  g.joints = std::move(r.joints);
+  g.T = r.T, g.D = r.D;
   return g;
 }
 
 PredictedFrames read_predicted_frames(const RunDir& run) {
   const std::string path = run.require("generated.h5");
-  H5::H5File f = h5::open_read(path);
-  if (!h5::exists(f, "frames"))
+  mtrnn::GeneratedFile f = mtrnn::read_generated(path);
+  if (f.g.frames.empty())
     throw MissingInput(path + " has no /frames (generated without a CAE); make it with: " +
                        command_for("generated.h5", run.dir()));
   PredictedFrames p;
-  h5::Shape s;
-  p.frames = h5::read<uint8_t>(f, "frames", &s);
-  if (s.size() != 5 || s[4] != 3)
-    throw std::runtime_error(path + ": /frames has shape " + h5::shape_str(s) + ", expected [B, T, H, W, 3]");
-  p.T = int(s[1]), p.H = int(s[2]), p.W = int(s[3]);
-  p.names = h5::read_strings(f, "names");
-  if (p.names.size() != s[0])
-    throw std::runtime_error(path + ": /names has " + std::to_string(p.names.size()) + " names for /frames " + h5::shape_str(s));
+  p.frames = std::move(f.g.frames);
+  p.names = std::move(f.g.names);
+  p.T = f.g.T, p.H = f.g.H, p.W = f.g.W;
   return p;
 }
 

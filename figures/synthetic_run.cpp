@@ -6,6 +6,7 @@
 
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
+#include "mtrnn/results_io.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
 
@@ -95,32 +96,43 @@ void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
     for (int t = 0; t < o.T; ++t)
       for (int j = 0; j < 6; ++j)
         gj[(size_t(e) * o.T + t) * 6 + j] = eval.joint(eval.experiment_sequence[e], t)[j] + float(0.05 * std::sin(0.1 * t));
-  if (o.recognized) {
-    H5::H5File f = h5::create(dir + "/recognized.h5");
-    h5::write_format(f, "cslens-recognition", 1);
+  // recognized.h5 and generated.h5 through their writers: 3 features, 6 joints, one restart.
+  const int F = 3, IO = F + 6;
+  mtrnn::Generated gen;
+  gen.B = E, gen.T = o.T, gen.F = F, gen.D = 6, gen.H = 48, gen.W = 64;
+  gen.names = eval.experiment_name;
+  gen.cs0.resize(E, o.cs);
+  gen.io0 = mtrnn::MatR<double>::Zero(E, IO);
+  gen.io.assign(size_t(E) * o.T * IO, 0.0);
+  gen.features.assign(size_t(E) * o.T * F, 0.f);
+  gen.joints = gj;
+  {
     const char* as[] = {"pull low", "pull low", "pull low", "pull high"};
     const char* ts[] = {"rake", "rake", "stick", "rake"};
-    std::vector<double> cs0(E * o.cs);
     for (int e = 0; e < E; ++e)
-      for (int k = 0; k < o.cs; ++k) cs0[e * o.cs + k] = centre(ts[e % 4], as[e % 4], k) + noise(rng);
-    h5::write(f, "cs0", cs0.data(), {hsize_t(E), hsize_t(o.cs)});
-    H5::Group g = h5::require_group(f, "experiments");
-    h5::write_strings(g, "name", eval.experiment_name);
-    H5::Group gg = h5::require_group(f, "generated");
-    h5::write(gg, "joints", gj.data(), {hsize_t(E), hsize_t(o.T), 6});
+      for (int k = 0; k < o.cs; ++k) gen.cs0(e, k) = centre(ts[e % 4], as[e % 4], k) + noise(rng);
+  }
+  if (o.recognized) {
+    mtrnn::RecognitionResult r;
+    r.cs0 = gen.cs0;
+    r.loss = mtrnn::Vec<double>::Zero(E);
+    r.prior = mtrnn::Vec<double>::Zero(E);
+    r.restart_loss = mtrnn::MatR<double>::Zero(E, 1);
+    r.restart_cs0 = gen.cs0;
+    r.best_restart.assign(E, 0);
+    mtrnn::RecognitionRun run;
+    run.model = "model.h5";
+    run.eval = "eval_features.h5";
+    mtrnn::write_recognized(dir + "/recognized.h5", eval.experiment_name, eval.experiment_sequence, r, gen,
+                            gen.io0.cast<float>(), run);
   }
   if (o.generated) {
-    H5::H5File f = h5::create(dir + "/generated.h5");
-    h5::write_format(f, "cslens-generation", 1);
-    h5::write_strings(f, "names", eval.experiment_name);
-    std::vector<uint8_t> frames;
     for (int e = 0; e < E; ++e) {
       const uint8_t* p = eval.frame(eval.experiment_sequence[e], 0);
-      frames.insert(frames.end(), p, p + eval.frame_size() * o.T);
+      gen.frames.insert(gen.frames.end(), p, p + eval.frame_size() * o.T);
     }
-    for (size_t i = 0; i < frames.size(); i += 7) frames[i] = uint8_t(std::min(255, frames[i] + 25));  // not a copy
-    h5::write(f, "frames", frames.data(), {hsize_t(E), hsize_t(o.T), 48, 64, 3});
-    h5::write(f, "joints", gj.data(), {hsize_t(E), hsize_t(o.T), 6});
+    for (size_t i = 0; i < gen.frames.size(); i += 7) gen.frames[i] = uint8_t(std::min(255, gen.frames[i] + 25));  // not a copy
+    mtrnn::write_generated(dir + "/generated.h5", gen, "model.h5", "cae.h5");
   }
 }
 

@@ -47,6 +47,10 @@ cslens_test(test_figures SOURCES figures_test.cpp LIBS cslens_figures)
 # The small end-to-end run is the fixture of the export tests, which read its directory.
 cslens_test(test_reproduce SOURCES reproduce_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_SETUP small_run)
 cslens_test(test_export_cli SOURCES export_cli_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
+# kill -9 and resume, for training and for reproduce (whose reference is the small run).
+# A full disk for every command that writes, over a copy of the small run.
+cslens_test(test_fault_disk SOURCES fault_disk_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
+cslens_test(test_fault_kill SOURCES fault_kill_test.cpp LIBS cslens_nn cslens_mtrnn LABEL slow PROPS FIXTURES_REQUIRED small_run)
 cslens_test(test_verdict SOURCES verdict_test.cpp LIBS cslens_verdict)
 cslens_test(test_verdict_cli SOURCES verdict_cli_test.cpp LIBS cslens_core LABEL slow)
 cslens_test(test_reliability_cli SOURCES reliability_cli_test.cpp LIBS cslens_mtrnn)

@@ -12,6 +12,7 @@
 #include "analysis/io.hpp"
 #include "analysis_test_util.hpp"
 #include "core/h5.hpp"
+#include "mtrnn/results_io.hpp"
 #include "core/npy.hpp"
 
 using namespace cslens;
@@ -46,14 +47,25 @@ void write_model(const std::string& path, int n = 36, bool bad_labels = false) {
   h5::write_strings(g, "name", name);
 }
 
+// A recognized.h5 holding Cs(0) = x, through the format's writer (no generation to speak of: 2 steps
+// of zeros).
 void write_recognized(const std::string& path, const Points& x) {
-  H5::H5File f = h5::create(path);
-  h5::write_format(f, "cslens-recognition", 1);
-  h5::write<double>(f, "cs0", x.data(), {hsize_t(x.rows()), hsize_t(x.cols())});
-  H5::Group g = h5::require_group(f, "experiments");
+  const int E = int(x.rows());
   std::vector<std::string> names = {"A_X", "A_Y", "B_X", "B_Y"};
-  names.resize(x.rows());
-  h5::write_strings(g, "name", names);
+  names.resize(E);
+  mtrnn::RecognitionResult r;
+  r.cs0 = x;
+  r.loss = mtrnn::Vec<double>::Zero(E);
+  r.prior = mtrnn::Vec<double>::Zero(E);
+  r.restart_loss = mtrnn::MatR<double>::Zero(E, 1);
+  r.restart_cs0 = x;
+  r.best_restart.assign(E, 0);
+  mtrnn::Generated g;
+  g.B = E, g.T = 2, g.F = 1, g.D = 6;
+  g.io.assign(size_t(E) * 2 * 7, 0.0);
+  g.features.assign(size_t(E) * 2, 0.f);
+  g.joints.assign(size_t(E) * 2 * 6, 0.f);
+  mtrnn::write_recognized(path, names, std::vector<int>(E, 0), r, g, mtrnn::MatR<float>::Zero(E, 7), mtrnn::RecognitionRun{});
 }
 
 struct CliRun {

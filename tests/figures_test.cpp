@@ -14,6 +14,7 @@
 #include "analysis/pca.hpp"
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
+#include "mtrnn/results_io.hpp"
 #include "figures/all_figures.hpp"
 #include "figures/figures.hpp"
 #include "figures/inputs.hpp"
@@ -260,10 +261,10 @@ TEST(Figures, AFigureThatFailsIsReportedAndTheOthersAreMade) {
   o.T = kT;
   figures::write_synthetic_run(bad.string(), o);
   {  // frames of the wrong size: 4 x kT x 24 x 32 x 3
-    H5::H5File f = h5::create((bad / "generated.h5").string());
-    h5::write_strings(f, "names", {"A_X", "A_Y", "B_X", "B_Y"});
-    std::vector<uint8_t> frames(size_t(4) * kT * 24 * 32 * 3, 7);
-    h5::write(f, "frames", frames.data(), {4, hsize_t(kT), 24, 32, 3});
+    mtrnn::GeneratedFile f = mtrnn::read_generated((bad / "generated.h5").string());
+    f.g.H = 24, f.g.W = 32;
+    f.g.frames.assign(size_t(4) * kT * 24 * 32 * 3, 7);
+    mtrnn::write_generated((bad / "generated.h5").string(), f.g, f.model, f.cae);
   }
   const auto res = figures::make_figures(figures::RunDir(bad.string()), (bad / "figs").string(), small());
   int made = 0;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
@@ -163,4 +164,20 @@ TEST_F(CaeCli, ExtraDatasetsJoinTheTrainingFramesAndAreShapeChecked) {
   EXPECT_NE(r.out.find(path("small.h5")), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("frames are 40x64x3"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(path("never.h5")));
+}
+
+TEST_F(CaeCli, APipedLogHasOneLinePerEpoch) {
+  // Into a pipe (as a reproduce log), the per-epoch bar prints its finishing line only.
+  const CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("log.h5") +
+                         " --epochs 3 --batch 4 --threads 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  int epoch_lines = 0, done_lines = 0;
+  std::istringstream in(r.out);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("epoch ", 0) == 0) ++epoch_lines;
+    if (line.find(" done: ") != std::string::npos) ++done_lines;
+  }
+  EXPECT_EQ(epoch_lines, 3) << r.out;
+  EXPECT_EQ(done_lines, 3) << r.out;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos) << "no in-place redraws in a pipe";
 }

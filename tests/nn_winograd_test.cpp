@@ -245,11 +245,9 @@ TEST(Winograd, CaeGradientEqualsTheIm2colPath) {
   c.conv_channels = {8, 12, 16};
   c.hidden = 10;
   c.features = 4;
-  ::unsetenv("CSLENS_NN_CONV");
   Cae<double> fast(c);
-  ::setenv("CSLENS_NN_CONV", "im2col", 1);
+  c.conv = ConvAlgorithm::Im2col;
   Cae<double> ref(c);
-  ::unsetenv("CSLENS_NN_CONV");
   int winograd_layers = 0;
   for (int i = 0; i < fast.num_layers(); ++i) {
     const auto* conv = dynamic_cast<const Conv2d<double>*>(&fast.layer(i));
@@ -280,11 +278,14 @@ TEST(Winograd, CaeGradientEqualsTheIm2colPath) {
 }
 
 TEST(Winograd, SwitchAndRefusals) {
+  // The environment is the command line's default only: the layers never read it.
   ::setenv("CSLENS_NN_CONV", "im2col", 1);
   EXPECT_EQ(conv_algorithm_from_env(), ConvAlgorithm::Im2col);
-  EXPECT_EQ(Conv2d<float>({8, 8, 8, 4, 2, 1}, 4).algorithm(), ConvAlgorithm::Im2col);
+  EXPECT_EQ(Conv2d<float>({8, 8, 8, 4, 2, 1}, 4).algorithm(), ConvAlgorithm::Winograd);
+  EXPECT_EQ(Conv2d<float>({8, 8, 8, 4, 2, 1}, 4, parse_conv_algorithm("im2col")).algorithm(), ConvAlgorithm::Im2col);
   ::setenv("CSLENS_NN_CONV", "fast", 1);
   EXPECT_THROW(conv_algorithm_from_env(), std::invalid_argument);
+  EXPECT_THROW(parse_conv_algorithm("fast"), std::invalid_argument);
   ::unsetenv("CSLENS_NN_CONV");
   EXPECT_EQ(conv_algorithm_from_env(), ConvAlgorithm::Auto);
   EXPECT_EQ(Conv2d<float>({8, 8, 8, 4, 2, 1}, 4).algorithm(), ConvAlgorithm::Winograd);

@@ -44,6 +44,9 @@ TEST(Reproduce, SmallWorldEndToEnd) {
   std::string log2 = dir + ".log2";
   ASSERT_EQ(std::system((cmd + " > " + log2 + " 2>&1").c_str()), 0);
   std::string second = slurp(log2);
-  EXPECT_NE(second.find("[train-cae] " + dir + "/cae.h5 exists: skipped"), std::string::npos) << second;
-  EXPECT_EQ(second.find("$ cslens train-cae"), std::string::npos) << second;
+  EXPECT_NE(second.find("[encode] " + dir + "/features.h5 exists: skipped"), std::string::npos) << second;
+  EXPECT_EQ(second.find("$ cslens encode"), std::string::npos) << second;
+  // The training stages resume, and a finished checkpoint is left as it is.
+  EXPECT_NE(second.find(dir + "/cae.h5 already holds 1 of 1 epochs: nothing to do"), std::string::npos) << second;
+  EXPECT_NE(second.find(dir + "/model.h5 already holds 200 of 200 iterations: nothing to do"), std::string::npos) << second;
 }

@@ -80,7 +80,7 @@ TEST(VerdictCli, SweepCountsMatchTheSeedsAndResume) {
   fs::remove_all(dir + "/seed-1");
   ASSERT_EQ(run(cmd, dir + ".log2"), 0) << slurp(dir + ".log2");
   EXPECT_TRUE(fs::exists(dir + "/seed-1/verdict.json"));
-  EXPECT_NE(slurp(dir + "/seed-0.log").find("model.h5 exists: skipped"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/seed-0.log").find("model.h5 already holds 200 of 200 iterations: nothing to do"), std::string::npos);
   EXPECT_NE(slurp(dir + "/seed-1.log").find("$ cslens train-mtrnn"), std::string::npos);
   check();
   // Without Table II in eval.h5 the experiments are judged by the generalised rule, and it says so.

@@ -1,5 +1,6 @@
 #include "core/h5.hpp"
 
+#include <algorithm>
 #include <csetjmp>
 #include <csignal>
 #include <cstdio>
@@ -51,6 +52,23 @@ void guarded(const std::string& file, const std::string& what, F&& read) {
     throw;
   }
   restore();
+}
+
+// Runs one read and turns HDF5's C++ exceptions (which do not derive from std::exception) into the
+// toolkit's error, naming the file and the object: nothing HDF5 throws leaves lib/core as itself.
+template <class F>
+auto translated(const H5::H5Location& where, const std::string& what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const H5::Exception& e) {
+    std::string file;
+    try {
+      file = where.getFileName();
+    } catch (const H5::Exception&) {
+      file = "HDF5 file";
+    }
+    throw std::runtime_error(file + ": cannot read " + what + " (damaged or not written by cslens): " + e.getDetailMsg());
+  }
 }
 
 }  // namespace
@@ -154,33 +172,67 @@ void write(H5::Group& g, const std::string& name, const T* data, const Shape& sh
 }
 
 Shape shape_of(const H5::Group& g, const std::string& name) {
-  if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
-  H5::DataSet ds = g.openDataSet(name);
-  H5::DataSpace space = ds.getSpace();
-  Shape shape(space.getSimpleExtentNdims());
-  space.getSimpleExtentDims(shape.data());
-  return shape;
+  return translated(g, "dataset /" + name, [&] {
+    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+    H5::DataSet ds = g.openDataSet(name);
+    H5::DataSpace space = ds.getSpace();
+    Shape shape(space.getSimpleExtentNdims());
+    space.getSimpleExtentDims(shape.data());
+    return shape;
+  });
+}
+
+// The bytes a dataset of `n` elements of `elem` bytes claims, checked against what the file can
+// hold before anything is allocated: a damaged header must not ask for gigabytes. Unfiltered data
+// cannot be larger than the file; deflate packs at most 1032:1.
+static void check_claim(const H5::Group& g, const H5::DataSet& ds, const std::string& name, const Shape& shape,
+                        size_t elem) {
+  hsize_t file_bytes = 0;
+  const hid_t fid = H5Iget_file_id(g.getId());
+  if (fid >= 0) {
+    H5Fget_filesize(fid, &file_bytes);
+    H5Fclose(fid);
+  }
+  const hid_t dcpl = H5Dget_create_plist(ds.getId());
+  const bool filtered = dcpl >= 0 && H5Pget_nfilters(dcpl) > 0;
+  if (dcpl >= 0) H5Pclose(dcpl);
+  const long double claim = [&] {
+    long double c = elem;
+    for (auto d : shape) c *= static_cast<long double>(d);
+    return c;
+  }();
+  const long double room = static_cast<long double>(file_bytes) * (filtered ? 1032.0L : 1.0L) + 4096.0L;
+  if (claim > room) {
+    std::ostringstream m;
+    m << g.getFileName() << ": dataset /" << name << " claims shape " << shape_str(shape) << " ("
+      << static_cast<double>(claim) << " bytes), more than the file's " << file_bytes
+      << " bytes can hold (damaged header?)";
+    throw std::runtime_error(m.str());
+  }
 }
 
 template <class T>
 std::vector<T> read(const H5::Group& g, const std::string& name, Shape* shape_out) {
-  if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
-  H5::DataSet ds = g.openDataSet(name);
-  H5T_class_t cls = ds.getTypeClass();
-  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
-    throw std::runtime_error("dataset " + name + " is not numeric");
-  Shape shape = shape_of(g, name);
-  size_t n = 1;
-  for (auto d : shape) n *= d;
-  std::vector<T> out(n);
-  try {
-    if (n > 0) ds.read(out.data(), native_type<T>());
-  } catch (const H5::Exception& e) {
-    throw std::runtime_error("cannot read dataset " + name + " (truncated file?): " +
-                             e.getDetailMsg());
-  }
-  if (shape_out) *shape_out = shape;
-  return out;
+  return translated(g, "dataset /" + name, [&] {
+    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+    H5::DataSet ds = g.openDataSet(name);
+    H5T_class_t cls = ds.getTypeClass();
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT)
+      throw std::runtime_error("dataset " + name + " is not numeric");
+    Shape shape = shape_of(g, name);
+    check_claim(g, ds, name, shape, std::max<size_t>(1, ds.getDataType().getSize()));
+    size_t n = 1;
+    for (auto d : shape) n *= d;
+    std::vector<T> out(n);
+    try {
+      if (n > 0) ds.read(out.data(), native_type<T>());
+    } catch (const H5::Exception& e) {
+      throw std::runtime_error("cannot read dataset " + name + " (truncated file?): " +
+                               e.getDetailMsg());
+    }
+    if (shape_out) *shape_out = shape;
+    return out;
+  });
 }
 
 #define CSLENS_H5_INSTANTIATE(T)                                                            \
@@ -213,32 +265,36 @@ void write_strings(H5::Group& g, const std::string& name, const std::vector<std:
 }
 
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {
-  if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
-  H5::DataSet ds = g.openDataSet(name);
-  if (ds.getTypeClass() != H5T_STRING)
-    throw std::runtime_error("dataset " + name + " does not hold strings");
-  H5::DataSpace space = ds.getSpace();
-  hsize_t n = space.getSimpleExtentNpoints();
-  H5::StrType ft = ds.getStrType();
-  std::vector<std::string> out;
-  if (ft.isVariableStr()) {
-    std::vector<char*> ptrs(n, nullptr);
-    H5::StrType mt(H5::PredType::C_S1, H5T_VARIABLE);
-    mt.setCset(ft.getCset());
-    if (n > 0) guarded(g.getFileName(), "dataset /" + name, [&] { ds.read(ptrs.data(), mt); });
-    for (auto* p : ptrs) out.emplace_back(p ? p : "");
-    if (n > 0) H5Dvlen_reclaim(mt.getId(), space.getId(), H5P_DEFAULT, ptrs.data());
-  } else {
-    size_t len = ft.getSize();
-    std::vector<char> buf(n * len);
-    if (n > 0) ds.read(buf.data(), ft);
-    for (hsize_t i = 0; i < n; ++i) {
-      std::string s(buf.data() + i * len, len);
-      s.erase(s.find_last_not_of(std::string("\0 ", 2)) + 1);
-      out.push_back(s);
+  return translated(g, "dataset /" + name, [&] {
+    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+    H5::DataSet ds = g.openDataSet(name);
+    if (ds.getTypeClass() != H5T_STRING)
+      throw std::runtime_error("dataset " + name + " does not hold strings");
+    H5::DataSpace space = ds.getSpace();
+    hsize_t n = space.getSimpleExtentNpoints();
+    H5::StrType ft = ds.getStrType();
+    // A variable-length string takes at least its 16-byte heap reference in the file.
+    check_claim(g, ds, name, Shape{n}, ft.isVariableStr() ? 16 : ft.getSize());
+    std::vector<std::string> out;
+    if (ft.isVariableStr()) {
+      std::vector<char*> ptrs(n, nullptr);
+      H5::StrType mt(H5::PredType::C_S1, H5T_VARIABLE);
+      mt.setCset(ft.getCset());
+      if (n > 0) guarded(g.getFileName(), "dataset /" + name, [&] { ds.read(ptrs.data(), mt); });
+      for (auto* p : ptrs) out.emplace_back(p ? p : "");
+      if (n > 0) H5Dvlen_reclaim(mt.getId(), space.getId(), H5P_DEFAULT, ptrs.data());
+    } else {
+      size_t len = ft.getSize();
+      std::vector<char> buf(n * len);
+      if (n > 0) ds.read(buf.data(), ft);
+      for (hsize_t i = 0; i < n; ++i) {
+        std::string s(buf.data() + i * len, len);
+        s.erase(s.find_last_not_of(std::string("\0 ", 2)) + 1);
+        out.push_back(s);
+      }
     }
-  }
-  return out;
+    return out;
+  });
 }
 
 void set_attr(H5::H5Object& o, const std::string& name, const std::string& value) {
@@ -261,7 +317,9 @@ void set_attr(H5::H5Object& o, const std::string& name, int64_t value) {
   a.write(H5::PredType::NATIVE_INT64, &value);
 }
 
-bool has_attr(const H5::H5Object& o, const std::string& name) { return o.attrExists(name); }
+bool has_attr(const H5::H5Object& o, const std::string& name) {
+  return translated(o, "attribute " + name, [&] { return o.attrExists(name); });
+}
 
 static H5::Attribute open_attr(const H5::H5Object& o, const std::string& name) {
   if (!o.attrExists(name)) throw std::runtime_error("missing attribute " + name);
@@ -269,26 +327,32 @@ static H5::Attribute open_attr(const H5::H5Object& o, const std::string& name) {
 }
 
 std::string attr_string(const H5::H5Object& o, const std::string& name) {
-  H5::Attribute a = open_attr(o, name);
-  if (a.getTypeClass() != H5T_STRING) throw std::runtime_error("attribute " + name + " is not a string");
-  H5::StrType t = a.getStrType();
-  std::string out;
-  guarded(o.getFileName(), "attribute " + name, [&] { a.read(t, out); });
-  return out;
+  return translated(o, "attribute " + name, [&] {
+    H5::Attribute a = open_attr(o, name);
+    if (a.getTypeClass() != H5T_STRING) throw std::runtime_error("attribute " + name + " is not a string");
+    H5::StrType t = a.getStrType();
+    std::string out;
+    guarded(o.getFileName(), "attribute " + name, [&] { a.read(t, out); });
+    return out;
+  });
 }
 
 double attr_double(const H5::H5Object& o, const std::string& name) {
-  H5::Attribute a = open_attr(o, name);
-  double v = 0;
-  a.read(H5::PredType::NATIVE_DOUBLE, &v);
-  return v;
+  return translated(o, "attribute " + name, [&] {
+    H5::Attribute a = open_attr(o, name);
+    double v = 0;
+    a.read(H5::PredType::NATIVE_DOUBLE, &v);
+    return v;
+  });
 }
 
 int64_t attr_int(const H5::H5Object& o, const std::string& name) {
-  H5::Attribute a = open_attr(o, name);
-  int64_t v = 0;
-  a.read(H5::PredType::NATIVE_INT64, &v);
-  return v;
+  return translated(o, "attribute " + name, [&] {
+    H5::Attribute a = open_attr(o, name);
+    int64_t v = 0;
+    a.read(H5::PredType::NATIVE_INT64, &v);
+    return v;
+  });
 }
 
 void write_format(H5::H5File& f, const std::string& format, int version) {

@@ -6,9 +6,9 @@
 
 namespace cslens {
 
-Progress::Progress(std::string label, long total, bool enabled)
+Progress::Progress(std::string label, long total, bool enabled, Piped piped)
     : label_(std::move(label)), total_(total > 0 ? total : 1), enabled_(enabled),
-      tty_(isatty(fileno(stderr))), start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
+      tty_(isatty(fileno(stderr))), piped_(piped), start_(std::chrono::steady_clock::now()), last_draw_(start_) {}
 
 std::string format_seconds(double s) {
   char buf[64];
@@ -19,7 +19,7 @@ std::string format_seconds(double s) {
 }
 
 void Progress::update(long done, const std::string& status) {
-  if (!enabled_) return;
+  if (!enabled_ || (!tty_ && piped_ == Piped::FinishOnly)) return;
   auto now = std::chrono::steady_clock::now();
   double elapsed = std::chrono::duration<double>(now - start_).count();
   double frac = double(done) / double(total_);

@@ -1,5 +1,6 @@
 // A one-line terminal progress bar: "[#####.....] 512/1000 loss 0.0123 1.2 s left".
-// Writes to stderr; redraws in place on a terminal, prints a line every ~10 % otherwise.
+// Writes to stderr; redraws in place on a terminal. Into a file or a pipe it prints a line every
+// tenth of the work, or (Piped::FinishOnly, for a bar per epoch) only the finishing line.
 #pragma once
 #include <chrono>
 #include <string>
@@ -8,7 +9,8 @@ namespace cslens {
 
 class Progress {
  public:
-  Progress(std::string label, long total, bool enabled = true);
+  enum class Piped { Tenths, FinishOnly };
+  Progress(std::string label, long total, bool enabled = true, Piped piped = Piped::Tenths);
   void update(long done, const std::string& status = "");  // status e.g. "loss 0.0123"
   void finish(const std::string& status = "");
 
@@ -16,6 +18,7 @@ class Progress {
   std::string label_;
   long total_;
   bool enabled_, tty_;
+  Piped piped_;
   int last_decile_ = -1;
   std::chrono::steady_clock::time_point start_, last_draw_;
 };

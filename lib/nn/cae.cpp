@@ -76,7 +76,7 @@ Cae<Scalar>::Cae(const CaeConfig& c) : config_(c) {
   Shape3 s{c.height, c.width, c.channels};
   for (size_t i = 0; i < c.conv_channels.size(); ++i) {
     PatchGeometry g{s.h, s.w, s.c, c.kernel, c.stride, c.padding};
-    add(std::make_unique<Conv2d<Scalar>>(g, c.conv_channels[i]), Activation::Relu, "encoder/conv" + std::to_string(i));
+    add(std::make_unique<Conv2d<Scalar>>(g, c.conv_channels[i], c.conv), Activation::Relu, "encoder/conv" + std::to_string(i));
     s = layers_.back()->out_shape();
   }
   const Shape3 map = s;  // the smallest map, e.g. 6x8x128
@@ -89,7 +89,7 @@ Cae<Scalar>::Cae(const CaeConfig& c) : config_(c) {
   const int n = int(c.conv_channels.size());
   for (int i = n - 1; i >= 0; --i) {
     const int cout = i > 0 ? c.conv_channels[i - 1] : c.channels;
-    add(std::make_unique<Deconv2d<Scalar>>(s, cout, c.kernel, c.stride, c.padding),
+    add(std::make_unique<Deconv2d<Scalar>>(s, cout, c.kernel, c.stride, c.padding, c.conv),
         i > 0 ? Activation::Relu : Activation::Sigmoid, "decoder/deconv" + std::to_string(n - 1 - i));
     s = layers_.back()->out_shape();
   }

@@ -18,6 +18,7 @@
 
 #include "nn/activation.hpp"
 #include "nn/layer.hpp"
+#include "nn/winograd.hpp"
 
 namespace cslens::nn {
 
@@ -27,6 +28,8 @@ struct CaeConfig {
   int kernel = 4, stride = 2, padding = 1;     // every conv and deconv
   int hidden = 254;                            // fully connected layer beside the code
   int features = 20;                           // F
+  // How the convolutions compute (Winograd or the im2col reference): not architecture, not saved.
+  ConvAlgorithm conv = ConvAlgorithm::Auto;
   // Throws std::invalid_argument naming the field, e.g. when the decoder cannot reproduce H x W.
   void validate() const;
   std::string conv_channels_str() const;                 // "32,64,128"

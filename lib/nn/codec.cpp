@@ -14,7 +14,11 @@ void check_frame_shape(const CaeConfig& c, int H, int W, int C, const std::strin
                               std::to_string(c.width) + "x" + std::to_string(c.channels));
 }
 
-CaeCodec CaeCodec::load(const std::string& path) { return CaeCodec(load_checkpoint(path)); }
+CaeCodec CaeCodec::load(const std::string& path, ConvAlgorithm conv) {
+  CaeCheckpoint ck = load_checkpoint(path);
+  ck.config.conv = conv;
+  return CaeCodec(std::move(ck));
+}
 
 CaeCodec::CaeCodec(CaeCheckpoint ck) : ck_(std::move(ck)), model_(ck_.config) {
   if (long(ck_.params.size()) != model_.num_params())

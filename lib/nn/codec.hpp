@@ -18,7 +18,8 @@ void check_frame_shape(const CaeConfig& config, int H, int W, int C, const std::
 
 class CaeCodec {
  public:
-  static CaeCodec load(const std::string& checkpoint_path);  // throws std::runtime_error naming the file
+  // Throws std::runtime_error naming the file; `conv` chooses the convolutions' kernels.
+  static CaeCodec load(const std::string& checkpoint_path, ConvAlgorithm conv = ConvAlgorithm::Auto);
   explicit CaeCodec(CaeCheckpoint ck);
 
   const CaeConfig& config() const { return ck_.config; }

@@ -21,7 +21,7 @@ template <class Scalar>
 class Conv2d final : public Layer<Scalar> {
  public:
   // Throws std::invalid_argument on bad sizes, or for Winograd on a geometry it does not fit.
-  Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo = conv_algorithm_from_env());
+  Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo = ConvAlgorithm::Auto);
   std::string kind() const override { return "conv"; }
   ConvAlgorithm algorithm() const { return wino_ ? ConvAlgorithm::Winograd : ConvAlgorithm::Im2col; }
   Shape3 in_shape() const override { return {g_.height, g_.width, g_.channels}; }

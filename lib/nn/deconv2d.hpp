@@ -26,7 +26,7 @@ class Deconv2d final : public Layer<Scalar> {
   // in = (H, W, Cin); throws std::invalid_argument on bad sizes, or for Winograd on a geometry it
   // does not fit
   Deconv2d(Shape3 in, int out_channels, int kernel, int stride, int padding,
-           ConvAlgorithm algo = conv_algorithm_from_env());
+           ConvAlgorithm algo = ConvAlgorithm::Auto);
   std::string kind() const override { return "deconv"; }
   ConvAlgorithm algorithm() const { return wino_ ? ConvAlgorithm::Winograd : ConvAlgorithm::Im2col; }
   Shape3 in_shape() const override { return in_; }

@@ -12,12 +12,20 @@
 
 namespace cslens::nn {
 
+ConvAlgorithm parse_conv_algorithm(const std::string& s) {
+  if (s == "auto" || s == "winograd") return ConvAlgorithm::Auto;  // Winograd where it fits
+  if (s == "im2col") return ConvAlgorithm::Im2col;
+  throw std::invalid_argument("convolution algorithm '" + s + "': expected auto, winograd or im2col");
+}
+
 ConvAlgorithm conv_algorithm_from_env() {
   const char* v = std::getenv("CSLENS_NN_CONV");
-  const std::string s = v ? v : "";
-  if (s.empty() || s == "auto" || s == "winograd") return ConvAlgorithm::Auto;
-  if (s == "im2col") return ConvAlgorithm::Im2col;
-  throw std::invalid_argument("environment variable CSLENS_NN_CONV='" + s + "': expected auto, winograd or im2col");
+  if (!v || !*v) return ConvAlgorithm::Auto;
+  try {
+    return parse_conv_algorithm(v);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("environment variable CSLENS_NN_CONV: ") + e.what());
+  }
 }
 
 std::string conv_algorithm_name(ConvAlgorithm a) {

@@ -34,10 +34,13 @@
 
 namespace cslens::nn {
 
-// Which kernel a convolution layer runs. Auto: Winograd where it fits (winograd_fits), unless the
-// environment variable CSLENS_NN_CONV=im2col asks for the reference path everywhere.
+// Which kernel a convolution layer runs. Auto: Winograd where it fits (winograd_fits). It is part of
+// the CAE's configuration (CaeConfig::conv), chosen by the caller; the library never reads the
+// environment.
 enum class ConvAlgorithm { Auto, Im2col, Winograd };
-ConvAlgorithm conv_algorithm_from_env();  // Im2col if CSLENS_NN_CONV=im2col, else Auto
+ConvAlgorithm parse_conv_algorithm(const std::string& s);  // auto | winograd | im2col; throws naming s
+// The command line's default for --conv: CSLENS_NN_CONV if set (auto, winograd or im2col), else Auto.
+ConvAlgorithm conv_algorithm_from_env();
 std::string conv_algorithm_name(ConvAlgorithm a);  // "auto", "im2col", "winograd"
 
 // Kernel 4, stride 2, padding 1 and at least 8 input channels (fewer make the channel GEMMs too

@@ -1,0 +1,24 @@
+#include "options.hpp"
+
+#include <cstdlib>
+
+namespace cslens::cli {
+
+void add_conv_option(CLI::App* c, std::string* value) {
+  const char* env = std::getenv("CSLENS_NN_CONV");
+  *value = env && *env ? env : "auto";
+  c->add_option("--conv", *value,
+                "CAE convolutions: auto (Winograd where it fits) or im2col (the reference path); "
+                "default: $CSLENS_NN_CONV, else auto")
+      ->capture_default_str();
+}
+
+nn::ConvAlgorithm conv_algorithm(const std::string& value) {
+  try {
+    return nn::parse_conv_algorithm(value);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--conv: ") + e.what());
+  }
+}
+
+}  // namespace cslens::cli
