@@ -44,10 +44,5 @@ int run_child(const std::vector<std::string>& args, const std::string& stdout_to
   return wait_child(start_child(args, stdout_to));
 }
 
-std::string command_line(const std::vector<std::string>& args) {
-  std::string line = "cslens";
-  for (auto& a : args) line += " " + (a.find_first_of(" \"'") == std::string::npos ? a : "\"" + a + "\"");
-  return line;
-}
 
 }  // namespace cslens::cli

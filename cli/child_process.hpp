@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/run_layout.hpp"
+
 namespace cslens::cli {
 
 // Starts `cslens args...`; stdout (and, when `both`, stderr) go to `stdout_to` when it is not empty.
@@ -12,7 +14,7 @@ pid_t start_child(const std::vector<std::string>& args, const std::string& stdou
 // Waits for a child; returns its exit status (128 when it did not exit normally).
 int wait_child(pid_t pid);
 int run_child(const std::vector<std::string>& args, const std::string& stdout_to);
-// The command line as a user would type it.
-std::string command_line(const std::vector<std::string>& args);
+// The command line as a user would type it: cslens::command_line (core/run_layout.hpp).
+using cslens::command_line;
 
 }  // namespace cslens::cli

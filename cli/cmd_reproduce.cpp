@@ -32,16 +32,6 @@ struct ReproduceOptions {
   std::vector<std::string> skip;
 };
 
-struct Stage {
-  std::string name;
-  std::vector<std::string> args;  // after "cslens"
-  std::string output;             // the file whose presence means the stage is done
-  std::string stdout_to;          // optional: capture the stage's stdout in this file
-  // A training stage checkpoints into its output while it runs, so the output's presence does not
-  // mean it finished: such a stage always runs, with --resume, and does nothing when complete.
-  bool resumes = false;
-};
-
 // --preset quick: the CAE's 90 epochs of every frame become 24 epochs of a third of the frames (the
 // step decay after 16, as 60 of 90), the MTRNN's 50,000 iterations 15,000 and recognition's 3,000
 // steps 1,000 (bench/RESULTS.md states what that costs in quality). Explicit options still win.
@@ -63,93 +53,64 @@ void run(const ReproduceOptions& given) {
   const std::string d = o.out;
   fs::create_directories(d);
   const std::string threads = std::to_string(o.threads), seed = std::to_string(o.seed);
-  std::vector<Stage> stages;
-  {
-    // simulate writes play.h5 last (when it writes it at all), so it is the file that says it finished
-    Stage s{"simulate", {"simulate", "--out", d, "--preview", d + "/preview", "--threads", threads, "--seed", seed},
-            o.play == 0 ? d + "/eval.h5" : d + "/play.h5", ""};
-    if (!o.config.empty()) { s.args.push_back("--config"); s.args.push_back(o.config); }
-    if (o.play >= 0) { s.args.push_back("--play"); s.args.push_back(std::to_string(o.play)); }
-    stages.push_back(s);
-  }
-  {
-    Stage s{"train-cae", {"train-cae", "--data", d + "/world.h5", "--out", d + "/cae.h5", "--seed", seed, "--threads", threads, "--resume"}, d + "/cae.h5", ""};
-    if (o.cae_epochs > 0) {  // the step decay after two thirds of the epochs, as the default's 60 of 90
-      s.args.insert(s.args.end(), {"--epochs", std::to_string(o.cae_epochs), "--lr-step-epoch",
-                                   std::to_string(std::max(1L, std::lround(2.0 * o.cae_epochs / 3)))});
+  // The run layout's stages (core/run_layout), each given this run's seed, threads and settings.
+  std::vector<RunStage> stages = run_stages(d, o.play != 0);
+  for (RunStage& s : stages) {
+    auto add = [&](std::initializer_list<std::string> a) { s.args.insert(s.args.end(), a); };
+    const bool recognition = s.name.rfind("recognize", 0) == 0;
+    if (s.name == "simulate") {
+      add({"--threads", threads, "--seed", seed});
+      if (!o.config.empty()) add({"--config", o.config});
+      if (o.play >= 0) add({"--play", std::to_string(o.play)});
+    } else if (s.name == "train-cae") {
+      add({"--seed", seed, "--threads", threads, "--resume"});
+      if (o.cae_epochs > 0)  // the step decay after two thirds of the epochs, as the default's 60 of 90
+        add({"--epochs", std::to_string(o.cae_epochs), "--lr-step-epoch",
+             std::to_string(std::max(1L, std::lround(2.0 * o.cae_epochs / 3)))});
+      if (!o.cae_epoch_fraction.empty()) add({"--epoch-fraction", o.cae_epoch_fraction});
+    } else if (s.name == "train-mtrnn") {
+      add({"--seed", seed, "--threads", threads, "--resume"});
+      if (o.mtrnn_iterations > 0) add({"--iterations", std::to_string(o.mtrnn_iterations)});
+      if (!o.io0_noise.empty()) add({"--io0-noise", o.io0_noise});
+    } else if (recognition) {
+      add({"--threads", threads});
+      if (o.recognition_iterations > 0) add({"--iterations", std::to_string(o.recognition_iterations)});
+      if (!o.prior.empty()) add({"--prior", o.prior});
+      if (!o.prior_sigma.empty()) add({"--prior-sigma", o.prior_sigma});
+    } else if (s.name.rfind("execute", 0) == 0) {
+      if (!o.config.empty()) add({"--config", o.config});
+    } else if (s.name.rfind("encode", 0) == 0 || s.name == "verdict" || s.name == "export-projector" ||
+               s.name == "export-html") {
+      add({"--threads", threads});
     }
-    if (!o.cae_epoch_fraction.empty()) s.args.insert(s.args.end(), {"--epoch-fraction", o.cae_epoch_fraction});
-    if (o.play != 0) { s.args.push_back("--extra"); s.args.push_back(d + "/play.h5"); }
-    s.resumes = true;
-    stages.push_back(s);
   }
-  stages.push_back({"encode", {"encode", "--cae", d + "/cae.h5", "--data", d + "/world.h5", "--out", d + "/features.h5", "--threads", threads}, d + "/features.h5", ""});
-  stages.push_back({"encode-eval", {"encode", "--cae", d + "/cae.h5", "--data", d + "/eval.h5", "--bounds", d + "/features.h5", "--out", d + "/eval_features.h5", "--threads", threads}, d + "/eval_features.h5", ""});
-  {
-    Stage s{"train-mtrnn", {"train-mtrnn", "--features", d + "/features.h5", "--out", d + "/model.h5", "--seed", seed, "--threads", threads, "--resume"}, d + "/model.h5", ""};
-    if (o.mtrnn_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.mtrnn_iterations)); }
-    if (!o.io0_noise.empty()) { s.args.push_back("--io0-noise"); s.args.push_back(o.io0_noise); }
-    s.resumes = true;
-    stages.push_back(s);
-  }
-  // recognize: the experiments from their goal images; recognize-grid: every recorded evaluation
-  // task from its own final frame (the detection grid of the verdict).
-  // recognize-validation: every training task from its own final frame without its own Cs(0), the
-  // validation data on which recognition settings may be chosen.
-  for (const std::string which : {"", "grid", "validation"}) {
-    const std::string out = d + "/recognized" + (which.empty() ? "" : "_" + which) + ".h5";
-    const std::string from = d + (which == "validation" ? "/features.h5" : "/eval_features.h5");
-    Stage s{which.empty() ? "recognize" : "recognize-" + which, {"recognize", "--model", d + "/model.h5", "--eval", from, "--out", out, "--threads", threads}, out, ""};
-    if (!which.empty()) { s.args.push_back("--targets"); s.args.push_back("recorded"); }
-    if (which == "validation") s.args.push_back("--leave-one-out");
-    if (o.recognition_iterations > 0) { s.args.push_back("--iterations"); s.args.push_back(std::to_string(o.recognition_iterations)); }
-    if (!o.prior.empty()) { s.args.push_back("--prior"); s.args.push_back(o.prior); }
-    if (!o.prior_sigma.empty()) { s.args.push_back("--prior-sigma"); s.args.push_back(o.prior_sigma); }
-    stages.push_back(s);
-  }
-  stages.push_back({"generate", {"generate", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--out", d + "/generated.h5"}, d + "/generated.h5", ""});
-  stages.push_back({"generate-training", {"generate", "--model", d + "/model.h5", "--features", d + "/features.h5", "--out", d + "/generated_training.h5"}, d + "/generated_training.h5", ""});
-  for (const std::string which : {"", "grid", "validation"}) {
-    const std::string suffix = which.empty() ? "" : "_" + which;
-    const std::string in = d + "/recognized" + suffix + ".h5", out = d + "/executed" + suffix + ".h5";
-    Stage s{which.empty() ? "execute" : "execute-" + which, {"execute", "--generated", in, "--out", out}, out, ""};
-    if (!o.config.empty()) { s.args.push_back("--config"); s.args.push_back(o.config); }
-    stages.push_back(s);
-  }
-  stages.push_back({"report", {"report", "--model", d + "/model.h5", "--purity", "--json-out", d + "/report.json"}, d + "/report.json", d + "/report.md"});
-  stages.push_back({"place", {"place", "--model", d + "/model.h5", "--recognized", d + "/recognized.h5", "--json"}, d + "/placement.json", d + "/placement.json"});
-  stages.push_back({"verdict", {"verdict", "--run", d, "--threads", threads}, d + "/verdict.json", ""});
-  stages.push_back({"figures", {"figures", "--run", d, "--out", d + "/figures"}, d + "/figures/README.md", ""});
-  // The exports last: the notebook and the page inline the figures.
-  stages.push_back({"export-notebook", {"export", "notebook", "--run", d}, d + "/report.ipynb", ""});
-  stages.push_back({"export-projector", {"export", "projector", "--run", d, "--threads", threads}, d + "/projector/projector_config.pbtxt", ""});
-  stages.push_back({"export-html", {"export", "html", "--run", d, "--threads", threads}, d + "/report.html", ""});
 
   auto t_all = std::chrono::steady_clock::now();
-  for (const auto& s : stages) {
+  for (const RunStage& s : stages) {
+    const std::string output = d + "/" + s.output, stdout_to = s.stdout_to.empty() ? "" : d + "/" + s.stdout_to;
     if (std::find(o.skip.begin(), o.skip.end(), s.name) != o.skip.end()) continue;
     std::vector<std::string> args = s.args;
     if (o.force && s.resumes) args.erase(std::find(args.begin(), args.end(), "--resume"));
-    if (!o.force && fs::exists(s.output) && !s.resumes) {
-      std::printf("[%s] %s exists: skipped (--force to redo)\n", s.name.c_str(), s.output.c_str());
+    if (!o.force && fs::exists(output) && !s.resumes) {
+      std::printf("[%s] %s exists: skipped (--force to redo)\n", s.name.c_str(), output.c_str());
       continue;
     }
     std::string line = "$ " + command_line(args);
-    if (!s.stdout_to.empty()) line += " > " + s.stdout_to;
+    if (!stdout_to.empty()) line += " > " + stdout_to;
     std::printf("\n[%s]\n%s\n", s.name.c_str(), line.c_str());
     auto t0 = std::chrono::steady_clock::now();
-    int rc = run_child(args, s.stdout_to);
+    int rc = run_child(args, stdout_to);
     double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (rc != 0) {
-      if (!s.stdout_to.empty()) std::remove(s.stdout_to.c_str());
+      if (!stdout_to.empty()) std::remove(stdout_to.c_str());
       throw std::runtime_error("stage " + s.name + " failed (exit " + std::to_string(rc) + "); fix it and rerun the same "
                                "cslens reproduce: finished stages are kept");
     }
     if (s.name == "verdict") {  // the one-line-per-experiment summary
       std::printf("[verdict] written to %s/verdict.md\n", d.c_str());
     }
-    if (!s.stdout_to.empty() && s.name == "report") {  // show the table the report wrote
-      std::FILE* f = std::fopen(s.stdout_to.c_str(), "r");
+    if (!stdout_to.empty() && s.name == "report") {  // show the table the report wrote
+      std::FILE* f = std::fopen(stdout_to.c_str(), "r");
       char buf[4096];
       size_t n;
       while (f && (n = std::fread(buf, 1, sizeof buf, f)) > 0) std::fwrite(buf, 1, n, stdout);

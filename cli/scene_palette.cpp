@@ -3,15 +3,14 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <nlohmann/json.hpp>
+#include "world/config.hpp"
 
 namespace cslens::cli {
 
 namespace {
 
-nn::Rgb rgb_of(const nlohmann::json& j) {
-  return {uint8_t(std::lround(255 * j.at(0).get<double>())), uint8_t(std::lround(255 * j.at(1).get<double>())),
-          uint8_t(std::lround(255 * j.at(2).get<double>()))};
+nn::Rgb rgb_of(const Eigen::Vector3f& c) {
+  return {uint8_t(std::lround(255 * c.x())), uint8_t(std::lround(255 * c.y())), uint8_t(std::lround(255 * c.z()))};
 }
 
 }  // namespace
@@ -24,20 +23,20 @@ std::vector<nn::Rgb> Palette::scene(const std::string& tool_name, const nn::Rgb&
 }
 
 Palette palette_from(const Dataset& d, const std::string& path) {
-  Palette p;
+  if (d.config_json.empty())
+    throw std::runtime_error(path + ": no world config attribute, so no object colours (a dataset of cslens simulate has one)");
+  world::WorldConfig c;
   try {
-    const auto cfg = nlohmann::json::parse(d.config_json);
-    p.table = rgb_of(cfg.at("table").at("rgb"));
-    for (const auto& t : cfg.at("tools")) p.tool[t.at("name").get<std::string>()] = rgb_of(t.at("rgb"));
-    for (const auto& o : cfg.at("objects")) p.object[o.at("name").get<std::string>()] = rgb_of(o.at("rgb"));
-    if (cfg.contains("evaluation")) {
-      const auto& ev = cfg["evaluation"];
-      p.tool[ev.at("tool").at("name").get<std::string>()] = rgb_of(ev.at("tool").at("rgb"));
-      for (const auto& o : ev.at("objects")) p.object[o.at("name").get<std::string>()] = rgb_of(o.at("rgb"));
-    }
+    c = world::parse_config(d.config_json);  // the world's own parser
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read object colours from the config attribute: " + e.what());
   }
+  Palette p;
+  p.table = rgb_of(c.table_rgb);
+  for (const auto& t : c.tools) p.tool[t.name] = rgb_of(t.rgb);
+  for (const auto& o : c.objects) p.object[o.name] = rgb_of(o.rgb);
+  if (!c.eval_tool.name.empty()) p.tool[c.eval_tool.name] = rgb_of(c.eval_tool.rgb);
+  for (const auto& o : c.eval_objects) p.object[o.name] = rgb_of(o.rgb);
   return p;
 }
 

@@ -1,6 +1,7 @@
 # figures/: one source per figure of the paper (and beyond); all_figures makes the set of a run.
 add_library(cslens_figures
   csv.cpp
+  palette.cpp
   run_dir.cpp
   inputs.cpp
   fig5_joint_angles.cpp

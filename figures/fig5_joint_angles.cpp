@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "figures/csv.hpp"
+#include "figures/palette.hpp"
 #include "figures/figures.hpp"
 #include "render/plot.hpp"
 
@@ -46,7 +47,7 @@ std::vector<std::string> fig5_joint_angles(const JointAnglesData& d, const Outpu
   for (int t = 0; t < d.T; ++t) ts[t] = t;
   for (int j = 0; j < d.D; ++j) {
     render::Series s;
-    s.x = ts, s.y = tr[j], s.colour = render::joint_colour(j), s.line = render::LineStyle::Dotted, s.line_width = 2.2;
+    s.x = ts, s.y = tr[j], s.colour = figures::joint_colour(j), s.line = render::LineStyle::Dotted, s.line_width = 2.2;
     s.label = "joint " + std::to_string(j + 1);
     if (!d.generated.empty()) {
       render::Series g = s;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "analysis/pca.hpp"
+#include "figures/palette.hpp"
 #include "figures/csv.hpp"
 #include "figures/figures.hpp"
 #include "render/plot.hpp"
@@ -61,8 +62,8 @@ std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o
     for (auto& [key, members] : groups) {
       render::Series s;
       s.label = key.first + ", " + key.second;
-      s.colour = render::colour("action", key.first);
-      s.marker = render::marker("tool", key.second);
+      s.colour = figures::colour("action", key.first);
+      s.marker = figures::marker("tool", key.second);
       s.line = render::LineStyle::None;
       s.marker_scale = 1.3;
       s.drop_lines = c >= 0;
@@ -75,8 +76,8 @@ std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o
     for (int m = 0; m < int(R.rows()); ++m) {
       render::Series s;
       s.label = d.recognized_names[m] + " (recognised)";
-      s.colour = render::colour("experiment", d.recognized_names[m]);
-      s.marker = render::marker("experiment", d.recognized_names[m]);
+      s.colour = figures::colour("experiment", d.recognized_names[m]);
+      s.marker = figures::marker("experiment", d.recognized_names[m]);
       s.line = render::LineStyle::None;
       s.marker_scale = 1.6;
       s.drop_lines = c >= 0;
@@ -153,9 +154,9 @@ std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o
     if (shown) chosen.x.push_back(c + 1), chosen.y.push_back(pca.explained_variance_ratio[c]);
     scree.row({num(c + 1), num(pca.explained_variance[c]), num(pca.explained_variance_ratio[c]), num(run), shown ? "1" : "0"});
   }
-  ratio.label = "per component", ratio.colour = render::colour("action", "pull low"), ratio.marker = "●";
+  ratio.label = "per component", ratio.colour = figures::colour("action", "pull low"), ratio.marker = "●";
   cum.label = "cumulative", cum.colour = render::kInk, cum.line = render::LineStyle::Dashed;
-  chosen.label = "shown in Fig. 9", chosen.colour = render::colour("action", "pull high"), chosen.marker = "★";
+  chosen.label = "shown in Fig. 9", chosen.colour = figures::colour("action", "pull high"), chosen.marker = "★";
   chosen.line = render::LineStyle::None, chosen.marker_scale = 1.5;
   ps.series = {cum, ratio, chosen};
   ps.x = {0.5, pca.n_components() + 0.5}, ps.y = {0, 1.05};

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "analysis/factor_metrics.hpp"
+#include "figures/palette.hpp"
 #include "analysis/harmonic.hpp"
 #include "analysis/pca.hpp"
 #include "figures/csv.hpp"
@@ -58,8 +59,8 @@ std::vector<std::string> fig_cluster_metrics(const LatentData& d, const PcaFigur
     p.y = {-0.25, 1.1};
     p.bars.categories = factors;
     p.bars.value_labels = true;
-    render::BarSegment sil{"silhouette", render::colour("action", "pull low"), {}, ""},
-        loo{"leave-one-out nearest-centroid accuracy", render::colour("action", "push low"), {}, ""},
+    render::BarSegment sil{"silhouette", figures::colour("action", "pull low"), {}, ""},
+        loo{"leave-one-out nearest-centroid accuracy", figures::colour("action", "push low"), {}, ""},
         maj{"majority baseline (accuracy of always guessing the largest label)", render::kRecordedGrey, {}, ""};
     for (auto& fac : factors) {
       const auto sep = analysis::factor_separation(X, analysis::encode_labels(column(d, fac)), fac);
@@ -94,7 +95,7 @@ std::vector<std::string> fig_label_propagation(const LatentData& d, const PcaFig
     for (int m = 0; m < M; ++m)
       for (int k = 0; k < y.k(); ++k) {
         // One segment per label: its probability in this factor's bar, 0 in the others.
-        render::BarSegment s{factors[fi] + ": " + y.names[k], render::colour(factors[fi], y.names[k]),
+        render::BarSegment s{factors[fi] + ": " + y.names[k], figures::colour(factors[fi], y.names[k]),
                              std::vector<double>(factors.size(), 0.0), y.names[k]};
         s.values[fi] = h.distribution(m, k);
         panels[m].bars.segments.push_back(s);

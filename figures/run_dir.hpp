@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/run_layout.hpp"
+
 namespace cslens::figures {
 
 // A stage's output is missing; what() names the file and the command that makes it.
@@ -25,7 +27,7 @@ class RunDir {
   std::string dir_;
 };
 
-// The command that writes `file` ("model.h5", ...) into run directory `dir`.
-std::string command_for(const std::string& file, const std::string& dir);
+// command_for(file, dir): the command that writes a file of a run (core/run_layout.hpp).
+using cslens::command_for;
 
 }  // namespace cslens::figures

@@ -8,6 +8,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/run_layout.hpp"
 #include "core/text_file.hpp"
 #include "explorer_assets.hpp"
 #include "render/composite.hpp"
@@ -79,7 +80,7 @@ std::string verdict_section(const figures::RunDir& run, const nlohmann::json& v)
   h << "<section id=\"verdict\"><h2>Verdict: was Table II reproduced?</h2>\n";
   if (!run.has("verdict.json")) {
     h << "<p class=\"note\">No verdict: " << esc(run.path("verdict.json")) << " is missing; make it with: <code>"
-      << esc(figures::command_for("verdict.json", run.dir())) << "</code></p></section>\n";
+      << esc(command_for("verdict.json", run.dir())) << "</code></p></section>\n";
     return h.str();
   }
   if (v.is_discarded() || !v.contains("sequences")) return h.str() + "<p class=\"note\">verdict.json could not be read.</p></section>\n";
@@ -117,7 +118,7 @@ std::string metrics_panel(const figures::RunDir& run, const nlohmann::json& v) {
   h << "<h3>Cluster metrics of trained Cs(0)</h3>";
   if (!run.has("report.json"))
     return h.str() + "<p class=\"note\">" + esc(run.path("report.json")) + " is missing; make it with: <code>" +
-           esc(figures::command_for("report.json", run.dir())) + "</code></p>";
+           esc(command_for("report.json", run.dir())) + "</code></p>";
   const auto r = read_json(run.path("report.json"));
   if (r.is_discarded() || !r.contains("factors")) return h.str() + "<p class=\"note\">report.json could not be read.</p>";
   h << "<table><tr><th>factor</th><th>labels</th><th>silhouette</th><th>LOO acc.</th><th>majority</th><th>purity (k-means)</th></tr>";

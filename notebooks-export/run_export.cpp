@@ -6,6 +6,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "core/run_layout.hpp"
 #include "core/dataset.hpp"
 #include "mtrnn/generation.hpp"
 #include "mtrnn/results_io.hpp"
@@ -107,7 +108,7 @@ RunExport gather(const figures::RunDir& run, const GatherOptions& o) {
       throw std::invalid_argument("export: step " + std::to_string(t) + " outside 0.." + std::to_string(r.T - 1));
   auto note = [&](const std::string& file, const std::string& what) {
     r.notes.push_back(what + " left out: " + run.path(file) + " is missing; make it with: " +
-                      figures::command_for(file, run.dir()));
+                      command_for(file, run.dir()));
   };
 
   std::unique_ptr<Dataset> world, eval;

@@ -3,7 +3,6 @@ add_library(cslens_render
   composite.cpp
   renderer.cpp
   scene.cpp
-  palette.cpp
   plot.cpp
   text.cpp
   overlay.cpp

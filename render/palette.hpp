@@ -1,11 +1,6 @@
-// One palette for every figure: a label has the same colour (and a tool the same marker) wherever
-// it appears. Colours are the colour-blind-safe sets of Okabe & Ito (2008) and Paul Tol (2021).
-//
-// colour(factor, label): fixed entries for the paper's labels (tool, object, action, effect,
-// experiment, joint); any other label gets a colour from a stable hash of its text, so reruns and
-// other figures agree. marker(factor, label): a Unicode glyph drawn by the plot module.
+// The colours the render layer draws with: an RGB triple and the neutral inks of axes, grids and
+// frame borders. Which label gets which colour is the callers' business (figures/palette.hpp).
 #pragma once
-#include <string>
 
 namespace cslens::render {
 
@@ -13,10 +8,6 @@ struct Rgb {
   unsigned char r = 0, g = 0, b = 0;
   bool operator==(const Rgb& o) const { return r == o.r && g == o.g && b == o.b; }
 };
-
-Rgb colour(const std::string& factor, const std::string& label);
-Rgb joint_colour(int joint);  // joint 0..5 (any index wraps)
-std::string marker(const std::string& factor, const std::string& label);
 
 // Borders of Fig. 6: given frames (initial and goal) blue, predicted frames red.
 inline constexpr Rgb kGivenBlue{0, 90, 230};

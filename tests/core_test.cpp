@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
@@ -14,6 +15,7 @@
 #include "core/npy.hpp"
 #include "core/optim.hpp"
 #include "core/paths.hpp"
+#include "core/run_layout.hpp"
 
 namespace fs = std::filesystem;
 using namespace cslens;
@@ -176,4 +178,23 @@ TEST(GradCheck, DetectsWrongGradient) {
   auto r = check_gradient(f, x, g);
   EXPECT_GT(r.max_rel_error, 1e-3);
   EXPECT_EQ(r.worst, 2);
+}
+
+// The run layout: every file a stage reads is made by an earlier stage, no file is made twice,
+// and the command named for a missing file is the stage's own.
+TEST(RunLayout, StagesReadOnlyWhatEarlierStagesWrote) {
+  for (bool play : {true, false}) {
+    std::set<std::string> made;
+    for (const cslens::RunStage& s : cslens::run_stages("runs/r", play)) {
+      for (const auto& f : s.needs) EXPECT_TRUE(made.count(f)) << s.name << " reads " << f << " before it is made";
+      EXPECT_TRUE(made.insert(s.output).second) << s.output << " made twice";
+      for (const auto& f : s.also) EXPECT_TRUE(made.insert(f).second) << f << " made twice";
+    }
+    EXPECT_EQ(made.count("play.h5"), size_t(play));
+  }
+  EXPECT_EQ(cslens::command_for("model.h5", "runs/r"), "cslens train-mtrnn --features runs/r/features.h5 --out runs/r/model.h5");
+  EXPECT_EQ(cslens::command_for("report.md", "runs/r"),
+            "cslens report --model runs/r/model.h5 --purity --json-out runs/r/report.json > runs/r/report.md");
+  EXPECT_EQ(cslens::command_for("world.h5", "r"), "cslens simulate --out r --preview r/preview");
+  EXPECT_EQ(cslens::command_for("nothing.h5", "r"), "cslens reproduce --out r");
 }

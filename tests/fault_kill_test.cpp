@@ -5,6 +5,7 @@
 // and the end-to-end run's models, recognised Cs(0) and generated sequences exactly.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -46,6 +47,7 @@ int run_with_kills(const std::string& cmd, double lo, double hi, uint64_t seed, 
   }
   const Result last = run(cmd);
   EXPECT_EQ(last.code, 0) << cmd << "\n" << last.out;
+  std::printf("%d kill(s) -9, then resumed to the end\n", kills);
   return kills;
 }
 

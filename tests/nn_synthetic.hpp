@@ -3,6 +3,8 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -45,13 +47,16 @@ inline Dataset synthetic_dataset(int N, int T, int H, int W) {
     d.labels.effect.push_back("rolls");
     d.labels.name.push_back("seq" + std::to_string(n));
   }
-  // the world config's colour fields (rgb in [0, 1]) that `cslens decode` reads
-  std::string objects;
-  for (int k = 0; k < 4; ++k)
-    objects += std::string(k ? "," : "") + "{\"name\": \"" + kObjects[k] + "\", \"rgb\": [" +
-               std::to_string(palette[k][0] / 255.0) + "," + std::to_string(palette[k][1] / 255.0) + "," +
-               std::to_string(palette[k][2] / 255.0) + "]}";
-  d.config_json = "{\"table\": {\"rgb\": [0.784, 0.745, 0.627]}, \"tools\": [], \"objects\": [" + objects + "]}";
+  // The world's default config with this set's colours (rgb in [0, 1]), which `cslens decode` reads
+  // through the world's parser.
+  std::ifstream in(std::string(CSLENS_SOURCE_DIR) + "/world/default_config.json");
+  nlohmann::json cfg = nlohmann::json::parse(in);
+  cfg["table"]["rgb"] = {0.784, 0.745, 0.627};
+  for (auto& t : cfg["tools"]) t["rgb"] = {0.0, 0.0, 0.0};  // no tool is drawn: black, far from every colour here
+  for (auto& o : cfg["objects"])
+    for (int k = 0; k < 4; ++k)
+      if (o["name"] == kObjects[k]) o["rgb"] = {palette[k][0] / 255.0, palette[k][1] / 255.0, palette[k][2] / 255.0};
+  d.config_json = cfg.dump();
   return d;
 }
 

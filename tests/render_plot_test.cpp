@@ -10,11 +10,15 @@
 
 #include "render/composite.hpp"
 #include "render/frame_grid.hpp"
+#include "figures/palette.hpp"
 #include "render/palette.hpp"
 #include "render/plot.hpp"
 #include "render/text.hpp"
 
 using namespace cslens::render;
+using cslens::figures::colour;
+using cslens::figures::joint_colour;
+using cslens::figures::marker;
 namespace fs = std::filesystem;
 
 namespace {

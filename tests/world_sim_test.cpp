@@ -13,6 +13,7 @@
 
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
+#include "mtrnn/results_io.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
 #include "world/trajectory.hpp"
@@ -165,11 +166,16 @@ TEST(Cli, ExecutePlaysJointAnglesAndMeasuresTheEffect) {
   render::Renderer cam(c.camera.width, c.camera.height, 1);
   Recording r = record_task(c, robot, cam, {"unknown rake", "box X", "pull low"});
   std::string dir = tmpdir("execute");
-  {
-    H5::H5File f = h5::create(dir + "/generated.h5");
-    h5::write_format(f, "cslens-generation", 1);
-    h5::write_strings(f, "names", {"A_X"});
-    h5::write<float>(f, "joints", r.joints.data(), {1, hsize_t(c.steps), 6});
+  {  // a generation of the recorded motion, through the format's writer
+    mtrnn::Generated g;
+    g.B = 1, g.T = c.steps, g.F = 1, g.D = 6;
+    g.names = {"A_X"};
+    g.cs0 = mtrnn::MatR<double>::Zero(1, 1);
+    g.io0 = mtrnn::MatR<double>::Zero(1, 7);
+    g.io.assign(size_t(c.steps) * 7, 0.0);
+    g.features.assign(size_t(c.steps), 0.f);
+    g.joints = r.joints;
+    mtrnn::write_generated(dir + "/generated.h5", g, "model.h5", "");
   }
   std::string out;
   ASSERT_EQ(run_cli("execute --json --generated " + dir + "/generated.h5 --out " + dir + "/executed.h5", nullptr, &out), 0);
@@ -192,7 +198,20 @@ TEST(Cli, ExecutePlaysJointAnglesAndMeasuresTheEffect) {
   }
   std::string err;
   EXPECT_NE(run_cli("execute --generated " + dir + "/bad.h5 --tool rake --object ball", &err), 0);
-  EXPECT_NE(err.find("expected [B, T, 6]"), std::string::npos) << err;
+  EXPECT_NE(err.find("is neither cslens-generation (cslens generate) nor cslens-recognition"), std::string::npos) << err;
+  {  // a generation of 5 joints
+    mtrnn::Generated g;
+    g.B = 1, g.T = 10, g.F = 1, g.D = 5;
+    g.names = {"A_X"};
+    g.cs0 = mtrnn::MatR<double>::Zero(1, 1);
+    g.io0 = mtrnn::MatR<double>::Zero(1, 6);
+    g.io.assign(60, 0.0);
+    g.features.assign(10, 0.f);
+    g.joints.assign(50, 0.f);
+    mtrnn::write_generated(dir + "/bad5.h5", g, "model.h5", "");
+  }
+  EXPECT_NE(run_cli("execute --generated " + dir + "/bad5.h5 --tool rake --object ball", &err), 0);
+  EXPECT_NE(err.find("its motions have 5 joints, the arm 6"), std::string::npos) << err;
   EXPECT_NE(run_cli("execute --generated " + dir + "/generated.h5 --name A_Z", &err), 0);
   EXPECT_NE(err.find("A_Z is not in"), std::string::npos) << err;
 }

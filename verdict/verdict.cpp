@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/run_layout.hpp"
 #include "analysis/factor_metrics.hpp"
 #include "analysis/kmeans.hpp"
 #include "analysis/label_metrics.hpp"
@@ -267,21 +268,21 @@ RunVerdict judge_run(const std::string& dir, int threads) {
       finish(in, e, lat[e]);
     }
   };
-  judge_set(rec, "experiment", read_played(run, "executed.h5", figures::command_for("executed.h5", dir)),
-            figures::command_for("executed.h5", dir));
+  judge_set(rec, "experiment", read_played(run, "executed.h5", command_for("executed.h5", dir)),
+            command_for("executed.h5", dir));
   if (run.has("recognized_grid.h5")) {
     const mtrnn::Recognized grid = mtrnn::read_recognized(run.path("recognized_grid.h5"));
-    judge_set(grid, "grid", read_played(run, "executed_grid.h5", figures::command_for("executed_grid.h5", dir)),
-              figures::command_for("executed_grid.h5", dir));
+    judge_set(grid, "grid", read_played(run, "executed_grid.h5", command_for("executed_grid.h5", dir)),
+              command_for("executed_grid.h5", dir));
   } else {
     out.notes.push_back(run.path("recognized_grid.h5") + " is missing, so there is no detection grid (make it with: " +
-                        figures::command_for("recognized_grid.h5", dir) + ")");
+                        command_for("recognized_grid.h5", dir) + ")");
   }
   if (run.has("recognized_validation.h5")) {
     const mtrnn::Recognized val = mtrnn::read_recognized(run.path("recognized_validation.h5"));
     judge_set(val, "validation",
-              read_played(run, "executed_validation.h5", figures::command_for("executed_validation.h5", dir)),
-              figures::command_for("executed_validation.h5", dir));
+              read_played(run, "executed_validation.h5", command_for("executed_validation.h5", dir)),
+              command_for("executed_validation.h5", dir));
   }
   out.table_ii_derived = derived_matches;
   return out;

@@ -6,6 +6,7 @@ add_library(cslens_core
   npy.cpp
   paths.cpp
   progress.cpp
+  run_layout.cpp
   text_file.cpp
 )
 target_include_directories(cslens_core PUBLIC ${PROJECT_SOURCE_DIR}/lib)

@@ -1,9 +1,11 @@
-#include "render/palette.hpp"
+#include "figures/palette.hpp"
 
 #include <map>
 #include <utility>
 
-namespace cslens::render {
+namespace cslens::figures {
+
+using render::Rgb;
 namespace {
 
 // Okabe-Ito: orange, sky blue, bluish green, yellow, blue, vermillion, reddish purple, black.
@@ -69,4 +71,4 @@ std::string marker(const std::string& factor, const std::string& label) {
   return fallback[fnv1a(factor + "\x1f" + label) % 7];
 }
 
-}  // namespace cslens::render
+}  // namespace cslens::figures
