@@ -17,6 +17,7 @@
 #include "core/h5.hpp"
 #include "nn/codec.hpp"
 #include "nn/features.hpp"
+#include "nn/frames_file.hpp"
 #include "nn/quality.hpp"
 #include "scene_palette.hpp"
 
@@ -128,18 +129,12 @@ void run(const DecodeOptions& o) {
   }
   const std::vector<uint8_t> rec = codec.decode_u8(f.data(), long(N) * T, o.threads);  // (N, T, H, W, C)
   if (!o.out.empty()) {
-    ensure_parent_dir(o.out);
-    AtomicFile af(o.out);
-    {
-      H5::H5File h = h5::create(af.temp_path());
-      h5::write_format(h, "cslens-frames", 1);
-      h5::set_attr(h, "cae", o.cae);
-      h5::set_attr(h, "source", o.features.empty() ? o.data : o.features);
-      h5::write(h, "images", rec.data(),
-                {hsize_t(N), hsize_t(T), hsize_t(c.height), hsize_t(c.width), hsize_t(c.channels)}, 1);
-      h5::close(h, af.target_path());  // surfaces write errors before the rename
-    }
-    af.commit();
+    nn::FramesFile fr;
+    fr.N = N, fr.T = T, fr.H = c.height, fr.W = c.width, fr.C = c.channels;
+    fr.images = rec;
+    fr.cae = o.cae;
+    fr.source = o.features.empty() ? o.data : o.features;
+    nn::write_frames(o.out, fr);
   }
   if (!o.grid.empty()) write_grid(o.grid, ref.get(), rec, N, T, c.height, c.width, o.grid_rows);
   nlohmann::json j = {{"frames", long(N) * T}};

@@ -1,11 +1,11 @@
 #include "figures/inputs.hpp"
 
 #include "mtrnn/results_io.hpp"
+#include "nn/frames_file.hpp"
 
 #include <algorithm>
 #include <sstream>
 
-#include "core/h5.hpp"
 
 namespace cslens::figures {
 namespace {
@@ -186,29 +186,34 @@ FrameSequence load_frames(const std::string& spec) {
   if (colon == std::string::npos)
     throw std::invalid_argument("frames: '" + spec + "' is not FILE.h5:KEY (e.g. runs/r/world.h5:0 or runs/r/eval.h5:goal:A_X)");
   const std::string file = spec.substr(0, colon + 3), key = spec.substr(colon + 4);
-  std::string format;
-  {
-    H5::H5File f = h5::open_read(file);
-    format = h5::has_attr(f, "format") ? h5::attr_string(f, "format") : "";
-    if (format == "cslens-generation") {
-      if (!h5::exists(f, "frames"))
-        throw std::invalid_argument(file + " has no /frames (generated without a CAE: rerun cslens generate with --cae)");
-      FrameSequence s;
-      h5::Shape sh;
-      auto all = h5::read<uint8_t>(f, "frames", &sh);
-      const auto names = h5::read_strings(f, "names");
-      if (sh.size() != 5 || sh[4] != 3 || names.size() != sh[0])
-        throw std::runtime_error(file + ": /frames has shape " + h5::shape_str(sh) + ", expected [B, T, H, W, 3] with /names [B]");
-      const int b = key_index(key, names, file);
-      s.T = int(sh[1]), s.H = int(sh[2]), s.W = int(sh[3]);
-      const size_t n = size_t(s.T) * s.H * s.W * 3;
-      s.frames.assign(all.begin() + n * b, all.begin() + n * (b + 1));
-      s.label = file + ": " + names[b];
-      return s;
-    }
+  const std::string format = mtrnn::format_of(file);
+  if (format == mtrnn::kGenerationFormat) {
+    mtrnn::GeneratedFile g = mtrnn::read_generated(file);  // the format's one reader
+    if (g.g.frames.empty())
+      throw std::invalid_argument(file + " has no /frames (generated without a CAE: rerun cslens generate with --cae)");
+    const int b = key_index(key, g.g.names, file);
+    FrameSequence s;
+    s.T = g.g.T, s.H = g.g.H, s.W = g.g.W;
+    const size_t n = size_t(s.T) * s.H * s.W * 3;
+    s.frames.assign(g.g.frames.begin() + long(n * b), g.g.frames.begin() + long(n * (b + 1)));
+    s.label = file + ": " + g.g.names[b];
+    return s;
+  }
+  if (format == nn::kFramesFormat) {  // decode --out: KEY is the sequence index
+    nn::FramesFile fr = nn::read_frames(file);
+    std::vector<std::string> names;
+    for (int n = 0; n < fr.N; ++n) names.push_back(std::to_string(n));
+    const int b = key_index(key, names, file);
+    if (fr.C != 3) throw std::invalid_argument(file + ": frames of " + std::to_string(fr.C) + " channels, expected 3");
+    FrameSequence s;
+    s.T = fr.T, s.H = fr.H, s.W = fr.W;
+    const size_t n = size_t(s.T) * s.H * s.W * 3;
+    s.frames.assign(fr.images.begin() + long(n * b), fr.images.begin() + long(n * (b + 1)));
+    s.label = file + ": sequence " + std::to_string(b);
+    return s;
   }
   if (format != kDatasetFormat)
-    throw std::invalid_argument(file + " has format '" + format + "'; frames come from a cslens-dataset or cslens-generation file");
+    throw std::invalid_argument(file + " has format '" + format + "'; frames come from a cslens-dataset, cslens-generation or cslens-frames file");
   const Dataset d = read_dataset(file);
   FrameSequence s;
   s.H = d.H, s.W = d.W;

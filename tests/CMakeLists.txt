@@ -48,6 +48,8 @@ cslens_test(test_figures SOURCES figures_test.cpp LIBS cslens_figures)
 cslens_test(test_reproduce SOURCES reproduce_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_SETUP small_run)
 cslens_test(test_export_cli SOURCES export_cli_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
 # kill -9 and resume, for training and for reproduce (whose reference is the small run).
+# The inputs on which fuzz/ found a fault, read by the commands.
+cslens_test(test_fuzz_regressions SOURCES fuzz_regressions_test.cpp LIBS cslens_core LABEL slow)
 # A full disk for every command that writes, over a copy of the small run.
 cslens_test(test_fault_disk SOURCES fault_disk_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
 cslens_test(test_fault_kill SOURCES fault_kill_test.cpp LIBS cslens_nn cslens_mtrnn LABEL slow PROPS FIXTURES_REQUIRED small_run)

@@ -1,5 +1,7 @@
 #include "core/h5.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <csetjmp>
 #include <csignal>
@@ -17,7 +19,10 @@ namespace {
 // without checking them and faults. Reading such strings runs under a guard: on a fault the
 // library's state is no longer to be trusted (even its destructors may crash), so the program ends
 // here with a message naming the file and the dataset and exit code 1, as main() does for errors.
+// The same library loops forever on some damaged heaps (found by fuzz/): a string read that has
+// not ended after kStringReadSeconds is taken for one of those.
 thread_local sigjmp_buf* g_guard = nullptr;
+constexpr unsigned kStringReadSeconds = 10;
 
 void on_fault(int sig) {
   if (g_guard) siglongjmp(*g_guard, sig);
@@ -25,22 +30,51 @@ void on_fault(int sig) {
   std::raise(sig);
 }
 
+// Outside the string reads, a fault inside HDF5 on a damaged file (it follows offsets it has not
+// checked) ends the program with a message naming the file being read, never a bare signal.
+char g_reading[4096] = "";
+
+void on_fault_reading(int sig) {
+  const char* what = sig == SIGBUS ? "bus error" : "segmentation fault";
+  std::fprintf(stderr, "cslens: error: %s: the HDF5 library faulted (%s) reading it; the file is damaged\n",
+               g_reading[0] ? g_reading : "an HDF5 file", what);
+  std::fflush(nullptr);
+  std::_Exit(1);
+}
+
+void note_reading(const std::string& path) {
+  std::snprintf(g_reading, sizeof g_reading, "%s", path.c_str());
+  static bool installed = false;
+  if (installed) return;
+  installed = true;
+  struct sigaction act {};
+  act.sa_handler = on_fault_reading;
+  sigemptyset(&act.sa_mask);
+  sigaction(SIGSEGV, &act, nullptr);
+  sigaction(SIGBUS, &act, nullptr);
+}
+
 template <class F>
 void guarded(const std::string& file, const std::string& what, F&& read) {
   sigjmp_buf env;
-  struct sigaction act {}, old_segv {}, old_bus {};
+  struct sigaction act {}, old_segv {}, old_bus {}, old_alrm {};
   act.sa_handler = on_fault;
   sigemptyset(&act.sa_mask);
   sigaction(SIGSEGV, &act, &old_segv);
   sigaction(SIGBUS, &act, &old_bus);
+  sigaction(SIGALRM, &act, &old_alrm);
+  const unsigned old_alarm = alarm(kStringReadSeconds);
   auto restore = [&] {
     g_guard = nullptr;
+    alarm(old_alarm);
     sigaction(SIGSEGV, &old_segv, nullptr);
     sigaction(SIGBUS, &old_bus, nullptr);
+    sigaction(SIGALRM, &old_alrm, nullptr);
   };
-  if (sigsetjmp(env, 1) != 0) {
-    std::fprintf(stderr, "cslens: error: %s: %s is corrupted (its strings point outside the file's string heap)\n",
-                 file.c_str(), what.c_str());
+  if (const int sig = sigsetjmp(env, 1); sig != 0) {
+    std::fprintf(stderr, "cslens: error: %s: %s is corrupted (%s)\n", file.c_str(), what.c_str(),
+                 sig == SIGALRM ? "reading its strings did not end: its string heap is damaged"
+                                : "its strings point outside the file's string heap");
     std::fflush(nullptr);
     std::_Exit(1);
   }
@@ -77,6 +111,7 @@ void quiet() { H5::Exception::dontPrint(); }
 
 H5::H5File open_read(const std::string& path) {
   quiet();
+  note_reading(path);
   try {
     return H5::H5File(path, H5F_ACC_RDONLY);
   } catch (const H5::Exception& e) {

@@ -121,6 +121,17 @@ Array read(const std::string& path) {
     throw std::runtime_error(path + ": unsupported dtype '" + d + "' (use float32 or float64)");
 
   size_t n = count(a.shape);
+  {  // the header's shape against the bytes the file holds, before allocating
+    const std::streampos here = in.tellg();
+    in.seekg(0, std::ios::end);
+    const long double left = static_cast<long double>(in.tellg() - here);
+    in.seekg(here);
+    long double claim = size;
+    for (size_t d : a.shape) claim *= static_cast<long double>(d);
+    if (claim > left)
+      throw std::runtime_error(path + ": its header claims shape (" + sh + ") of " + d + ", more than the " +
+                               std::to_string(static_cast<long long>(left)) + " bytes of data in the file");
+  }
   std::vector<char> raw(n * size);
   if (!in.read(raw.data(), static_cast<std::streamsize>(raw.size())))
     throw std::runtime_error(path + ": truncated .npy data (expected " + std::to_string(n) + " values)");

@@ -11,7 +11,7 @@ add_library(cslens_mtrnn
   results_io.cpp
 )
 target_include_directories(cslens_mtrnn PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(cslens_mtrnn PUBLIC cslens_core PRIVATE cslens_warnings)
+target_link_libraries(cslens_mtrnn PUBLIC cslens_core cslens_nn PRIVATE cslens_warnings)  # nn: the features format
 
 # The per-step GEMMs are small (36 x 82 x 82): vectorised for the build machine's CPU they run about
 # four times faster than the SSE2 baseline. Only kernels.cpp gets the flags; it includes no Eigen, so

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/h5.hpp"
+#include "nn/features.hpp"
 
 namespace cslens::mtrnn {
 namespace {
@@ -88,64 +88,40 @@ MatR<float> TrainingData::goal_scaled() const {
 }
 
 TrainingData read_training_data(const std::string& path, const Normalisation* bounds) {
-  H5::H5File f = h5::open_read(path);
-  h5::check_format(f, path, "cslens-features", 1);
+  nn::FeaturesFile ff = nn::read_features(path);  // the format's one reader: format, version, shapes
   TrainingData d;
   d.path = path;
   try {
-    h5::Shape fs, js;
-    d.features = h5::read<float>(f, "features", &fs);
-    d.joints = h5::read<float>(f, "joints", &js);
-    if (fs.size() != 3 || js.size() != 3 || fs[0] != js[0] || fs[1] != js[1])
-      throw std::runtime_error("/features has shape " + h5::shape_str(fs) + " but /joints has shape " +
-                               h5::shape_str(js) + "; both must be [N, T, .] with the same N and T");
-    d.N = int(fs[0]);
-    d.T = int(fs[1]);
-    d.F = int(fs[2]);
-    d.D = int(js[2]);
-    if (d.N < 1 || d.T < 2) throw std::runtime_error("needs at least one sequence of at least 2 steps, found " +
-                                                     h5::shape_str(fs));
+    d.N = ff.N, d.T = ff.T, d.F = ff.F, d.D = ff.D;
+    if (d.N < 1 || d.T < 2)
+      throw std::runtime_error("needs at least one sequence of at least 2 steps, found " + std::to_string(d.N) +
+                               " of " + std::to_string(d.T));
+    d.features = std::move(ff.features);
+    d.joints = std::move(ff.joints);
     check_finite(d.features, d.T, d.F, "/features");
     check_finite(d.joints, d.T, d.D, "/joints");
     if (bounds) {
       d.norm = *bounds;
     } else {
-      d.norm.features_min = h5::read<float>(f, "bounds/features_min");
-      d.norm.features_max = h5::read<float>(f, "bounds/features_max");
-      d.norm.joints_min = h5::read<float>(f, "bounds/joints_min");
-      d.norm.joints_max = h5::read<float>(f, "bounds/joints_max");
-      if (h5::has_attr(f, "feature_range_lo")) {
-        d.norm.feature_lo = h5::attr_double(f, "feature_range_lo");
-        d.norm.feature_hi = h5::attr_double(f, "feature_range_hi");
-        d.norm.joint_lo = h5::attr_double(f, "joint_range_lo");
-        d.norm.joint_hi = h5::attr_double(f, "joint_range_hi");
-      }
+      d.norm.features_min = ff.bounds.features_min;
+      d.norm.features_max = ff.bounds.features_max;
+      d.norm.joints_min = ff.bounds.joints_min;
+      d.norm.joints_max = ff.bounds.joints_max;
+      d.norm.feature_lo = ff.feature_range.lo, d.norm.feature_hi = ff.feature_range.hi;
+      d.norm.joint_lo = ff.joint_range.lo, d.norm.joint_hi = ff.joint_range.hi;
     }
     d.norm.validate();
     if (d.norm.F() != d.F || d.norm.D() != d.D)
       throw std::runtime_error("bounds are for " + std::to_string(d.norm.F()) + " features and " +
                                std::to_string(d.norm.D()) + " joints, the data has " + std::to_string(d.F) +
                                " and " + std::to_string(d.D));
-    if (h5::has_attr(f, "cae")) d.cae = h5::attr_string(f, "cae");
-    if (h5::has_attr(f, "dataset")) d.dataset = h5::attr_string(f, "dataset");
-    if (h5::exists(f, "labels/name")) {
-      d.labels = read_labels(f);
-    }
-    if (h5::exists(f, "experiments/name")) {
-      d.experiment_name = h5::read_strings(f, "experiments/name");
-      auto seq = h5::read<int32_t>(f, "experiments/sequence");
-      d.experiment_sequence.assign(seq.begin(), seq.end());
-      h5::Shape gs;
-      d.goal_features = h5::read<float>(f, "experiments/goal_features", &gs);
-      if (gs.size() != 2 || gs[0] != d.experiment_name.size() || int(gs[1]) != d.F)
-        throw std::runtime_error("/experiments/goal_features has shape " + h5::shape_str(gs) + ", expected [" +
-                                 std::to_string(d.experiment_name.size()) + ", " + std::to_string(d.F) + "]");
-      for (size_t e = 0; e < d.experiment_sequence.size(); ++e)
-        if (d.experiment_sequence[e] < 0 || d.experiment_sequence[e] >= d.N)
-          throw std::runtime_error("/experiments/sequence[" + std::to_string(e) + "] = " +
-                                   std::to_string(d.experiment_sequence[e]) + " is not a sequence index");
-      check_finite(d.goal_features, 1, d.F, "/experiments/goal_features");
-    }
+    d.cae = ff.cae;
+    d.dataset = ff.dataset;
+    d.labels = ff.labels;
+    d.experiment_name = ff.experiment_name;
+    d.experiment_sequence.assign(ff.experiment_sequence.begin(), ff.experiment_sequence.end());
+    d.goal_features = ff.goal_features;
+    check_finite(d.goal_features, 1, d.F, "/experiments/goal_features");
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }

@@ -17,6 +17,7 @@ add_library(cslens_nn
   conv2d.cpp
   deconv2d.cpp
   features.cpp
+  frames_file.cpp
   gemm.cpp
   layer.cpp
   linear.cpp

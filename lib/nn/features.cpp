@@ -106,22 +106,36 @@ FeaturesFile read_features(const std::string& path) {
     ff.features = h5::read<float>(f, "features", &s);
     if (s.size() != 3) throw std::runtime_error("/features has shape " + h5::shape_str(s) + ", expected [N, T, F]");
     ff.N = int(s[0]); ff.T = int(s[1]); ff.F = int(s[2]);
+    const h5::Shape fs = s;
     ff.joints = h5::read<float>(f, "joints", &s);
     if (s.size() != 3 || int(s[0]) != ff.N || int(s[1]) != ff.T)
-      throw std::runtime_error("/joints has shape " + h5::shape_str(s) + ", expected [N, T, D] with N, T of /features");
+      throw std::runtime_error("/joints has shape " + h5::shape_str(s) + " but /features has shape " + h5::shape_str(fs) +
+                               "; both must be [N, T, .] with the same N and T");
     ff.D = int(s[2]);
     ff.bounds = read_bounds_of(f, ff.F, ff.D);
-    ff.feature_range = {h5::attr_double(f, "feature_range_lo"), h5::attr_double(f, "feature_range_hi")};
-    ff.joint_range = {h5::attr_double(f, "joint_range_lo"), h5::attr_double(f, "joint_range_hi")};
-    ff.cae = h5::attr_string(f, "cae");
-    ff.dataset = h5::attr_string(f, "dataset");
-    ff.labels = read_labels(f);
+    // Optional for files made by other programs: the ranges (the paper's by default), the source
+    // paths and the labels.
+    if (h5::has_attr(f, "feature_range_lo")) {
+      ff.feature_range = {h5::attr_double(f, "feature_range_lo"), h5::attr_double(f, "feature_range_hi")};
+      ff.joint_range = {h5::attr_double(f, "joint_range_lo"), h5::attr_double(f, "joint_range_hi")};
+    }
+    if (h5::has_attr(f, "cae")) ff.cae = h5::attr_string(f, "cae");
+    if (h5::has_attr(f, "dataset")) ff.dataset = h5::attr_string(f, "dataset");
+    if (h5::exists(f, "labels/name")) ff.labels = read_labels(f);
     if (h5::exists(f, "experiments/name")) {
       ff.experiment_name = h5::read_strings(f, "experiments/name");
       ff.experiment_sequence = h5::read<int32_t>(f, "experiments/sequence");
       ff.goal_features = h5::read<float>(f, "experiments/goal_features", &s);
       if (s != h5::Shape{hsize_t(ff.experiment_name.size()), hsize_t(ff.F)})
-        throw std::runtime_error("/experiments/goal_features has shape " + h5::shape_str(s) + ", expected [E, F]");
+        throw std::runtime_error("/experiments/goal_features has shape " + h5::shape_str(s) + ", expected [" +
+                                 std::to_string(ff.experiment_name.size()) + ", " + std::to_string(ff.F) + "]");
+      if (ff.experiment_sequence.size() != ff.experiment_name.size())
+        throw std::runtime_error("/experiments/sequence has " + std::to_string(ff.experiment_sequence.size()) +
+                                 " entries for " + std::to_string(ff.experiment_name.size()) + " experiments");
+      for (size_t e = 0; e < ff.experiment_sequence.size(); ++e)
+        if (ff.experiment_sequence[e] < 0 || ff.experiment_sequence[e] >= ff.N)
+          throw std::runtime_error("/experiments/sequence[" + std::to_string(e) + "] = " +
+                                   std::to_string(ff.experiment_sequence[e]) + " is not a sequence index");
     }
   } catch (const H5::Exception& e) {
     throw std::runtime_error(path + ": cannot read the features file (truncated or damaged?): " + e.getDetailMsg());

@@ -1,0 +1,41 @@
+// Every input on which fuzz/ found a crash, a hang or a runaway allocation (tests/data/fuzz/), read
+// by the command a user would run on it: each must end in a message and exit 1.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "cli_test_util.hpp"
+
+namespace fs = std::filesystem;
+
+TEST(FuzzRegressions, EveryFoundInputEndsInAMessage) {
+  const std::string cli = CSLENS_CLI, out = (fs::temp_directory_path() / "cslens-fuzz-regression.out").string();
+  // The command that reads a file of each target's kind.
+  auto command = [&](const std::string& target, const std::string& f) -> std::string {
+    if (target == "cae") return cli + " encode --cae " + f + " --data /nonexistent.h5 --out " + out;
+    if (target == "dataset") return cli + " train-cae --data " + f + " --epochs 1 --quiet --out " + out;
+    if (target == "features") return cli + " train-mtrnn --features " + f + " --iterations 1 --quiet --out " + out;
+    if (target == "mtrnn") return cli + " generate --model " + f + " --cae none --out " + out;
+    if (target == "npy") return cli + " pca --points " + f + " --json";
+    if (target == "recognition") return cli + " execute --generated " + f + " --out " + out;
+    return "";
+  };
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(std::string(CSLENS_SOURCE_DIR) + "/tests/data/fuzz")) {
+    const std::string name = e.path().filename().string(), target = name.substr(0, name.find('-'));
+    // npy: the reader sees the extension
+    std::string f = e.path().string();
+    if (target == "npy") {
+      f = (fs::temp_directory_path() / (name + ".npy")).string();
+      fs::copy_file(e.path(), f, fs::copy_options::overwrite_existing);
+    }
+    const std::string cmd = command(target, f);
+    ASSERT_FALSE(cmd.empty()) << "no command for " << name;
+    const cli_test::Result r = cli_test::run(cmd);
+    EXPECT_EQ(r.code, 1) << name << "\n" << r.out;
+    EXPECT_NE(r.out.find("error:"), std::string::npos) << name << "\n" << r.out;
+    ++n;
+  }
+  EXPECT_GE(n, 6);
+}
