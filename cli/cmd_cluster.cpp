@@ -7,6 +7,7 @@
 #include "analysis/pca.hpp"
 #include "cluster_run.hpp"
 #include "commands.hpp"
+#include "options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/text_file.hpp"
 #include "points_input.hpp"
@@ -91,8 +92,7 @@ void add_cluster(CLI::App& app) {
   cmd->add_option("--seed", a->c.seed, "random seed");
   cmd->add_option("--neighbors", a->c.neighbors, "spectral: k-NN graph neighbours, the point itself included");
   cmd->add_option("--solver", a->c.solver, "spectral eigen-solver: auto, lanczos or shift-invert");
-  cmd->add_option("--components", a->components, "cluster in these PCA components (numbered from 1), e.g. 1,4,6");
-  cmd->add_option("--sign", a->sign, "PCA sign rule for --components: component or legacy");
+  add_pca_options(cmd, &a->components, &a->sign, "cluster in");
   cmd->add_option("--by", a->by, "label column to score the clusters against");
   cmd->add_option("--out", a->out, "write index,cluster[,labels...] as CSV");
   cmd->add_flag("--json", a->json, "print one JSON object");

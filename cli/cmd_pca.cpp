@@ -3,6 +3,7 @@
 
 #include "analysis/pca.hpp"
 #include "commands.hpp"
+#include "options.hpp"
 #include "points_input.hpp"
 
 namespace cslens::cli {
@@ -75,9 +76,7 @@ void add_pca(CLI::App& app) {
   auto a = std::make_shared<PcaArgs>();
   CLI::App* cmd = app.add_subcommand("pca", "Principal components of Cs(0) or any points (scikit-learn definitions)");
   add_points_options(cmd, a->in);
-  cmd->add_option("--components", a->components, "components to report, numbered from 1, e.g. 1,4,6");
-  cmd->add_option("--sign", a->sign, "sign rule: component (scikit-learn >= 1.5) or legacy (< 1.5)")
-      ->check(CLI::IsMember({"component", "legacy"}));
+  add_pca_options(cmd, &a->components, &a->sign, "report");
   cmd->add_option("--project", a->project,
                   "new points to project with the training mean and components (recognized.h5 or any points file)");
   cmd->add_flag("--whiten", a->whiten, "divide scores by the square root of the explained variance");

@@ -6,6 +6,7 @@
 #include "analysis/pca.hpp"
 #include "analysis/placement.hpp"
 #include "commands.hpp"
+#include "options.hpp"
 #include "points_input.hpp"
 
 namespace cslens::cli {
@@ -122,8 +123,7 @@ void add_place(CLI::App& app) {
   add_points_options(cmd, a->in);
   cmd->add_option("--recognized", a->recognized, "recognized.h5 from `cslens recognize` (/cs0, /experiments/name)");
   cmd->add_option("--new-points", a->new_points, "recognised points in any points format instead");
-  cmd->add_option("--components", a->components, "PCA components of the space (numbered from 1); default all");
-  cmd->add_option("--sign", a->sign, "PCA sign rule: component or legacy");
+  add_pca_options(cmd, &a->components, &a->sign, "place in");
   cmd->add_option("--by", a->by, "label column whose groups are the clusters (default tool)");
   cmd->add_option("--clusters", a->clusters, "kmeans:K to cluster the trained points instead");
   cmd->add_option("--factors", a->factors, "label columns to propagate, e.g. tool,object,action,effect");

@@ -9,6 +9,7 @@
 #include "analysis/pca.hpp"
 #include "cluster_run.hpp"
 #include "commands.hpp"
+#include "options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/text_file.hpp"
 #include "points_input.hpp"
@@ -101,12 +102,12 @@ void add_report(CLI::App& app) {
   cmd->add_flag("--purity", a->purity, "add the purity of k-means, Ward and spectral clusterings (k = labels of the factor)");
   cmd->add_option("--factors", a->factors, "label columns, e.g. tool,object,action,effect (default those present)");
   cmd->add_option("--methods", a->methods, "clusterings for --purity, from kmeans,ward,spectral");
-  cmd->add_option("--components", a->components, "work in these PCA components (numbered from 1)");
-  cmd->add_option("--sign", a->sign, "PCA sign rule: component or legacy");
+  add_pca_options(cmd, &a->components, &a->sign, "work in");
   cmd->add_option("--n-init", a->c.n_init, "k-means restarts");
   cmd->add_option("--seed", a->c.seed, "random seed");
   cmd->add_option("--neighbors", a->c.neighbors, "spectral: k-NN graph neighbours, the point itself included");
-  cmd->add_option("--json-out", a->json_out, "also write the JSON object to this file");
+  cmd->add_option("--out", a->json_out, "also write the JSON object to this file");
+  cmd->add_option("--json-out", a->json_out, "the old name of --out")->group("");  // hidden alias, one version
   cmd->add_flag("--json", a->json, "print one JSON object instead of the table");
   cmd->callback([a] { run_report(*a); });
 }

@@ -36,7 +36,8 @@ void add_verdict(CLI::App& app) {
   auto* c = app.add_subcommand("verdict", "Judge a run against the paper's Table II by four kinds of evidence");
   c->add_option("--run", o->run, "run directory (cslens reproduce --out)")->required();
   c->add_option("--md", o->md, "Markdown verdict to write (default RUN/verdict.md)");
-  c->add_option("--json-out", o->json_out, "JSON verdict to write (default RUN/verdict.json)");
+  c->add_option("--out", o->json_out, "JSON verdict to write (default RUN/verdict.json; verdict.md beside it)");
+  c->add_option("--json-out", o->json_out, "the old name of --out")->group("");  // hidden alias, one version
   c->add_option("--threads", o->threads, "threads for decoding the predicted frames")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_flag("--json", o->json, "print the JSON verdict instead of the Markdown one");
   c->callback([o] { run(*o); });

@@ -13,6 +13,11 @@ void add_conv_option(CLI::App* c, std::string* value) {
       ->capture_default_str();
 }
 
+void add_pca_options(CLI::App* c, std::string* components, std::string* sign, const std::string& use) {
+  c->add_option("--components", *components, use + " these principal components, numbered from 1, e.g. 1,4,6 (default: all)");
+  c->add_option("--sign", *sign, "PCA sign rule: component (scikit-learn >= 1.5) or legacy (< 1.5)")->capture_default_str();
+}
+
 nn::ConvAlgorithm conv_algorithm(const std::string& value) {
   try {
     return nn::parse_conv_algorithm(value);

@@ -13,4 +13,9 @@ namespace cslens::cli {
 void add_conv_option(CLI::App* c, std::string* value);
 nn::ConvAlgorithm conv_algorithm(const std::string& value);
 
+// --components LIST and --sign RULE: which principal components (numbered from 1) the command
+// works in, and the PCA sign rule (component, as scikit-learn >= 1.5; or legacy). `use` says what
+// the command does with them ("cluster in", "report", ...).
+void add_pca_options(CLI::App* c, std::string* components, std::string* sign, const std::string& use);
+
 }  // namespace cslens::cli

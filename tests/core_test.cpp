@@ -194,7 +194,7 @@ TEST(RunLayout, StagesReadOnlyWhatEarlierStagesWrote) {
   }
   EXPECT_EQ(cslens::command_for("model.h5", "runs/r"), "cslens train-mtrnn --features runs/r/features.h5 --out runs/r/model.h5");
   EXPECT_EQ(cslens::command_for("report.md", "runs/r"),
-            "cslens report --model runs/r/model.h5 --purity --json-out runs/r/report.json > runs/r/report.md");
+            "cslens report --model runs/r/model.h5 --purity --out runs/r/report.json > runs/r/report.md");
   EXPECT_EQ(cslens::command_for("world.h5", "r"), "cslens simulate --out r --preview r/preview");
   EXPECT_EQ(cslens::command_for("nothing.h5", "r"), "cslens reproduce --out r");
 }

@@ -59,7 +59,7 @@ TEST(FullDisk, EveryCommandThatWritesKeepsThePreviousFile) {
       {"execute", "execute --generated " + d + "/recognized.h5 --config " + cfg + " --out " + d + "/executed.h5",
        d + "/executed.h5"},
       {"cluster", "cluster --points " + d + "/model.h5:/cs0 --k 2 --out " + d + "/clusters.csv", d + "/clusters.csv"},
-      {"report", "report --model " + d + "/model.h5 --json-out " + d + "/report.json", d + "/report.json"},
+      {"report", "report --model " + d + "/model.h5 --out " + d + "/report.json", d + "/report.json"},
       {"frames", "frames --predicted " + d + "/world.h5:0 --reference " + d + "/world.h5:1 --steps 0,60 --out " + d +
                      "/frames.png", d + "/frames.png"},
       {"verdict", "verdict --run " + d, d + "/verdict.json"},

@@ -31,13 +31,16 @@ void on_fault(int sig) {
 }
 
 // Outside the string reads, a fault inside HDF5 on a damaged file (it follows offsets it has not
-// checked) ends the program with a message naming the file being read, never a bare signal.
+// checked) ends the program with a message naming the last file opened for reading, never a bare
+// signal. (Installed at the first read; it replaces the default action of SIGSEGV and SIGBUS.)
 char g_reading[4096] = "";
 
 void on_fault_reading(int sig) {
   const char* what = sig == SIGBUS ? "bus error" : "segmentation fault";
-  std::fprintf(stderr, "cslens: error: %s: the HDF5 library faulted (%s) reading it; the file is damaged\n",
-               g_reading[0] ? g_reading : "an HDF5 file", what);
+  std::fprintf(stderr,
+               "cslens: error: %s after reading %s: a damaged HDF5 file makes the HDF5 library fault; "
+               "check that file (h5dump) or write it again\n",
+               what, g_reading[0] ? g_reading : "an HDF5 file");
   std::fflush(nullptr);
   std::_Exit(1);
 }
@@ -315,6 +318,20 @@ std::vector<std::string> read_strings(const H5::Group& g, const std::string& nam
       std::vector<char*> ptrs(n, nullptr);
       H5::StrType mt(H5::PredType::C_S1, H5T_VARIABLE);
       mt.setCset(ft.getCset());
+      // The strings' total length from the heap, before HDF5 allocates it (a damaged heap claims
+      // gigabytes; found by fuzz/): a heap holds no more than the file.
+      hsize_t need = 0, file_bytes = 0;
+      if (n > 0)
+        guarded(g.getFileName(), "dataset /" + name, [&] {
+          if (H5Dvlen_get_buf_size(ds.getId(), mt.getId(), space.getId(), &need) < 0) need = 0;
+        });
+      if (const hid_t fid = H5Iget_file_id(g.getId()); fid >= 0) {
+        H5Fget_filesize(fid, &file_bytes);
+        H5Fclose(fid);
+      }
+      if (need > file_bytes + 4096)
+        throw std::runtime_error(g.getFileName() + ": dataset /" + name + " claims " + std::to_string(need) +
+                                 " bytes of strings, more than the file's " + std::to_string(file_bytes) + " (damaged heap?)");
       if (n > 0) guarded(g.getFileName(), "dataset /" + name, [&] { ds.read(ptrs.data(), mt); });
       for (auto* p : ptrs) out.emplace_back(p ? p : "");
       if (n > 0) H5Dvlen_reclaim(mt.getId(), space.getId(), H5P_DEFAULT, ptrs.data());

@@ -87,6 +87,15 @@ Array read(const std::string& path) {
   } else {
     throw std::runtime_error(path + ": unsupported .npy version " + std::to_string(major));
   }
+  {  // the header length against the file's, before allocating (found by fuzz/npy)
+    const std::streampos here = in.tellg();
+    in.seekg(0, std::ios::end);
+    const std::streamoff left = in.tellg() - here;
+    in.seekg(here);
+    if (!in || std::streamoff(hl) > left)
+      throw std::runtime_error(path + ": truncated .npy header (" + std::to_string(hl) + " bytes claimed, " +
+                               std::to_string(left) + " in the file)");
+  }
   std::string h(hl, '\0');
   if (!in.read(h.data(), hl)) throw std::runtime_error(path + ": truncated .npy header");
 

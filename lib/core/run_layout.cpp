@@ -45,7 +45,7 @@ std::vector<RunStage> run_stages(const std::string& d, bool play) {
                  {"execute", "--generated", p + "recognized" + suffix + ".h5", "--out", p + "executed" + suffix + ".h5"},
                  "executed" + suffix + ".h5", {}, {"recognized" + suffix + ".h5"}, "", false});
   }
-  s.push_back({"report", {"report", "--model", p + "model.h5", "--purity", "--json-out", p + "report.json"}, "report.json",
+  s.push_back({"report", {"report", "--model", p + "model.h5", "--purity", "--out", p + "report.json"}, "report.json",
                {"report.md"}, {"model.h5"}, "report.md", false});
   s.push_back({"place", {"place", "--model", p + "model.h5", "--recognized", p + "recognized.h5", "--json"}, "placement.json",
                {}, {"model.h5", "recognized.h5"}, "placement.json", false});
