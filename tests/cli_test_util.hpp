@@ -26,6 +26,11 @@ inline Result run(const std::string& cmd) {
   return r;
 }
 
+// `cmd` with files capped at `kb` KiB, as on a full disk: SIGXFSZ ignored, so writes fail with EFBIG.
+inline std::string capped(const std::string& cmd, long kb) {
+  return "bash -c \"ulimit -f " + std::to_string(kb) + "; trap '' XFSZ; exec " + cmd + "\"";
+}
+
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream ss;

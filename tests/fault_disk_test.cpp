@@ -12,6 +12,7 @@
 #include "cli_test_util.hpp"
 
 namespace fs = std::filesystem;
+using cli_test::capped;
 using cli_test::Result;
 using cli_test::run;
 using cli_test::slurp;
@@ -19,10 +20,6 @@ using cli_test::slurp;
 namespace {
 
 std::string cli() { return CSLENS_CLI; }
-
-std::string capped(const std::string& cmd, long kb) {
-  return "bash -c \"ulimit -f " + std::to_string(kb) + "; trap '' XFSZ; exec " + cmd + "\"";
-}
 
 std::map<std::string, std::string> snapshot(const std::string& dir) {
   std::map<std::string, std::string> files;
@@ -100,7 +97,9 @@ TEST(FullDisk, EveryCommandThatWritesKeepsThePreviousFile) {
       EXPECT_TRUE(ok) << p << " was replaced or removed";
       same = same && ok;
     }
-    if (c.name == "figures") EXPECT_NE(r.out.find("cannot write " + c.output + "/"), std::string::npos) << r.out;
+    if (c.name == "figures") {
+      EXPECT_NE(r.out.find("cannot write " + c.output + "/"), std::string::npos) << r.out;
+    }
     if (same && r.code == 1) ++survived;
   }
   // No temporary or lock file anywhere in the run.

@@ -14,6 +14,7 @@
 
 namespace fs = std::filesystem;
 using mtrnn_test::tmp;
+using cli_test::capped;
 using cli_test::Result;
 using cli_test::run;
 using cli_test::slurp;
@@ -21,10 +22,6 @@ using cli_test::slurp;
 namespace {
 
 std::string cli() { return CSLENS_CLI; }
-// The command with files capped at `kb` KiB; SIGXFSZ ignored, so writes fail with EFBIG.
-std::string capped(const std::string& cmd, int kb) {
-  return "bash -c \"ulimit -f " + std::to_string(kb) + "; trap '' XFSZ; exec " + cmd + "\"";
-}
 // Nothing but `name` itself of the output's family: no "<name>.tmp-*" nor "<name>.lock".
 int leftovers(const std::string& path) {
   int n = 0;

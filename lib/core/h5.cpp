@@ -220,17 +220,22 @@ Shape shape_of(const H5::Group& g, const std::string& name) {
   });
 }
 
+// The length of the file that holds `g` (0 when HDF5 cannot tell).
+static hsize_t file_bytes_of(const H5::Group& g) {
+  hsize_t bytes = 0;
+  if (const hid_t fid = H5Iget_file_id(g.getId()); fid >= 0) {
+    H5Fget_filesize(fid, &bytes);
+    H5Fclose(fid);
+  }
+  return bytes;
+}
+
 // The bytes a dataset of `n` elements of `elem` bytes claims, checked against what the file can
 // hold before anything is allocated: a damaged header must not ask for gigabytes. Unfiltered data
 // cannot be larger than the file; deflate packs at most 1032:1.
 static void check_claim(const H5::Group& g, const H5::DataSet& ds, const std::string& name, const Shape& shape,
                         size_t elem) {
-  hsize_t file_bytes = 0;
-  const hid_t fid = H5Iget_file_id(g.getId());
-  if (fid >= 0) {
-    H5Fget_filesize(fid, &file_bytes);
-    H5Fclose(fid);
-  }
+  const hsize_t file_bytes = file_bytes_of(g);
   const hid_t dcpl = H5Dget_create_plist(ds.getId());
   const bool filtered = dcpl >= 0 && H5Pget_nfilters(dcpl) > 0;
   if (dcpl >= 0) H5Pclose(dcpl);
@@ -320,15 +325,12 @@ std::vector<std::string> read_strings(const H5::Group& g, const std::string& nam
       mt.setCset(ft.getCset());
       // The strings' total length from the heap, before HDF5 allocates it (a damaged heap claims
       // gigabytes; found by fuzz/): a heap holds no more than the file.
-      hsize_t need = 0, file_bytes = 0;
+      hsize_t need = 0;
       if (n > 0)
         guarded(g.getFileName(), "dataset /" + name, [&] {
           if (H5Dvlen_get_buf_size(ds.getId(), mt.getId(), space.getId(), &need) < 0) need = 0;
         });
-      if (const hid_t fid = H5Iget_file_id(g.getId()); fid >= 0) {
-        H5Fget_filesize(fid, &file_bytes);
-        H5Fclose(fid);
-      }
+      const hsize_t file_bytes = file_bytes_of(g);
       if (need > file_bytes + 4096)
         throw std::runtime_error(g.getFileName() + ": dataset /" + name + " claims " + std::to_string(need) +
                                  " bytes of strings, more than the file's " + std::to_string(file_bytes) + " (damaged heap?)");

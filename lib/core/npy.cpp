@@ -68,6 +68,15 @@ static std::string dict_value(const std::string& h, const std::string& key, cons
   return h.substr(i, j - i);
 }
 
+// Bytes from the stream's position to its end (-1 when it cannot tell), the position kept.
+static std::streamoff bytes_left(std::ifstream& in) {
+  const std::streampos here = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff left = in.tellg() - here;
+  in.seekg(here);
+  return in ? left : -1;
+}
+
 Array read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open " + path);
@@ -87,15 +96,10 @@ Array read(const std::string& path) {
   } else {
     throw std::runtime_error(path + ": unsupported .npy version " + std::to_string(major));
   }
-  {  // the header length against the file's, before allocating (found by fuzz/npy)
-    const std::streampos here = in.tellg();
-    in.seekg(0, std::ios::end);
-    const std::streamoff left = in.tellg() - here;
-    in.seekg(here);
-    if (!in || std::streamoff(hl) > left)
-      throw std::runtime_error(path + ": truncated .npy header (" + std::to_string(hl) + " bytes claimed, " +
-                               std::to_string(left) + " in the file)");
-  }
+  // The header length and (below) the shape against the file's bytes, before allocating (fuzz/npy).
+  if (const std::streamoff left = bytes_left(in); std::streamoff(hl) > left)
+    throw std::runtime_error(path + ": truncated .npy header (" + std::to_string(hl) + " bytes claimed, " +
+                             std::to_string(left) + " in the file)");
   std::string h(hl, '\0');
   if (!in.read(h.data(), hl)) throw std::runtime_error(path + ": truncated .npy header");
 
@@ -130,11 +134,8 @@ Array read(const std::string& path) {
     throw std::runtime_error(path + ": unsupported dtype '" + d + "' (use float32 or float64)");
 
   size_t n = count(a.shape);
-  {  // the header's shape against the bytes the file holds, before allocating
-    const std::streampos here = in.tellg();
-    in.seekg(0, std::ios::end);
-    const long double left = static_cast<long double>(in.tellg() - here);
-    in.seekg(here);
+  {
+    const long double left = static_cast<long double>(bytes_left(in));
     long double claim = size;
     for (size_t d : a.shape) claim *= static_cast<long double>(d);
     if (claim > left)
