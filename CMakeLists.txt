@@ -5,6 +5,7 @@ project(cslens VERSION 0.1.0 LANGUAGES C CXX)
 option(CSLENS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CSLENS_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CSLENS_BUILD_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+option(CSLENS_WITH_MPI "Share training, recognition and sweeps over MPI ranks when MPI is found" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -27,6 +28,10 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)  # PkgConfig::BULLET
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 find_package(CHOLMOD REQUIRED)  # SuiteSparse::CHOLMOD
+if(CSLENS_WITH_MPI)
+  find_package(MPI COMPONENTS C QUIET)  # optional: without it every command runs as one process
+endif()
+message(STATUS "cslens: MPI ${MPI_C_FOUND} (${MPI_C_VERSION})")
 
 # Shared warning set, applied per target (see cslens_warnings()).
 add_library(cslens_warnings INTERFACE)

@@ -1,6 +1,7 @@
 // cslens recognize: find, for each experiment of an evaluation features file, the Cs(0) that makes
 // the trained MTRNN go from the experiment's initial state to its goal image (paper III-C, eq. (7)),
-// with several restarts batched in one pass; then generate from it.
+// with several restarts batched in one pass; then generate from it. Under `mpirun -np P` the ranks
+// share the restarts and rank 0 writes the one recognized.h5, the same file as one process writes.
 #include <chrono>
 #include <cstdio>
 
@@ -8,6 +9,7 @@
 
 #include "commands.hpp"
 #include "core/progress.hpp"
+#include "core/ranks.hpp"
 #include "mtrnn/recognition.hpp"
 #include "mtrnn/results_io.hpp"
 
@@ -34,7 +36,10 @@ mtrnn::RecognitionRun run_record(const RecognizeOptions& o) {
   return run;
 }
 
-void run(const RecognizeOptions& o) {
+void run(RecognizeOptions o) {
+  const bool root = ranks::root();
+  if (!root) o.quiet = true, o.json = false;  // rank 0 speaks for the run
+  o.cfg.over_ranks = true;
   const mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.model);
   // The evaluation set is scaled with the model's (training-set) bounds.
   const mtrnn::TrainingData ev = mtrnn::read_training_data(o.eval, &ck.norm);
@@ -79,6 +84,7 @@ void run(const RecognizeOptions& o) {
       });
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.finish();
+  if (!root) return;  // every rank holds the results; rank 0 writes them
   const mtrnn::Generated g = mtrnn::generate_unscaled(ck, r.cs0, task.io0.cast<double>(), ck.T, names);
   mtrnn::write_recognized(o.out, names, sequence, r, g, task.io0, run_record(o));
   // Nearest trained Cs(0) for each recognised one: a first reading of what was detected.
@@ -100,6 +106,7 @@ void run(const RecognizeOptions& o) {
   }
   if (o.json)
     std::printf("%s\n", nlohmann::json({{"out", o.out}, {"seconds", seconds}, {"restarts", r.restart_loss.cols()},
+                                        {"ranks", ranks::size()}, {"threads", o.cfg.threads},
                                         {"trained_spacing", spacing}, {"prior_sigma", r.sigma}, {"experiments", rows}})
                            .dump()
                            .c_str());
@@ -145,7 +152,7 @@ void add_recognize(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--prior-sigma", o->cfg.prior_sigma, "width of that prior, in Cs(0) units (0: the trained points' median nearest-neighbour distance)")
       ->capture_default_str();
-  c->add_option("--threads", o->cfg.threads, "threads; the tasks are split over them (the same result for any count)")
+  c->add_option("--threads", o->cfg.threads, "threads (per MPI rank); the restarts are split over them (the same result for any count)")
       ->capture_default_str()->check(CLI::Range(1, 256));
   c->add_flag("--quiet", o->quiet, "no progress bar");
   c->add_flag("--json", o->json, "print the results as one JSON object");

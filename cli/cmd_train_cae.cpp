@@ -1,7 +1,8 @@
 // cslens train-cae: train the convolutional auto-encoder on a dataset's frames (shuffled
 // minibatches, Adam, a held-out split), writing the checkpoint atomically after every epoch;
-// --resume continues a checkpoint bit for bit (same thread count); a NaN loss stops training and
-// keeps the last good checkpoint.
+// --resume continues a checkpoint bit for bit; a NaN loss stops training and keeps the last good
+// checkpoint. Under `mpirun -np P` the ranks share each minibatch's parts (the same model for any P
+// and any thread count) and rank 0 alone writes the checkpoint and prints.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "options.hpp"
 #include "core/dataset.hpp"
 #include "core/progress.hpp"
+#include "core/ranks.hpp"
 #include "nn/codec.hpp"
 #include "nn/trainer.hpp"
 
@@ -21,7 +23,7 @@ namespace {
 struct TrainCaeOptions {
   std::string data, out, conv_channels = "32,64,128", init = "he", conv;
   std::vector<std::string> extra;  // more frames, e.g. play.h5
-  int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
+  int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
   uint64_t seed = 1;
@@ -38,7 +40,9 @@ void check_same(const CLI::App& app, const char* opt, const std::string& given, 
                                 path + "); a resumed run keeps its seed, batch, split and architecture");
 }
 
-void run(const CLI::App& app, const TrainCaeOptions& o) {
+void run(const CLI::App& app, TrainCaeOptions o) {
+  const bool root = ranks::root();
+  if (!root) o.quiet = true, o.json = false;  // rank 0 speaks for the run
   nn::CaeCheckpoint ck;
   const bool resuming = o.resume && std::filesystem::exists(o.out);
   if (resuming) {
@@ -50,6 +54,7 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     check_same(app, "--augment-hue", std::to_string(o.augment_hue), std::to_string(ck.augment_hue), o.out);
     check_same(app, "--object-weight", std::to_string(o.object_weight), std::to_string(ck.object_weight), o.out);
     check_same(app, "--epoch-fraction", std::to_string(o.epoch_fraction), std::to_string(ck.epoch_fraction), o.out);
+    check_same(app, "--parts", std::to_string(o.parts), std::to_string(ck.parts), o.out);
     check_same(app, "--conv-channels", o.conv_channels, c.conv_channels_str(), o.out);
     for (auto [opt, v, s] : {std::tuple{"--height", o.height, c.height}, {"--width", o.width, c.width},
                              {"--kernel", o.kernel, c.kernel}, {"--stride", o.stride, c.stride},
@@ -89,6 +94,7 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     ck.augment_hue = o.augment_hue;
     ck.object_weight = o.object_weight;
     ck.epoch_fraction = o.epoch_fraction;
+    ck.parts = o.parts;
   }
   ck.config.conv = conv_algorithm(o.conv);
   Dataset d = read_dataset(o.data);
@@ -113,9 +119,10 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
   if (ck.lr_step_epoch > 0)
     std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
   if (!o.quiet)
-    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d), batch %d, lr %g%s, seed %llu, %d thread(s)%s\n",
+    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d), batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s\n",
                  resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels, ck.batch,
-                 ck.lr, step, (unsigned long long)ck.seed, o.threads,
+                 ck.parts, ck.lr, step, (unsigned long long)ck.seed, o.threads,
+                 ranks::size() > 1 ? (" on each of " + std::to_string(ranks::size()) + " MPI ranks").c_str() : "",
                  resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
   std::unique_ptr<Progress> bar;
   nn::TrainHooks hooks;
@@ -128,7 +135,7 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
     bar->update(done, s);
   };
   hooks.on_epoch = [&](const nn::CaeCheckpoint& now) {
-    nn::save_checkpoint(o.out, now);  // atomic: the previous checkpoint survives a crash here
+    if (root) nn::save_checkpoint(o.out, now);  // atomic: the previous checkpoint survives a crash here
     if (o.quiet || !bar) return;
     const nn::EpochRecord& r = now.history.back();
     char s[160];
@@ -136,6 +143,8 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
                   psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
     bar->finish(s);
   };
+  const uint64_t sent0 = ranks::bytes_sent();
+  const long steps0 = ck.adam_step;
   nn::TrainResult res = nn::train_cae(ck, d.images.data(), M, o.epochs, o.threads, hooks);
   if (res.status == nn::TrainStatus::NonFiniteLoss)
     throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
@@ -145,7 +154,10 @@ void run(const CLI::App& app, const TrainCaeOptions& o) {
   if (o.json) {
     nlohmann::json j = {{"out", o.out}, {"epochs", ck.epochs_done()}, {"train_loss", last.train_loss},
                         {"holdout_loss", last.holdout_loss}, {"train_psnr", psnr(last.train_loss)},
-                        {"holdout_psnr", psnr(last.holdout_loss)}, {"parameters", ck.params.size()}};
+                        {"holdout_psnr", psnr(last.holdout_loss)}, {"parameters", ck.params.size()},
+                        {"parts", ck.parts}, {"ranks", ranks::size()}, {"threads", o.threads},
+                        {"epoch_seconds", last.seconds},
+                        {"bytes_sent_per_step", double(ranks::bytes_sent() - sent0) / double(std::max(1L, ck.adam_step - steps0))}};
     std::printf("%s\n", j.dump().c_str());
   } else if (!o.quiet) {
     std::fprintf(stderr, "wrote %s after epoch %d: train MSE %.5f, held-out MSE %.5f\n", o.out.c_str(),
@@ -169,8 +181,12 @@ void add_train_cae(CLI::App& app) {
   c->add_option("--lr-step-factor", o->lr_step_factor, "factor of the learning rate after --lr-step-epoch")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   c->add_option("--seed", o->seed, "seed of the initial weights, the split and the shuffles")->capture_default_str();
-  c->add_option("--threads", o->threads, "threads (results depend on seed and thread count)")
+  c->add_option("--threads", o->threads, "threads (per MPI rank) computing the parts side by side (the same model for any count)")
       ->capture_default_str()->check(CLI::Range(1, 256));
+  c->add_option("--parts", o->parts,
+                "fixed parts of each minibatch whose gradients are added in order: the model depends on this, "
+                "not on --threads or the MPI ranks (at least one part per rank)")
+      ->capture_default_str()->check(CLI::Range(1, 4096));
   c->add_option("--holdout", o->holdout, "fraction of frames held out to report each epoch")
       ->capture_default_str()->check(CLI::Range(0.0, 0.9));
   c->add_option("--augment-hue", o->augment_hue, "probability that a training frame's tool and object hues are rotated")

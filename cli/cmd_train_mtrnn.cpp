@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "core/progress.hpp"
+#include "core/ranks.hpp"
 #include "mtrnn/session.hpp"
 
 namespace cslens::cli {
@@ -30,7 +31,9 @@ void apply_mask(mtrnn::Architecture& a, const std::string& kind) {
   a.cut_io_cs();
 }
 
-void run(const TrainMtrnnOptions& o) {
+void run(TrainMtrnnOptions o) {
+  const bool root = ranks::root();
+  if (!root) o.quiet = true, o.json = false;  // rank 0 speaks for the run
   mtrnn::TrainingData data = mtrnn::read_training_data(o.features);
   mtrnn::Architecture arch =
       mtrnn::Architecture::grouped(data.F + data.D, o.cf, o.cs, o.tau_io, o.tau_cf, o.tau_cs, data.F);
@@ -41,7 +44,7 @@ void run(const TrainMtrnnOptions& o) {
   cfg.decay_end = o.decay > 0 ? o.iterations : 0;  // the final phase: the last `decay` of the run
   cfg.decay_begin = o.decay > 0 ? o.iterations - std::lround(o.decay * double(o.iterations)) : 0;
   cfg.parts = std::min(cfg.parts, data.N);  // no more parts than sequences (stored in model.h5)
-  mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T, o.threads);
+  mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T, o.threads, /*over_ranks=*/true);
   std::vector<double> log;
   if (o.resume && std::filesystem::exists(o.out)) {
     mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.out);
@@ -50,7 +53,7 @@ void run(const TrainMtrnnOptions& o) {
     if (ck.iteration >= o.iterations) {  // a finished run (reproduce resumes every training stage)
       if (o.json) {
         std::printf("%s\n", nlohmann::json{{"model", o.out}, {"iterations", ck.iteration}, {"complete", true}}.dump().c_str());
-      } else {
+      } else if (root) {
         std::printf("%s already holds %ld of %ld iterations: nothing to do\n", o.out.c_str(), ck.iteration, o.iterations);
       }
       return;
@@ -68,11 +71,13 @@ void run(const TrainMtrnnOptions& o) {
   so.checkpoint_every = o.checkpoint_every;
   so.log_every = o.log_every;
   so.out = o.out;
+  so.write = root;
   const long start = tr.iteration();
   Progress bar("train-mtrnn", o.iterations - start, !o.quiet);
   const double per_value = double(data.N) * (data.T - 1) * (data.F + data.D);
   char status[64];
   auto t0 = std::chrono::steady_clock::now();
+  const uint64_t sent0 = ranks::bytes_sent();
   mtrnn::SessionResult r = mtrnn::run_session(tr, data, so, log, [&](long it, double loss) {
     if ((it - start) % 20 == 0 || it == o.iterations) {
       std::snprintf(status, sizeof status, "loss %.4g (mse %.3g)", loss, loss / per_value);
@@ -88,12 +93,15 @@ void run(const TrainMtrnnOptions& o) {
                                                      : std::string("no checkpoint was written")) +
                              ". Lower --lr or set --clip.");
   bar.finish("loss " + std::to_string(r.loss));
+  if (!root) return;  // rank 0 wrote the model; it alone checks and reports it
   mtrnn::Checkpoint ck = mtrnn::load_checkpoint(o.out);
   mtrnn::GenerationQuality q = mtrnn::generation_quality(ck, data);
   if (o.json) {
     nlohmann::json j = {{"model", o.out}, {"iterations", r.iteration}, {"loss", r.loss},
                         {"mse", r.loss / per_value}, {"seconds", seconds},
                         {"iterations_per_second", double(r.iteration - start) / std::max(seconds, 1e-9)},
+                        {"ranks", ranks::size()}, {"threads", o.threads}, {"parts", cfg.parts},
+                        {"bytes_sent_per_iteration", double(ranks::bytes_sent() - sent0) / double(std::max(1L, r.iteration - start))},
                         {"closed_loop_joint_rmse_rad", q.joint_rmse}, {"max_joint_rmse_rad", q.max_joint_rmse},
                         {"mean_joint_rmse_rad", q.mean_joint_rmse}, {"closed_loop_feature_rmse", q.feature_rmse},
                         {"settings", {{"lr", cfg.lr}, {"mixing", cfg.mixing}, {"decay_begin", cfg.decay_begin},
@@ -152,7 +160,7 @@ void add_train_mtrnn(CLI::App& app) {
   c->add_option("--seed", o->cfg.seed, "seed of the initial weights")->capture_default_str();
   c->add_option("--parts", o->cfg.parts, "fixed slices of the batch whose gradients are added in order (the result depends on this, not on --threads)")
       ->capture_default_str()->check(CLI::Range(1, 4096));
-  c->add_option("--threads", o->threads, "threads computing the parts side by side (the same model for any count)")
+  c->add_option("--threads", o->threads, "threads (per MPI rank) computing the parts side by side (the same model for any count)")
       ->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--init-scale", o->cfg.init_scale, "initial weights ~ N(0, s^2)")->capture_default_str();
   c->add_option("--cf", o->cf, "fast context nodes")->capture_default_str();

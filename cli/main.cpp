@@ -7,8 +7,26 @@
 #include <string>
 
 #include "commands.hpp"
+#include "core/ranks.hpp"
 
 int main(int argc, char** argv) {
+  try {
+    cslens::ranks::init(&argc, &argv);  // under mpirun: this process is one rank of the run
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cslens: error: %s\n", e.what());
+    return 1;
+  }
+  if (cslens::ranks::size() > 1) {  // only the commands that share their work may run as ranks
+    std::string cmd;
+    for (int i = 1; i < argc && cmd.empty(); ++i)
+      if (argv[i][0] != '-') cmd = argv[i];
+    if (cmd != "train-cae" && cmd != "train-mtrnn" && cmd != "recognize" && cmd != "sweep") {
+      if (cslens::ranks::root())
+        std::fprintf(stderr, "cslens: error: %s\n", cslens::ranks::single_process_only("cslens " + cmd).c_str());
+      cslens::ranks::finalize();
+      return 1;
+    }
+  }
   CLI::App app{"cslens: CAE + MTRNN tool-use model, its world, and its latent space"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "cslens 0.1.0");
@@ -37,15 +55,19 @@ int main(int argc, char** argv) {
   // crash. Every output is renamed into place only after a clean close, so nothing is lost.
   auto fail = [&](const std::string& what) {
     const std::string cmd = app.get_subcommands().empty() ? "" : " " + app.get_subcommands()[0]->get_name();
-    std::fprintf(stderr, "cslens%s: error: %s\n", cmd.c_str(), what.c_str());
+    const std::string who = cslens::ranks::size() > 1 ? " (rank " + std::to_string(cslens::ranks::rank()) + ")" : "";
+    std::fprintf(stderr, "cslens%s%s: error: %s\n", cmd.c_str(), who.c_str(), what.c_str());
     std::fflush(nullptr);
-    std::_Exit(1);
+    cslens::ranks::abort(1);  // every rank ends with this one (a single process: _Exit)
     return 1;
   };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int rc = app.exit(e);
+    if (rc != 0) cslens::ranks::abort(rc);
+    cslens::ranks::finalize();
+    return rc;
   } catch (const std::exception& e) {
     return fail(e.what());
   } catch (const H5::Exception& e) {
@@ -53,5 +75,6 @@ int main(int argc, char** argv) {
   } catch (...) {
     return fail("an unexpected error that carries no message");
   }
+  cslens::ranks::finalize();
   return 0;
 }

@@ -6,9 +6,14 @@ add_library(cslens_core
   npy.cpp
   paths.cpp
   progress.cpp
+  ranks.cpp
   run_layout.cpp
   text_file.cpp
 )
 target_include_directories(cslens_core PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(cslens_core PUBLIC Eigen3::Eigen cslens_hdf5 nlohmann_json::nlohmann_json
                       PRIVATE cslens_warnings)
+if(MPI_C_FOUND)
+  target_link_libraries(cslens_core PRIVATE MPI::MPI_C)
+  set_source_files_properties(ranks.cpp PROPERTIES COMPILE_DEFINITIONS CSLENS_HAVE_MPI)
+endif()

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/optim.hpp"
+#include "core/ranks.hpp"
 #include "mtrnn/kernels.hpp"
 
 namespace cslens::mtrnn {
@@ -141,23 +142,30 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
   const bool with_prior = cfg.prior > 0 && K > 0;
   const double sigma = cfg.prior_sigma > 0 ? cfg.prior_sigma : candidate_spacing(candidates);
 
-  // Tasks [e0, e1) with all their restarts; every row's descent is its own (weights frozen, Adam
-  // elementwise), so the tasks can be split over threads.
-  auto optimise = [&](long e0, long e1, bool report) {
-    const long Bc = (e1 - e0) * R;
-    RecognitionTask sub;
-    sub.io0 = task.io0.middleRows(e0, e1 - e0);
-    sub.first = task.first.middleRows(e0, e1 - e0);
-    sub.goal = task.goal.middleRows(e0, e1 - e0);
+  // Rows [g0, g1) of the E*R restarts (row e*R + r: task e, restart r); every row's descent is its
+  // own (weights frozen, Adam elementwise), so the rows can be split over threads and ranks.
+  auto optimise = [&](long g0, long g1, bool report) {
+    const long Bc = g1 - g0;
+    if (Bc <= 0) return;
+    RecognitionTask sub;  // one task per row, so the spec and IO(0) rows line up with the restarts
+    sub.io0.resize(Bc, task.io0.cols());
+    sub.first.resize(Bc, task.first.cols());
+    sub.goal.resize(Bc, task.goal.cols());
+    for (long b = 0; b < Bc; ++b) {
+      const long e = (g0 + b) / R;
+      sub.io0.row(b) = task.io0.row(e);
+      sub.first.row(b) = task.first.row(e);
+      sub.goal.row(b) = task.goal.row(e);
+    }
     sub.T = T;
-    const LossSpec<S> spec = recognition_spec(arch, sub, R);
-    const MatR<S> io0 = repeat_rows(sub.io0, R);  // (Bc, IO)
-    Vec<S> cs = Eigen::Map<const Vec<S>>(start.data() + e0 * R * Cs, Bc * Cs);  // flat (Bc*Cs), row-major rows
+    const LossSpec<S> spec = recognition_spec(arch, sub, 1);
+    const MatR<S>& io0 = sub.io0;  // (Bc, IO)
+    Vec<S> cs = Eigen::Map<const Vec<S>>(start.data() + g0 * Cs, Bc * Cs);  // flat (Bc*Cs), row-major rows
     Vec<S> grad(Bc * Cs);
     Vec<double> per;
     std::vector<int> exclude_rows;  // (Bc) per restart row
     if (!task.exclude.empty())
-      for (long b = 0; b < Bc; ++b) exclude_rows.push_back(task.exclude[e0 + b / R]);
+      for (long b = 0; b < Bc; ++b) exclude_rows.push_back(task.exclude[(g0 + b) / R]);
     MatR<S> prior_grad;  // (Bc, Cs) prior * dP/dCs(0)
     Adam<S> adam;
     Trajectory<S> tr;
@@ -177,10 +185,10 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
       if (with_prior && !last) dcs += prior_grad;
       for (long b = 0; b < Bc; ++b) {
         const double obj = per[b] + cfg.prior * P[b];  // eq. (7) + prior P
-        const long g = e0 * R + b;
+        const long g = g0 + b;
         if (obj < best[g]) { best[g] = obj; best7[g] = per[b]; bestP[g] = P[b]; best_cs.row(g) = csm.row(b); }
       }
-      if (report && progress && (it % every == 0 || last)) progress(it, best7.segment(e0 * R, Bc).mean());
+      if (report && progress && (it % every == 0 || last)) progress(it, best7.segment(g0, Bc).mean());
       if (last) break;
       backward<S>(arch, p, tr, spec, nullptr, dcs, ws);  // += dE/dCs(0) only; weights frozen
       for (long k = 0; k < grad.size(); ++k)
@@ -190,16 +198,28 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
       adam.step(cs, grad);                               // Cs(0) -= Adam(dE/dCs(0))
     }
   };
-  // Chunks of whole tasks that start at multiples of the GEMM's row block, so that every row is
-  // computed exactly as in one batch of all tasks (kernels.hpp): the same result for any count.
-  const long unit = kernel::kRowBlock / std::gcd(long(R), long(kernel::kRowBlock));  // tasks per aligned step
-  const long steps = (E + unit - 1) / unit;
-  const int nt = int(std::min<long>(std::max(1, cfg.threads), steps));
-  auto bound = [&](int t) { return std::min(E, unit * (steps * t / nt)); };
+  // Blocks of kRowBlock rows, so that every row is computed exactly as in one batch of all rows
+  // (kernels.hpp): the same result for any thread count or rank count. Rank r takes its share of the
+  // blocks, its threads split that share, and the ranks then exchange their rows.
+  const long blocks = (B + kernel::kRowBlock - 1) / kernel::kRowBlock;
+  const ranks::Span mine = cfg.over_ranks ? ranks::my_share(blocks) : ranks::Span{0, blocks};
+  const int nt = int(std::min<long>(std::max(1, cfg.threads), std::max<long>(1, mine.size())));
+  auto bound = [&](int t) { return std::min(B, kernel::kRowBlock * (mine.begin + mine.size() * t / nt)); };
   std::vector<std::thread> pool;
   for (int t = 1; t < nt; ++t) pool.emplace_back(optimise, bound(t), bound(t + 1), false);
-  optimise(0, bound(1), true);
+  optimise(bound(0), bound(1), true);
   for (auto& th : pool) th.join();
+  if (cfg.over_ranks && ranks::size() > 1) {
+    std::vector<long> rows(size_t(blocks) + 1), values(size_t(blocks) + 1);
+    for (long k = 0; k <= blocks; ++k) {
+      rows[size_t(k)] = std::min(B, kernel::kRowBlock * k);
+      values[size_t(k)] = rows[size_t(k)] * Cs;
+    }
+    ranks::gather(best.data(), rows);
+    ranks::gather(best7.data(), rows);
+    ranks::gather(bestP.data(), rows);
+    ranks::gather(best_cs.data(), values);
+  }
 
   RecognitionResult res;
   res.sigma = with_prior ? sigma : 0.0;

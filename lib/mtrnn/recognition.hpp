@@ -38,7 +38,8 @@ struct RecognitionConfig {
   int restarts = 8;       // per task: zero plus the (restarts - 1) best-fitting candidates; 0: all K + 1
   double prior = 0.0;     // weight of P (0: plain eq. (7), as the paper)
   double prior_sigma = 0; // width of P; 0: the candidates' median nearest-neighbour distance
-  int threads = 1;        // the tasks split over threads (each task's descent is its own)
+  int threads = 1;        // the restarts split over threads (each one's descent is its own)
+  bool over_ranks = false;  // under MPI: the restarts split over the ranks too, the results gathered on every rank
   void validate() const;  // throws std::invalid_argument
 };
 

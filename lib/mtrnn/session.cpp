@@ -72,7 +72,7 @@ SessionResult run_session(Trainer& tr, const TrainingData& data, const SessionOp
     }
     if (progress) progress(r.iteration, s.loss);
     const bool last = tr.iteration() == opts.iterations;
-    if (last || (opts.checkpoint_every > 0 && tr.iteration() % opts.checkpoint_every == 0)) {
+    if (opts.write && (last || (opts.checkpoint_every > 0 && tr.iteration() % opts.checkpoint_every == 0))) {
       Checkpoint ck = snapshot(tr, data, loss_log);
       ck.loss = s.loss;
       save_checkpoint(opts.out, ck);

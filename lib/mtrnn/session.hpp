@@ -18,6 +18,7 @@ struct SessionOptions {
   long checkpoint_every = 1000;   // 0: only at the end
   long log_every = 50;            // loss log period (iterations)
   std::string out;                // model.h5
+  bool write = true;              // false: no checkpoint written (MPI ranks other than 0)
 };
 
 enum class SessionStatus { Finished, Diverged };

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/ranks.hpp"
+
 namespace cslens::mtrnn {
 
 std::string to_string(OptimizerKind k) { return k == OptimizerKind::Adam ? "adam" : "sgd"; }
@@ -50,8 +52,9 @@ double TrainConfig::mixing_at(long it) const {
   return mixing_end < 0 || p == 0.0 ? mixing : mixing + (mixing_end - mixing) * p;
 }
 
-Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T, int threads)
-    : arch_(std::move(arch)), cfg_(cfg), teacher_(std::move(teacher)), B_(B), T_(T), threads_(threads) {
+Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T, int threads, bool over_ranks)
+    : arch_(std::move(arch)), cfg_(cfg), teacher_(std::move(teacher)), B_(B), T_(T), threads_(threads),
+      over_ranks_(over_ranks && ranks::size() > 1) {
   arch_.validate();
   cfg_.validate();
   if (B < 1 || T < 2) throw std::invalid_argument("training needs B >= 1 sequences of T >= 2 frames");
@@ -59,6 +62,10 @@ Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int
     throw std::invalid_argument("the batch of " + std::to_string(B) + " sequences cannot be split into " +
                                 std::to_string(cfg_.parts) + " parts");
   if (threads < 1) throw std::invalid_argument("training needs at least 1 thread");
+  if (over_ranks_ && cfg_.parts < ranks::size())
+    throw std::invalid_argument("the batch is split into " + std::to_string(cfg_.parts) + " parts, fewer than the " +
+                                std::to_string(ranks::size()) + " MPI ranks; give --parts " +
+                                std::to_string(ranks::size()) + " or more (the model depends on the parts, not the ranks)");
   if (teacher_.rows() != long(T) * B || teacher_.cols() != arch_.n_io)
     throw std::invalid_argument("teacher is (" + std::to_string(teacher_.rows()) + ", " +
                                 std::to_string(teacher_.cols()) + "), expected (T*B, IO) = (" +
@@ -135,19 +142,37 @@ StepResult Trainer::step() {
   const double a = cfg_.mixing_at(iteration_);
   grad_.setZero();                                                   // zero_grad
   S* dcs0_ptr = grad_.data() + P;
-  // Parts t, t + threads, ... on thread t; the sums below are in part order whatever the count.
-  const int nt = std::min<int>(threads_, int(parts_.size()));
+  // This process's parts (all of them, or this rank's share); parts k0 + t, k0 + t + threads, ... on
+  // thread t; the sums below are in part order whatever the thread or rank count.
+  const int K = int(parts_.size());
+  const ranks::Span mine = over_ranks_ ? ranks::my_share(K) : ranks::Span{0, K};
+  const int nt = std::max(1, std::min<int>(threads_, int(mine.size())));
   auto work = [&](int t) {
-    for (size_t k = size_t(t); k < parts_.size(); k += size_t(nt)) run_part(parts_[k], p, a, dcs0_ptr);
+    for (long k = mine.begin + t; k < mine.end; k += nt) run_part(parts_[size_t(k)], p, a, dcs0_ptr);
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < nt; ++t) pool.emplace_back(work, t);
   work(0);
   for (auto& th : pool) th.join();
   r.loss = 0;
-  for (const Part& q : parts_) {                                     // eq. (4) (+ weighting), dE/d[W | b]
-    r.loss += q.loss;
-    grad_.head(P) += q.grad;
+  if (over_ranks_) {  // exchange: the parts' gradients (summed in part order), losses and dE/dCs(0) rows
+    std::vector<const S*> own;
+    for (long k = mine.begin; k < mine.end; ++k) own.push_back(parts_[size_t(k)].grad.data());
+    ranks::sum_in_order(own.data(), P, K, grad_.data());
+    std::vector<double> losses(size_t(K), 0.0);
+    std::vector<long> at(size_t(K) + 1), rows(size_t(K) + 1);
+    for (int k = 0; k < K; ++k) {
+      losses[size_t(k)] = parts_[size_t(k)].loss;
+      at[size_t(k) + 1] = k + 1;
+      rows[size_t(k) + 1] = long(parts_[size_t(k)].b0 + parts_[size_t(k)].B) * arch_.n_cs;
+    }
+    ranks::gather(losses.data(), at);
+    ranks::gather(dcs0_ptr, rows);
+    for (double l : losses) r.loss += l;                             // eq. (4) (+ weighting), in part order
+  } else {
+    grad_.head(P) = parts_[0].grad;                                  // dE/d[W | b] = g_0 + g_1 + ... as ranks add them
+    for (size_t k = 1; k < parts_.size(); ++k) grad_.head(P) += parts_[k].grad;
+    for (const Part& q : parts_) r.loss += q.loss;                  // eq. (4) (+ weighting)
   }
   r.loss += prior();
   Eigen::Map<MatR<S>> dcs0(dcs0_ptr, B_, arch_.n_cs);

@@ -69,8 +69,12 @@ class Trainer {
  public:
   using S = TrainScalar;
   // teacher: (T*B, IO) step-major scaled data (bptt.hpp); initialises theta from cfg.seed.
-  // `threads` compute the parts side by side (the result is the same for any count).
-  Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T, int threads = 1);
+  // `threads` compute the parts side by side (the result is the same for any count). over_ranks:
+  // under MPI each rank computes its share of the parts (core/ranks.hpp), the parts' gradients,
+  // losses and Cs(0) rows are exchanged, and every rank takes the same step (the same model for
+  // any number of ranks); needs cfg.parts >= the ranks.
+  Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int T, int threads = 1,
+          bool over_ranks = false);
 
   StepResult step();  // forward, eq. (4), BPTT, clip, optimiser step
 
@@ -108,6 +112,7 @@ class Trainer {
   MatR<S> teacher_;  // (T*B, IO)
   MatR<S> input_;    // (B, IO) this step's IO(0), image nodes with noise
   int B_, T_, threads_;
+  bool over_ranks_;
   Vec<S> theta_, grad_;  // (P + B*Cs)
   Adam<S> adam_;
   Sgd<S> sgd_;

@@ -72,6 +72,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck) {
   h5::set_attr(t, "augment_hue", ck.augment_hue);
   h5::set_attr(t, "object_weight", ck.object_weight);
   h5::set_attr(t, "epoch_fraction", ck.epoch_fraction);
+  h5::set_attr(t, "parts", int64_t(ck.parts));
   h5::set_attr(t, "frames", int64_t(ck.frames));
   h5::set_attr(t, "dataset", ck.dataset);
   h5::set_attr(t, "epochs_done", ck.epochs_done());
@@ -153,6 +154,9 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
       throw std::runtime_error(path + ": /training attribute epoch_fraction " + std::to_string(ck.epoch_fraction) +
                                " is outside (0, 1]");
+    ck.parts = h5::has_attr(t, "parts") ? int(h5::attr_int(t, "parts")) : 2;
+    if (ck.parts < 1 || ck.parts > 4096)
+      throw std::runtime_error(path + ": /training attribute parts " + std::to_string(ck.parts) + " is outside [1, 4096]");
     ck.frames = long(h5::attr_int(t, "frames"));
     ck.dataset = h5::attr_string(t, "dataset");
     ck.adam_step = long(h5::attr_int(t, "adam_step"));

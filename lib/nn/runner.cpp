@@ -1,18 +1,25 @@
 #include "nn/runner.hpp"
 
-#include "nn/loss.hpp"
-
+#include <algorithm>
 #include <exception>
 #include <stdexcept>
 #include <thread>
 
+#include "core/ranks.hpp"
+#include "nn/loss.hpp"
+
 namespace cslens::nn {
 
 template <class Scalar>
-CaeRunner<Scalar>::CaeRunner(const Cae<Scalar>& model, int threads) : model_(model), threads_(threads) {
+CaeRunner<Scalar>::CaeRunner(const Cae<Scalar>& model, int threads, int parts, bool over_ranks)
+    : model_(model), threads_(threads), parts_(parts), over_ranks_(over_ranks && ranks::size() > 1) {
   if (threads < 1) throw std::invalid_argument("threads must be at least 1, got " + std::to_string(threads));
+  if (parts < 0) throw std::invalid_argument("parts must be at least 1 (0: one per thread), got " + std::to_string(parts));
+  if (over_ranks_ && parts < ranks::size())
+    throw std::invalid_argument("each minibatch is split into " + std::to_string(parts) + " parts, fewer than the " +
+                                std::to_string(ranks::size()) + " MPI ranks; give --parts " +
+                                std::to_string(ranks::size()) + " or more (the model depends on the parts, not the ranks)");
   ws_.resize(threads);
-  grads_.resize(threads);
 }
 
 template <class Scalar>
@@ -38,39 +45,63 @@ void CaeRunner<Scalar>::run(long n, const Fn& fn) {
 template <class Scalar>
 double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight) {
   const long P = model_.num_params(), fs = model_.frame_size(), N = long(B) * fs;
-  const int T = std::min(threads_, B);
-  std::vector<double> sse(T, 0.0);
+  const int K = parts_ > 0 ? parts_ : std::min(threads_, B);
+  const ranks::Span mine = over_ranks_ ? ranks::my_share(K) : ranks::Span{0, K};
+  std::vector<double> sse(size_t(K), 0.0);
   grad.resize(size_t(P));
-  run(B, [&](int t, long b0, long b1) {
-    Vec& g = t == 0 ? grad : grads_[t];
-    g.assign(size_t(P), Scalar(0));
-    sse[t] = model_.loss_grad(p, x + b0 * fs, int(b1 - b0), N, ws_[t], g.data(), weight ? weight + b0 * fs : nullptr);
+  // Each part's gradient in a buffer of its own (a vector, as `grad`): the GEMMs' results depend on
+  // the alignment of what they write, so every part is computed into memory of the same kind.
+  if (long(grads_.size()) < K) grads_.resize(size_t(K));
+  for (long k = std::max<long>(mine.begin, over_ranks_ ? 0 : 1); k < mine.end; ++k) grads_[size_t(k)].resize(size_t(P));
+  run(mine.size(), [&](int t, long k0, long k1) {  // this process's parts, contiguous runs of them per thread
+    for (long k = mine.begin + k0; k < mine.begin + k1; ++k) {
+      Scalar* g = (k == 0 && !over_ranks_ ? grad : grads_[size_t(k)]).data();
+      std::fill(g, g + P, Scalar(0));
+      const long b0 = long(B) * k / K, b1 = long(B) * (k + 1) / K;
+      if (b1 > b0)
+        sse[size_t(k)] = model_.loss_grad(p, x + b0 * fs, int(b1 - b0), N, ws_[t], g, weight ? weight + b0 * fs : nullptr);
+    }
   });
-  // dL/dp = sum over thread parts in thread order; each thread adds up one slice of the
-  // parameters, so every element sees the same additions in the same order for any scheduling
-  if (T > 1)
+  if (over_ranks_) {
+    std::vector<const Scalar*> own;
+    for (long k = mine.begin; k < mine.end; ++k) own.push_back(grads_[size_t(k)].data());
+    ranks::sum_in_order(own.data(), P, K, grad.data());  // dL/dp = g_0 + g_1 + ... in part order, every rank
+    std::vector<long> at(size_t(K) + 1);
+    for (int k = 0; k <= K; ++k) at[size_t(k)] = k;
+    ranks::gather(sse.data(), at);
+  } else if (K > 1) {
+    // dL/dp = sum over parts in part order; each thread adds up one slice of the parameters, so
+    // every element sees the same additions in the same order for any scheduling
     run(P, [&](int, long i0, long i1) {
-      for (int t = 1; t < T; ++t) {
-        const Scalar* gt = grads_[t].data();
-        for (long i = i0; i < i1; ++i) grad[i] += gt[i];
+      for (int k = 1; k < K; ++k) {
+        const Scalar* gk = grads_[size_t(k)].data();
+        for (long i = i0; i < i1; ++i) grad[i] += gk[i];
       }
     });
+  }
   double total = 0;
-  for (int t = 0; t < T; ++t) total += sse[t];
+  for (double s : sse) total += s;
   return total;
 }
 
 template <class Scalar>
 double CaeRunner<Scalar>::squared_error(const Scalar* p, const Scalar* x, long n, int chunk) {
-  const long fs = model_.frame_size();
-  std::vector<double> sse(threads_, 0.0);
-  run(n, [&](int t, long i0, long i1) {
-    for (long i = i0; i < i1; i += chunk) {
-      const int b = int(std::min<long>(chunk, i1 - i));
+  const long fs = model_.frame_size(), nc = (n + chunk - 1) / chunk;
+  const ranks::Span mine = over_ranks_ ? ranks::my_share(nc) : ranks::Span{0, nc};
+  std::vector<double> sse(size_t(nc), 0.0);
+  run(mine.size(), [&](int t, long c0, long c1) {
+    for (long c = mine.begin + c0; c < mine.begin + c1; ++c) {
+      const long i = c * chunk;
+      const int b = int(std::min<long>(chunk, n - i));
       model_.forward(p, x + i * fs, b, ws_[t], 0, model_.num_layers());
-      sse[t] += squared_error_of(ws_[t].out.back().data(), x + i * fs, b * fs);
+      sse[size_t(c)] = squared_error_of(ws_[t].out.back().data(), x + i * fs, b * fs);
     }
   });
+  if (over_ranks_ && nc > 0) {
+    std::vector<long> at(size_t(nc) + 1);
+    for (long c = 0; c <= nc; ++c) at[size_t(c)] = c;
+    ranks::gather(sse.data(), at);
+  }
   double total = 0;
   for (double s : sse) total += s;
   return total;

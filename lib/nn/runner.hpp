@@ -1,9 +1,11 @@
-// Runs a Cae over a batch split across threads, deterministically for a given thread count.
+// Runs a Cae over a batch split into parts, deterministically.
 //
-// Dimension legend: B = batch, T = threads, P = parameters, F = features, (H, W, C) = frame.
-// Thread t takes the contiguous images [t*B/T, (t+1)*B/T), with its own Workspace and its own
-// gradient (P); the parts are then summed in thread order, so the result depends on the seed and
-// on T but never on scheduling. Thread 0 is the calling thread.
+// Dimension legend: B = batch, T = threads, K = parts, P = parameters, F = features, (H, W, C) = frame.
+// Part k is the contiguous images [k*B/K, (k+1)*B/K), computed with its own Workspace into its own
+// gradient (P); the parts' gradients are then added in part order. With a fixed K (`parts` > 0)
+// the result depends on K alone: any thread count, and any number of MPI ranks when `over_ranks`
+// (rank r computes the parts ranks::share(K, r, P), core/ranks.hpp). With parts = 0 there is one
+// part per thread (K = T), as the benchmarks use it. Thread 0 is the calling thread.
 #pragma once
 #include <vector>
 
@@ -15,13 +17,16 @@ template <class Scalar>
 class CaeRunner {
  public:
   using Vec = typename Cae<Scalar>::Vec;
-  CaeRunner(const Cae<Scalar>& model, int threads);  // throws std::invalid_argument if threads < 1
+  // Throws std::invalid_argument if threads < 1, or over_ranks without enough parts for the ranks.
+  CaeRunner(const Cae<Scalar>& model, int threads, int parts = 0, bool over_ranks = false);
   int threads() const { return threads_; }
 
   // grad (P, resized) = dL/dp of the minibatch MSE of x (B, H, W, C); returns the sum of squared errors.
   // weight (B, H, W, C) or nullptr: the weighted MSE of loss.hpp (and its weighted sum).
   double loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight = nullptr);
-  // Sum of squared reconstruction errors of x (n, H, W, C), in chunks of `chunk` frames per thread.
+  // Sum of squared reconstruction errors of x (n, H, W, C): each chunk of `chunk` frames summed on
+  // its own, the chunks added in order (the same for any thread count; with over_ranks the chunks
+  // are shared over the ranks too, and every rank gets the total).
   double squared_error(const Scalar* p, const Scalar* x, long n, int chunk = 128);
   void encode(const Scalar* p, const Scalar* x, long n, Scalar* features, int chunk = 128);  // (n, F)
   void decode(const Scalar* p, const Scalar* features, long n, Scalar* frames, int chunk = 128);
@@ -30,9 +35,10 @@ class CaeRunner {
   template <class Fn>
   void run(long n, const Fn& fn);  // fn(thread, begin, end) on T contiguous ranges of [0, n)
   const Cae<Scalar>& model_;
-  int threads_;
+  int threads_, parts_;
+  bool over_ranks_;
   std::vector<typename Cae<Scalar>::Workspace> ws_;  // (T)
-  std::vector<Vec> grads_;                           // (T) of (P), thread 0 writes grad directly
+  std::vector<Vec> grads_;                           // (K) of (P) this process's parts; part 0 writes grad directly (one rank)
 };
 
 }  // namespace cslens::nn

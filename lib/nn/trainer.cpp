@@ -54,7 +54,8 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   split_frames(M, ck.holdout, ck.seed, train, held);
   if (train.empty()) throw std::invalid_argument("no training frames left after the held-out split");
 
-  CaeRunner<float> runner(model, threads);
+  if (ck.parts < 1) throw std::invalid_argument("train_cae: parts must be at least 1, got " + std::to_string(ck.parts));
+  CaeRunner<float> runner(model, threads, ck.parts, /*over_ranks=*/true);  // the same model for any threads or ranks
   Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp); lr set per epoch
   const long P = model.num_params();
   if (!ck.adam_m.empty()) {

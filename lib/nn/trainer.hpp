@@ -1,8 +1,11 @@
 // Training the CAE: shuffled minibatches, Adam, a held-out split, one checkpoint per epoch.
 //
 // Dimension legend: M = frames in the dataset, (H, W, C) = frame, B = minibatch.
-// The split and every epoch's order come from the seed alone (mt19937_64), so a run resumed
-// after epoch e continues exactly as the uninterrupted run would, for the same thread count:
+// The split and every epoch's order come from the seed alone (mt19937_64), and each minibatch is
+// split into ck.parts fixed parts whose gradients are added in part order (runner.hpp), so the model
+// is the same for any thread count and any number of MPI ranks (each rank computes its share of
+// the parts; every rank takes the same Adam step), and a run resumed after epoch e continues
+// exactly as the uninterrupted run would:
 //   split    : frames shuffled with seed; the last round(holdout * M) are held out
 //   epoch e  : the training frames shuffled with seed + 1000003 (e + 1); the first
 //              ceil(ck.epoch_fraction * count) of that order (consecutive frames of a task are
@@ -13,6 +16,7 @@
 //              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none)
 //   augment  : the j-th frame of epoch e gets its hues rotated (augment.hpp) with probability
 //              ck.augment_hue, angle uniform in [0, 2 pi), from mt19937_64(seed ^ (e << 32) ^ j)
+//   held-out : MSE over the held-out frames in chunks of 128, added in chunk order
 //   loss     : MSE; with ck.object_weight = lambda > 0 each value of the (augmented) frame weighs
 //              1 + lambda w(p), w the saturated-pixel blend of augment.hpp (tools and objects), so
 //              that the few pixels of the object, which carry the effect, count more than the table
