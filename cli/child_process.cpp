@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace cslens::cli {
@@ -23,6 +24,7 @@ pid_t start_child(const std::vector<std::string>& args, const std::string& stdou
         close(fd);
       }
     }
+    setenv("CSLENS_SINGLE_PROCESS", "1", 1);  // a child of an MPI rank is a process of its own, not a rank
     std::vector<char*> argv;
     std::string self = "/proc/self/exe";
     argv.push_back(const_cast<char*>("cslens"));

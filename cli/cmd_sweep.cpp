@@ -3,6 +3,8 @@
 // (verdict/sweep_summary.hpp). --share-cae trains the world's CAE once (DIR/shared-cae) and varies
 // only the MTRNN seed; --models-from reuses another sweep's trained models to vary recognition
 // alone. Every seed folder resumes like reproduce: a deleted one is redone, a finished one skipped.
+// Under `mpirun -np P` the seeds are shared over the ranks (rank r runs its share, --jobs at a time,
+// after rank 0 has made the shared CAE) and rank 0 writes the one summary.
 #include <sys/wait.h>
 
 #include <chrono>
@@ -17,6 +19,7 @@
 
 #include "child_process.hpp"
 #include "commands.hpp"
+#include "core/ranks.hpp"
 #include "core/text_file.hpp"
 #include "verdict/sweep_summary.hpp"
 
@@ -80,7 +83,7 @@ void run(const SweepOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<std::string> common = common_args(o);
   const fs::path shared = fs::path(o.out) / "shared-cae";
-  if (o.share_cae) {
+  if (o.share_cae && ranks::root()) {
     // The world, the CAE and the features once; every later stage is the seeds' own.
     std::vector<std::string> a = {"reproduce", "--out", shared.string(), "--seed", std::to_string(o.cae_seed),
                                   "--threads", std::to_string(o.threads)};
@@ -92,6 +95,7 @@ void run(const SweepOptions& o) {
     std::printf("[shared-cae] $ %s\n", command_line(a).c_str());
     if (run_child(a, "") != 0) throw std::runtime_error("the shared CAE stages failed; rerun the same cslens sweep to resume");
   }
+  ranks::barrier();  // the shared CAE is made before any rank starts its seeds
   const int threads_each = std::max(1, o.threads / std::max(1, o.jobs));
   std::map<pid_t, long> running;
   std::map<long, int> status;
@@ -120,8 +124,10 @@ void run(const SweepOptions& o) {
     std::printf("[seed %ld] $ %s > %s\n", seed, command_line(a).c_str(), log.c_str());
     running[start_child(a, log, true)] = seed;
   };
-  while (next < seeds.size() || !running.empty()) {
-    while (next < seeds.size() && int(running.size()) < std::max(1, o.jobs)) start(seeds[next++]);
+  const ranks::Span mine = ranks::my_share(long(seeds.size()));  // this rank's seeds (all of them in one process)
+  next = size_t(mine.begin);
+  while (next < size_t(mine.end) || !running.empty()) {
+    while (next < size_t(mine.end) && int(running.size()) < std::max(1, o.jobs)) start(seeds[next++]);
     int st = 0;
     const pid_t pid = waitpid(-1, &st, 0);
     if (pid < 0) break;
@@ -132,6 +138,17 @@ void run(const SweepOptions& o) {
     std::printf("[seed %ld] %s\n", it->second, rc == 0 ? "done" : ("failed (exit " + std::to_string(rc) + "), see its log").c_str());
     std::fflush(stdout);
     running.erase(it);
+  }
+  if (ranks::size() > 1) {  // every seed's exit status to every rank
+    std::vector<int> codes(seeds.size(), 0);
+    std::vector<long> at(seeds.size() + 1);
+    for (size_t i = 0; i < seeds.size(); ++i) {
+      codes[i] = status.count(seeds[i]) ? status[seeds[i]] : 0;
+      at[i + 1] = long(i + 1);
+    }
+    ranks::gather(codes.data(), at);
+    for (size_t i = 0; i < seeds.size(); ++i) status[seeds[i]] = codes[i];
+    if (!ranks::root()) return;  // rank 0 writes the summary
   }
   std::vector<verdict::SeedResult> results;
   std::vector<std::string> failed;
@@ -173,8 +190,8 @@ void add_sweep(CLI::App& app) {
   c->add_flag("--share-cae", o->share_cae, "train the world and the CAE once (seed --cae-seed) and vary only the MTRNN");
   c->add_option("--cae-seed", o->cae_seed, "seed of the shared world and CAE")->capture_default_str();
   c->add_option("--models-from", o->models_from, "another sweep whose trained models each seed reuses (vary recognition only)");
-  c->add_option("--jobs", o->jobs, "seeds run at once")->capture_default_str()->check(CLI::Range(1, 64));
-  c->add_option("--threads", o->threads, "threads in all (each job gets threads / jobs)")->capture_default_str()->check(CLI::Range(1, 256));
+  c->add_option("--jobs", o->jobs, "seeds run at once (per MPI rank)")->capture_default_str()->check(CLI::Range(1, 64));
+  c->add_option("--threads", o->threads, "threads in all, per MPI rank (each job gets threads / jobs)")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
   c->add_option("--preset", o->preset, "reproduce's preset: default or quick")->check(CLI::IsMember({"default", "quick"}));
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's)");

@@ -57,3 +57,10 @@ cslens_test(test_verdict SOURCES verdict_test.cpp LIBS cslens_verdict)
 cslens_test(test_verdict_cli SOURCES verdict_cli_test.cpp LIBS cslens_core LABEL slow)
 cslens_test(test_reliability_cli SOURCES reliability_cli_test.cpp LIBS cslens_mtrnn)
 cslens_test(test_fuzz_readers SOURCES fuzz_readers_test.cpp LIBS cslens_mtrnn LABEL slow)
+
+# MPI: the commands that share their work over ranks, run with mpirun (loopback, oversubscribed).
+# Only when this build has MPI and mpirun is installed; as root OpenMPI needs its two variables.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+  cslens_test(test_mpi SOURCES mpi_test.cpp LIBS cslens_nn cslens_mtrnn LABEL slow)
+  target_compile_definitions(test_mpi PRIVATE CSLENS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

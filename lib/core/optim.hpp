@@ -43,10 +43,20 @@ struct Adam {
     const Scalar step = Scalar(lr) / c1;
     const Scalar e = Scalar(eps);
     const Scalar inv_sqrt_c2 = Scalar(1) / std::sqrt(c2);
-    state.m = b1 * state.m + (Scalar(1) - b1) * g;                   // m = b1 m + (1-b1) g
-    state.v = b2 * state.v + (Scalar(1) - b2) * g.cwiseProduct(g);   // v = b2 v + (1-b2) g^2
-    // p -= lr/c1 * m / (sqrt(v)/sqrt(c2) + eps)
-    p.array() -= step * state.m.array() / (state.v.array().sqrt() * inv_sqrt_c2 + e);
+    // One element at a time with exact IEEE operations (std::sqrt): Eigen's vectorised sqrt is an
+    // approximation, so with it an element's update would depend on whether it falls in a vector
+    // packet or in the scalar tail, that is on the vector's length and alignment, and a batch split
+    // differently (threads, MPI ranks) would round differently. The compiler vectorises this loop
+    // with exact instructions (sqrtps; -fno-math-errno, lib/core/CMakeLists.txt).
+    Scalar* __restrict m = state.m.data();
+    Scalar* __restrict v = state.v.data();
+    Scalar* __restrict x = p.data();
+    const Scalar* __restrict d = g.data();
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+      m[i] = b1 * m[i] + (Scalar(1) - b1) * d[i];                 // m = b1 m + (1-b1) g
+      v[i] = b2 * v[i] + (Scalar(1) - b2) * (d[i] * d[i]);        // v = b2 v + (1-b2) g^2
+      x[i] -= step * m[i] / (std::sqrt(v[i]) * inv_sqrt_c2 + e);  // p -= lr/c1 m / (sqrt(v)/sqrt(c2) + eps)
+    }
   }
 };
 

@@ -107,26 +107,27 @@ double CaeRunner<Scalar>::squared_error(const Scalar* p, const Scalar* x, long n
   return total;
 }
 
+// Chunks of `chunk` frames from the first frame on, whole chunks per thread: each frame is computed
+// in the same chunk for any thread count, so the features are the same bits for any count.
+template <class Scalar>
+template <class Fn>
+void CaeRunner<Scalar>::chunks(long n, int chunk, const Fn& fn) {
+  const long nc = (n + chunk - 1) / chunk;
+  run(nc, [&](int t, long c0, long c1) {
+    for (long c = c0; c < c1; ++c) fn(t, c * chunk, int(std::min<long>(chunk, n - c * chunk)));
+  });
+}
+
 template <class Scalar>
 void CaeRunner<Scalar>::encode(const Scalar* p, const Scalar* x, long n, Scalar* features, int chunk) {
   const long fs = model_.frame_size(), F = model_.config().features;
-  run(n, [&](int t, long i0, long i1) {
-    for (long i = i0; i < i1; i += chunk) {
-      const int b = int(std::min<long>(chunk, i1 - i));
-      model_.encode(p, x + i * fs, b, ws_[t], features + i * F);
-    }
-  });
+  chunks(n, chunk, [&](int t, long i, int b) { model_.encode(p, x + i * fs, b, ws_[t], features + i * F); });
 }
 
 template <class Scalar>
 void CaeRunner<Scalar>::decode(const Scalar* p, const Scalar* features, long n, Scalar* frames, int chunk) {
   const long fs = model_.frame_size(), F = model_.config().features;
-  run(n, [&](int t, long i0, long i1) {
-    for (long i = i0; i < i1; i += chunk) {
-      const int b = int(std::min<long>(chunk, i1 - i));
-      model_.decode(p, features + i * F, b, ws_[t], frames + i * fs);
-    }
-  });
+  chunks(n, chunk, [&](int t, long i, int b) { model_.decode(p, features + i * F, b, ws_[t], frames + i * fs); });
 }
 
 template class CaeRunner<float>;

@@ -28,12 +28,15 @@ class CaeRunner {
   // its own, the chunks added in order (the same for any thread count; with over_ranks the chunks
   // are shared over the ranks too, and every rank gets the total).
   double squared_error(const Scalar* p, const Scalar* x, long n, int chunk = 128);
+  // (n, F) features, and frames back from features, in chunks of `chunk` frames (the same for any thread count)
   void encode(const Scalar* p, const Scalar* x, long n, Scalar* features, int chunk = 128);  // (n, F)
   void decode(const Scalar* p, const Scalar* features, long n, Scalar* frames, int chunk = 128);
 
  private:
   template <class Fn>
   void run(long n, const Fn& fn);  // fn(thread, begin, end) on T contiguous ranges of [0, n)
+  template <class Fn>
+  void chunks(long n, int chunk, const Fn& fn);  // fn(thread, first frame, frames) for each chunk
   const Cae<Scalar>& model_;
   int threads_, parts_;
   bool over_ranks_;
