@@ -101,6 +101,11 @@ int main(int argc, char** argv) {
   t0 = clock::now();
   runner.encode(p.data(), X.data(), images, f.data());
   const double de = std::chrono::duration<double>(clock::now() - t0).count();
+  // One Adam step over all parameters, as every MPI rank repeats it after the gradient exchange.
+  t0 = clock::now();
+  const int adam_steps = 20;
+  for (int i = 0; i < adam_steps; ++i) adam.step(p, Eigen::Map<const Eigen::VectorXf>(grad.data(), p.size()));
+  const double adam_ms = 1e3 * std::chrono::duration<double>(clock::now() - t0).count() / adam_steps;
   if (!json_only)
     std::printf("cslens, %d thread(s), conv %s (%d layers on Winograd), object weight %g: %.2f s/epoch, %.0f images/s "
                 "training, %.0f images/s encoding\n", threads, conv.c_str(), winograd_layers, object_weight, dt, images / dt,
@@ -129,9 +134,9 @@ int main(int argc, char** argv) {
   std::printf("{\"impl\": \"cslens\", \"threads\": %d, \"images\": %d, \"batch\": %d, \"parameters\": %ld, "
               "\"conv\": \"%s\", \"winograd_layers\": %d, \"object_weight\": %g, "
               "\"seconds_per_epoch\": %.4f, \"cpu_seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, "
-              "\"encode_images_per_second\": %.2f",
+              "\"encode_images_per_second\": %.2f, \"adam_step_ms\": %.3f",
               threads, images, batch, model.num_params(), conv.c_str(), winograd_layers, object_weight, dt, dcpu, images / dt,
-              images / de);
+              images / de, adam_ms);
   if (torch_ips > 0)
     std::printf(", \"pytorch_images_per_second\": %.2f, \"ratio\": %.3f", torch_ips, images / dt / torch_ips);
   std::printf("}\n");

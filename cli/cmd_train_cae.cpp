@@ -156,7 +156,7 @@ void run(const CLI::App& app, TrainCaeOptions o) {
                         {"holdout_loss", last.holdout_loss}, {"train_psnr", psnr(last.train_loss)},
                         {"holdout_psnr", psnr(last.holdout_loss)}, {"parameters", ck.params.size()},
                         {"parts", ck.parts}, {"ranks", ranks::size()}, {"threads", o.threads},
-                        {"epoch_seconds", last.seconds},
+                        {"epoch_seconds", last.seconds}, {"seconds_communicating", ranks::seconds_communicating()},
                         {"bytes_sent_per_step", double(ranks::bytes_sent() - sent0) / double(std::max(1L, ck.adam_step - steps0))}};
     std::printf("%s\n", j.dump().c_str());
   } else if (!o.quiet) {

@@ -100,7 +100,7 @@ void run(TrainMtrnnOptions o) {
     nlohmann::json j = {{"model", o.out}, {"iterations", r.iteration}, {"loss", r.loss},
                         {"mse", r.loss / per_value}, {"seconds", seconds},
                         {"iterations_per_second", double(r.iteration - start) / std::max(seconds, 1e-9)},
-                        {"ranks", ranks::size()}, {"threads", o.threads}, {"parts", cfg.parts},
+                        {"ranks", ranks::size()}, {"threads", o.threads}, {"parts", cfg.parts}, {"seconds_communicating", ranks::seconds_communicating()},
                         {"bytes_sent_per_iteration", double(ranks::bytes_sent() - sent0) / double(std::max(1L, r.iteration - start))},
                         {"closed_loop_joint_rmse_rad", q.joint_rmse}, {"max_joint_rmse_rad", q.max_joint_rmse},
                         {"mean_joint_rmse_rad", q.mean_joint_rmse}, {"closed_loop_feature_rmse", q.feature_rmse},

@@ -29,34 +29,46 @@ struct Adam {
   double lr = 1e-3, beta1 = 0.9, beta2 = 0.999, eps = 1e-8;
   AdamState<Scalar> state;
 
-  void step(Eigen::Ref<Vec> p, const Eigen::Ref<const Vec>& g) {
-    if (p.size() != g.size()) throw std::invalid_argument("Adam: parameter and gradient sizes differ");
-    if (state.m.size() != p.size()) {
-      state.m = Vec::Zero(p.size());
-      state.v = Vec::Zero(p.size());
+  // The constants of one step (bias corrections at the new step count).
+  struct Step {
+    Scalar b1, b2, step, inv_sqrt_c2, e;
+  };
+
+  // Counts a step over n parameters (sizing the moments, zero, on first use) and returns its
+  // constants; update() then applies it to any ranges of the elements, in any order or on any
+  // thread or MPI rank: each element's update is its own.
+  Step begin_step(Eigen::Index n) {
+    if (state.m.size() != n) {
+      state.m = Vec::Zero(n);
+      state.v = Vec::Zero(n);
       state.t = 0;
     }
     ++state.t;
-    const Scalar b1 = Scalar(beta1), b2 = Scalar(beta2);
     const Scalar c1 = Scalar(1.0 - std::pow(beta1, double(state.t)));  // bias corrections
     const Scalar c2 = Scalar(1.0 - std::pow(beta2, double(state.t)));
-    const Scalar step = Scalar(lr) / c1;
-    const Scalar e = Scalar(eps);
-    const Scalar inv_sqrt_c2 = Scalar(1) / std::sqrt(c2);
-    // One element at a time with exact IEEE operations (std::sqrt): Eigen's vectorised sqrt is an
-    // approximation, so with it an element's update would depend on whether it falls in a vector
-    // packet or in the scalar tail, that is on the vector's length and alignment, and a batch split
-    // differently (threads, MPI ranks) would round differently. The compiler vectorises this loop
-    // with exact instructions (sqrtps; -fno-math-errno, lib/core/CMakeLists.txt).
+    return {Scalar(beta1), Scalar(beta2), Scalar(lr) / c1, Scalar(1) / std::sqrt(c2), Scalar(eps)};
+  }
+
+  // Elements [i0, i1) of p (and of the moments), one at a time with exact IEEE operations
+  // (std::sqrt): Eigen's vectorised sqrt is an approximation, so with it an element's update
+  // would depend on whether it falls in a vector packet or in the scalar tail, that is on the
+  // vector's length and alignment, and a batch split differently (threads, MPI ranks) would round
+  // differently. The compiler vectorises this loop with exact instructions (sqrtps;
+  // -fno-math-errno, lib/core/CMakeLists.txt).
+  void update(const Step& s, Scalar* x, const Scalar* d, Eigen::Index i0, Eigen::Index i1) {
     Scalar* __restrict m = state.m.data();
     Scalar* __restrict v = state.v.data();
-    Scalar* __restrict x = p.data();
-    const Scalar* __restrict d = g.data();
-    for (Eigen::Index i = 0; i < p.size(); ++i) {
-      m[i] = b1 * m[i] + (Scalar(1) - b1) * d[i];                 // m = b1 m + (1-b1) g
-      v[i] = b2 * v[i] + (Scalar(1) - b2) * (d[i] * d[i]);        // v = b2 v + (1-b2) g^2
-      x[i] -= step * m[i] / (std::sqrt(v[i]) * inv_sqrt_c2 + e);  // p -= lr/c1 m / (sqrt(v)/sqrt(c2) + eps)
+    for (Eigen::Index i = i0; i < i1; ++i) {
+      m[i] = s.b1 * m[i] + (Scalar(1) - s.b1) * d[i];                    // m = b1 m + (1-b1) g
+      v[i] = s.b2 * v[i] + (Scalar(1) - s.b2) * (d[i] * d[i]);           // v = b2 v + (1-b2) g^2
+      x[i] -= s.step * m[i] / (std::sqrt(v[i]) * s.inv_sqrt_c2 + s.e);   // p -= lr/c1 m / (sqrt(v)/sqrt(c2) + eps)
     }
+  }
+
+  void step(Eigen::Ref<Vec> p, const Eigen::Ref<const Vec>& g) {
+    if (p.size() != g.size()) throw std::invalid_argument("Adam: parameter and gradient sizes differ");
+    const Step s = begin_step(p.size());
+    update(s, p.data(), g.data(), 0, p.size());
   }
 };
 

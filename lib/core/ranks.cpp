@@ -1,5 +1,6 @@
 #include "core/ranks.hpp"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -17,6 +18,12 @@ namespace {
 int g_rank = 0, g_size = 1;
 bool g_mpi = false;  // MPI_Init was called
 uint64_t g_sent = 0;
+double g_comm_seconds = 0;  // wall time inside the collectives (transfer and waiting for the others)
+
+struct CommTimer {
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+  ~CommTimer() { g_comm_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); }
+};
 
 bool env_set(const char* name) {
   const char* v = std::getenv(name);
@@ -66,10 +73,29 @@ void sum_local(const T* const* part, long n, int K, T* sum) {  // part k at part
 }
 
 template <class T>
-void sum_in_order_t(const T* const* own, long n, int K, T* sum) {
+void all_gather_slices_t(T* data, long n) {
+  if (g_size == 1) return;
+#ifdef CSLENS_HAVE_MPI
+  const CommTimer timer;
+  const int P = g_size;
+  std::vector<int> count(P), at(P);
+  for (int q = 0; q < P; ++q) {
+    const Span s = share(n, q, P);
+    count[q] = as_int(s.size());
+    at[q] = as_int(s.begin);
+  }
+  g_sent += uint64_t(count[g_rank]) * sizeof(T) * uint64_t(P - 1);
+  check(MPI_Allgatherv(MPI_IN_PLACE, 0, type_of<T>(), data, count.data(), at.data(), type_of<T>(), MPI_COMM_WORLD),
+        "all-gather");
+#endif
+}
+
+template <class T>
+void reduce_scatter_t(const T* const* own, long n, int K, T* sum) {
   if (K < 1) throw std::invalid_argument("sum_in_order: at least one part");
   if (g_size == 1) return sum_local(own, n, K, sum);
 #ifdef CSLENS_HAVE_MPI
+  const CommTimer timer;
   const int P = g_size, r = g_rank;
   const Span mine = share(K, r, P), my_slice = share(n, r, P);
   std::vector<int> send_count(P), send_at(P), recv_count(P), recv_at(P);
@@ -97,15 +123,6 @@ void sum_in_order_t(const T* const* own, long n, int K, T* sum) {
   std::vector<const T*> slices(static_cast<size_t>(K));  // parts 0..K-1 of my slice, in order
   for (int k = 0; k < K; ++k) slices[size_t(k)] = recv.data() + long(k) * my_slice.size();
   sum_local(slices.data(), my_slice.size(), K, sum + my_slice.begin);
-  for (int q = 0; q < P; ++q) {
-    const Span s = share(n, q, P);
-    recv_count[q] = as_int(s.size());
-    recv_at[q] = as_int(s.begin);
-  }
-  g_sent += uint64_t(my_slice.size()) * sizeof(T) * uint64_t(P - 1);
-  check(MPI_Allgatherv(MPI_IN_PLACE, 0, type_of<T>(), sum, recv_count.data(), recv_at.data(), type_of<T>(),
-                       MPI_COMM_WORLD),
-        "all-gather");
 #endif
 }
 
@@ -114,6 +131,7 @@ void gather_t(T* data, const std::vector<long>& offsets) {
   if (offsets.size() < 2) throw std::invalid_argument("gather: at least one part");
   if (g_size == 1) return;
 #ifdef CSLENS_HAVE_MPI
+  const CommTimer timer;
   const int P = g_size, K = int(offsets.size()) - 1;
   std::vector<int> count(P), at(P);
   for (int q = 0; q < P; ++q) {
@@ -170,9 +188,32 @@ bool built_with_mpi() {
 int rank() { return g_rank; }
 int size() { return g_size; }
 uint64_t bytes_sent() { return g_sent; }
+double seconds_communicating() { return g_comm_seconds; }
 
-void sum_in_order(const float* const* own, long n, int K, float* sum) { sum_in_order_t(own, n, K, sum); }
-void sum_in_order(const double* const* own, long n, int K, double* sum) { sum_in_order_t(own, n, K, sum); }
+void reduce_scatter_in_order(const float* const* own, long n, int K, float* sum) { reduce_scatter_t(own, n, K, sum); }
+void all_gather_slices(float* data, long n) { all_gather_slices_t(data, n); }
+void reduce_scatter_in_order(const double* const* own, long n, int K, double* sum) { reduce_scatter_t(own, n, K, sum); }
+void all_gather_slices(double* data, long n) { all_gather_slices_t(data, n); }
+void sum_in_order(const float* const* own, long n, int K, float* sum) {
+  reduce_scatter_t(own, n, K, sum);
+  all_gather_slices_t(sum, n);
+}
+void sum_in_order(const double* const* own, long n, int K, double* sum) {
+  reduce_scatter_t(own, n, K, sum);
+  all_gather_slices_t(sum, n);
+}
+
+bool every(bool ok) {
+  if (g_size == 1) return ok;
+  std::vector<int> all(size_t(g_size), 0);
+  std::vector<long> at(size_t(g_size) + 1);
+  for (int q = 0; q <= g_size; ++q) at[size_t(q)] = q;
+  all[size_t(g_rank)] = ok ? 1 : 0;
+  gather(all.data(), at);
+  for (int v : all)
+    if (!v) return false;
+  return true;
+}
 void gather(float* data, const std::vector<long>& offsets) { gather_t(data, offsets); }
 void gather(double* data, const std::vector<long>& offsets) { gather_t(data, offsets); }
 void gather(int* data, const std::vector<long>& offsets) { gather_t(data, offsets); }

@@ -39,6 +39,14 @@ inline bool root() { return rank() == 0; }
 inline Span my_share(long n) { return share(n, rank(), size()); }
 
 void sum_in_order(const float* const* own, long n, int K, float* sum);
+// The two halves of sum_in_order: only this rank's slice my_share(n) of sum is summed (the rest is
+// left as it was), then every rank's slice of data to every rank. Between them a rank can update
+// its slice alone (the optimiser step, each rank on its share of the parameters).
+void reduce_scatter_in_order(const float* const* own, long n, int K, float* sum);
+void all_gather_slices(float* data, long n);
+void reduce_scatter_in_order(const double* const* own, long n, int K, double* sum);
+void all_gather_slices(double* data, long n);
+bool every(bool ok);  // true on every rank when ok is true on every rank
 void sum_in_order(const double* const* own, long n, int K, double* sum);
 void gather(float* data, const std::vector<long>& offsets);
 void gather(double* data, const std::vector<long>& offsets);
@@ -48,6 +56,8 @@ void broadcast(std::string& s);  // rank 0's value to every rank
 
 // Bytes this rank sent to other ranks so far (payload of the collectives above).
 uint64_t bytes_sent();
+// Wall time this rank spent inside them (the transfer and the wait for slower ranks).
+double seconds_communicating();
 
 // A message for commands that run in one process: empty when size() == 1.
 std::string single_process_only(const std::string& command);

@@ -65,7 +65,7 @@ double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec
   if (over_ranks_) {
     std::vector<const Scalar*> own;
     for (long k = mine.begin; k < mine.end; ++k) own.push_back(grads_[size_t(k)].data());
-    ranks::sum_in_order(own.data(), P, K, grad.data());  // dL/dp = g_0 + g_1 + ... in part order, every rank
+    ranks::reduce_scatter_in_order(own.data(), P, K, grad.data());  // this rank's slice of g_0 + g_1 + ... in part order
     std::vector<long> at(size_t(K) + 1);
     for (int k = 0; k <= K; ++k) at[size_t(k)] = k;
     ranks::gather(sse.data(), at);

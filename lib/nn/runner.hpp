@@ -22,6 +22,8 @@ class CaeRunner {
   int threads() const { return threads_; }
 
   // grad (P, resized) = dL/dp of the minibatch MSE of x (B, H, W, C); returns the sum of squared errors.
+  // Over ranks only this rank's slice ranks::my_share(P) of grad is summed: the caller updates that
+  // share of the parameters and shares it (ranks::all_gather_slices).
   // weight (B, H, W, C) or nullptr: the weighted MSE of loss.hpp (and its weighted sum).
   double loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight = nullptr);
   // Sum of squared reconstruction errors of x (n, H, W, C): each chunk of `chunk` frames summed on

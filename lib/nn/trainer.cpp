@@ -4,8 +4,10 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 #include "core/optim.hpp"
+#include "core/ranks.hpp"
 #include "nn/augment.hpp"
 #include "nn/runner.hpp"
 
@@ -16,6 +18,16 @@ namespace {
 void shuffle(std::vector<long>& v, uint64_t seed) {  // Fisher-Yates, platform independent
   std::mt19937_64 rng(seed);
   for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
+}
+
+// fn(begin, end) on `threads` contiguous ranges of s, side by side.
+void parallel(ranks::Span s, int threads, const std::function<void(long, long)>& fn) {
+  const long n = s.size();
+  const int T = int(std::max<long>(1, std::min<long>(threads, n / 65536)));  // small ranges: one thread
+  std::vector<std::thread> pool;
+  for (int t = 1; t < T; ++t) pool.emplace_back(fn, s.begin + n * t / T, s.begin + n * (t + 1) / T);
+  fn(s.begin, s.begin + n / T);
+  for (auto& th : pool) th.join();
 }
 
 }  // namespace
@@ -66,6 +78,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
     adam.state.t = ck.adam_step;
   }
   std::vector<float> grad(static_cast<size_t>(P));                           // (P)
+  const ranks::Span slice = ranks::my_share(P);                  // the parameters this process updates
   std::vector<float> x(size_t(ck.batch) * fs);                    // (B, H, W, C)
   const bool weighted = ck.object_weight > 0 && ck.config.channels == 3;
   std::vector<float> weight(weighted ? x.size() : 0);             // (B, H, W, C)
@@ -91,7 +104,11 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
     long seen = 0;
     for (long bi = 0; bi < nb; ++bi) {
       const long b0 = bi * ck.batch, B = std::min<long>(ck.batch, long(order.size()) - b0);
-      for (long i = 0; i < B; ++i) {
+      // The frames of this process's parts only (all of them in one process): each rank prepares
+      // the images it computes; a frame's augmentation depends on its index alone.
+      const ranks::Span mine = ranks::my_share(ck.parts);
+      const long i0 = ranks::size() > 1 ? B * mine.begin / ck.parts : 0, i1 = ranks::size() > 1 ? B * mine.end / ck.parts : B;
+      for (long i = i0; i < i1; ++i) {
         frames_to_float(frames + order[b0 + i] * fs, fs, x.data() + i * fs);
         if (ck.augment_hue > 0 && ck.config.channels == 3) {
           std::mt19937_64 rng(ck.seed ^ (uint64_t(e) << 32) ^ uint64_t(b0 + i));
@@ -101,7 +118,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
         if (weighted) object_weights(x.data() + i * fs, fs / 3, ck.object_weight, weight.data() + i * fs);
       }
       const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr);
-      if (!std::isfinite(s) || !g.allFinite()) {
+      if (!ranks::every(std::isfinite(s) && g.segment(slice.begin, slice.size()).allFinite())) {
         result.status = TrainStatus::NonFiniteLoss;
         result.epoch = e + 1;
         result.batch = bi + 1;
@@ -111,7 +128,11 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
                          "); a lower learning rate may help";
         return result;
       }
-      adam.step(p, g);
+      // Adam on this process's share of the parameters (all of them in one process), split over the
+      // threads; under MPI every rank then has the others' updated shares.
+      const Adam<float>::Step st = adam.begin_step(P);
+      parallel(slice, threads, [&](long i0, long i1) { adam.update(st, p.data(), g.data(), i0, i1); });
+      ranks::all_gather_slices(params.data(), P);
       sse += s;
       seen += B;
       if (hooks.on_batch) hooks.on_batch(e + 1, bi + 1, nb, sse / double(seen * fs));
@@ -130,6 +151,8 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
                        std::to_string(ck.epochs_done()) + "); a lower learning rate may help";
       return result;
     }
+    ranks::all_gather_slices(adam.state.m.data(), P);  // the whole optimiser state for the checkpoint
+    ranks::all_gather_slices(adam.state.v.data(), P);
     ck.params = params;
     ck.adam_m.assign(adam.state.m.data(), adam.state.m.data() + P);
     ck.adam_v.assign(adam.state.v.data(), adam.state.v.data() + P);
