@@ -141,12 +141,8 @@ void run(const SweepOptions& o) {
   }
   if (ranks::size() > 1) {  // every seed's exit status to every rank
     std::vector<int> codes(seeds.size(), 0);
-    std::vector<long> at(seeds.size() + 1);
-    for (size_t i = 0; i < seeds.size(); ++i) {
-      codes[i] = status.count(seeds[i]) ? status[seeds[i]] : 0;
-      at[i + 1] = long(i + 1);
-    }
-    ranks::gather(codes.data(), at);
+    for (size_t i = 0; i < seeds.size(); ++i) codes[i] = status.count(seeds[i]) ? status[seeds[i]] : 0;
+    ranks::gather(codes.data(), long(seeds.size()));
     for (size_t i = 0; i < seeds.size(); ++i) status[seeds[i]] = codes[i];
     if (!ranks::root()) return;  // rank 0 writes the summary
   }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <set>
 #include <string>
 
 #include "commands.hpp"
@@ -17,12 +18,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (cslens::ranks::size() > 1) {  // only the commands that share their work may run as ranks
+    const std::set<std::string> shared = {"train-cae", "train-mtrnn", "recognize", "sweep"};
     std::string cmd;
     for (int i = 1; i < argc && cmd.empty(); ++i)
       if (argv[i][0] != '-') cmd = argv[i];
-    if (cmd != "train-cae" && cmd != "train-mtrnn" && cmd != "recognize" && cmd != "sweep") {
+    if (!shared.count(cmd)) {
+      std::string names;
+      for (const std::string& s : shared) names += (names.empty() ? "" : ", ") + s;
       if (cslens::ranks::root())
-        std::fprintf(stderr, "cslens: error: %s\n", cslens::ranks::single_process_only("cslens " + cmd).c_str());
+        std::fprintf(stderr,
+                     "cslens: error: cslens %s runs in one process, but mpirun started %d ranks; of the commands, "
+                     "%s share their work over MPI ranks: run cslens %s without mpirun\n",
+                     cmd.c_str(), cslens::ranks::size(), names.c_str(), cmd.c_str());
       cslens::ranks::finalize();
       return 1;
     }

@@ -48,14 +48,7 @@ std::string cae_state(const std::string& file) {
   return all;
 }
 
-std::string features() {
-  const std::string path = tmp("mpi_features.h5");
-  if (fs::exists(path)) return path;
-  mtrnn_test::SyntheticFeatures sf;
-  sf.experiments = true;
-  sf.write(path);
-  return path;
-}
+std::string features() { return mtrnn_test::experiment_features("mpi_features.h5"); }
 
 }  // namespace
 

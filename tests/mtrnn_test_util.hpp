@@ -138,4 +138,15 @@ struct SyntheticFeatures {
   }
 };
 
+// A synthetic features file with /experiments at tmp(name), written once per test process.
+inline std::string experiment_features(const std::string& name) {
+  const std::string path = tmp(name);
+  if (!std::filesystem::exists(path)) {
+    SyntheticFeatures sf;
+    sf.experiments = true;
+    sf.write(path);
+  }
+  return path;
+}
+
 }  // namespace mtrnn_test

@@ -33,15 +33,7 @@ int leftovers(const std::string& path) {
   return n;
 }
 
-std::string features() {
-  const std::string f = tmp("rel_features.h5");
-  if (!fs::exists(f)) {
-    mtrnn_test::SyntheticFeatures sf;
-    sf.experiments = true;
-    sf.write(f);
-  }
-  return f;
-}
+std::string features() { return mtrnn_test::experiment_features("rel_features.h5"); }
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 #ifdef CSLENS_HAVE_MPI
 #define OMPI_SKIP_MPICXX 1  // the C interface only
@@ -177,14 +178,6 @@ void abort(int code) {
   std::_Exit(code);
 }
 
-bool built_with_mpi() {
-#ifdef CSLENS_HAVE_MPI
-  return true;
-#else
-  return false;
-#endif
-}
-
 int rank() { return g_rank; }
 int size() { return g_size; }
 uint64_t bytes_sent() { return g_sent; }
@@ -206,10 +199,8 @@ void sum_in_order(const double* const* own, long n, int K, double* sum) {
 bool every(bool ok) {
   if (g_size == 1) return ok;
   std::vector<int> all(size_t(g_size), 0);
-  std::vector<long> at(size_t(g_size) + 1);
-  for (int q = 0; q <= g_size; ++q) at[size_t(q)] = q;
   all[size_t(g_rank)] = ok ? 1 : 0;
-  gather(all.data(), at);
+  gather(all.data(), long(g_size));
   for (int v : all)
     if (!v) return false;
   return true;
@@ -218,28 +209,22 @@ void gather(float* data, const std::vector<long>& offsets) { gather_t(data, offs
 void gather(double* data, const std::vector<long>& offsets) { gather_t(data, offsets); }
 void gather(int* data, const std::vector<long>& offsets) { gather_t(data, offsets); }
 
+namespace {
+std::vector<long> one_per_part(long K) {  // offsets 0, 1, ..., K
+  std::vector<long> at(size_t(K) + 1);
+  for (long k = 0; k <= K; ++k) at[size_t(k)] = k;
+  return at;
+}
+}  // namespace
+
+void gather(double* data, long K) { gather_t(data, one_per_part(K)); }
+void gather(int* data, long K) { gather_t(data, one_per_part(K)); }
+
 void barrier() {
 #ifdef CSLENS_HAVE_MPI
   if (g_size > 1) check(MPI_Barrier(MPI_COMM_WORLD), "barrier");
 #endif
 }
 
-void broadcast(std::string& s) {
-  if (g_size == 1) return;
-#ifdef CSLENS_HAVE_MPI
-  long n = long(s.size());
-  check(MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD), "broadcast");
-  s.resize(size_t(n));
-  check(MPI_Bcast(s.data(), as_int(n), MPI_CHAR, 0, MPI_COMM_WORLD), "broadcast");
-  if (g_rank == 0) g_sent += uint64_t(n) * uint64_t(g_size - 1);
-#endif
-}
-
-std::string single_process_only(const std::string& command) {
-  if (g_size == 1) return "";
-  return command + " runs in one process, but mpirun started " + std::to_string(g_size) +
-         " ranks; of the commands, train-cae, train-mtrnn, recognize and sweep share their work over MPI ranks: "
-         "run " + command + " without mpirun";
-}
 
 }  // namespace cslens::ranks

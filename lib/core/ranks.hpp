@@ -14,7 +14,6 @@
 //     every rank holds every part (an all-gather of the owners' blocks).
 #pragma once
 #include <cstdint>
-#include <string>
 #include <vector>
 
 namespace cslens::ranks {
@@ -32,34 +31,31 @@ inline Span share(long n, int r, int P) { return {n * r / P, n * (r + 1) / P}; }
 void init(int* argc, char*** argv);
 void finalize();                  // collective: every rank waits for the others here
 [[noreturn]] void abort(int code);  // ends every rank (MPI_Abort), or this process alone
-bool built_with_mpi();
 int rank();
 int size();
 inline bool root() { return rank() == 0; }
 inline Span my_share(long n) { return share(n, rank(), size()); }
 
 void sum_in_order(const float* const* own, long n, int K, float* sum);
+void sum_in_order(const double* const* own, long n, int K, double* sum);
 // The two halves of sum_in_order: only this rank's slice my_share(n) of sum is summed (the rest is
 // left as it was), then every rank's slice of data to every rank. Between them a rank can update
 // its slice alone (the optimiser step, each rank on its share of the parameters).
 void reduce_scatter_in_order(const float* const* own, long n, int K, float* sum);
-void all_gather_slices(float* data, long n);
 void reduce_scatter_in_order(const double* const* own, long n, int K, double* sum);
+void all_gather_slices(float* data, long n);
 void all_gather_slices(double* data, long n);
-bool every(bool ok);  // true on every rank when ok is true on every rank
-void sum_in_order(const double* const* own, long n, int K, double* sum);
 void gather(float* data, const std::vector<long>& offsets);
 void gather(double* data, const std::vector<long>& offsets);
 void gather(int* data, const std::vector<long>& offsets);
+void gather(double* data, long K);  // one value per part: part k at data[k]
+void gather(int* data, long K);
+bool every(bool ok);  // true on every rank when ok is true on every rank
 void barrier();
-void broadcast(std::string& s);  // rank 0's value to every rank
 
 // Bytes this rank sent to other ranks so far (payload of the collectives above).
 uint64_t bytes_sent();
 // Wall time this rank spent inside them (the transfer and the wait for slower ranks).
 double seconds_communicating();
-
-// A message for commands that run in one process: empty when size() == 1.
-std::string single_process_only(const std::string& command);
 
 }  // namespace cslens::ranks

@@ -160,13 +160,12 @@ StepResult Trainer::step() {
     for (long k = mine.begin; k < mine.end; ++k) own.push_back(parts_[size_t(k)].grad.data());
     ranks::sum_in_order(own.data(), P, K, grad_.data());
     std::vector<double> losses(size_t(K), 0.0);
-    std::vector<long> at(size_t(K) + 1), rows(size_t(K) + 1);
+    std::vector<long> rows(size_t(K) + 1);
     for (int k = 0; k < K; ++k) {
       losses[size_t(k)] = parts_[size_t(k)].loss;
-      at[size_t(k) + 1] = k + 1;
       rows[size_t(k) + 1] = long(parts_[size_t(k)].b0 + parts_[size_t(k)].B) * arch_.n_cs;
     }
-    ranks::gather(losses.data(), at);
+    ranks::gather(losses.data(), long(K));
     ranks::gather(dcs0_ptr, rows);
     for (double l : losses) r.loss += l;                             // eq. (4) (+ weighting), in part order
   } else {

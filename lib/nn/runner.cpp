@@ -66,9 +66,7 @@ double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec
     std::vector<const Scalar*> own;
     for (long k = mine.begin; k < mine.end; ++k) own.push_back(grads_[size_t(k)].data());
     ranks::reduce_scatter_in_order(own.data(), P, K, grad.data());  // this rank's slice of g_0 + g_1 + ... in part order
-    std::vector<long> at(size_t(K) + 1);
-    for (int k = 0; k <= K; ++k) at[size_t(k)] = k;
-    ranks::gather(sse.data(), at);
+    ranks::gather(sse.data(), long(K));
   } else if (K > 1) {
     // dL/dp = sum over parts in part order; each thread adds up one slice of the parameters, so
     // every element sees the same additions in the same order for any scheduling
@@ -97,11 +95,7 @@ double CaeRunner<Scalar>::squared_error(const Scalar* p, const Scalar* x, long n
       sse[size_t(c)] = squared_error_of(ws_[t].out.back().data(), x + i * fs, b * fs);
     }
   });
-  if (over_ranks_ && nc > 0) {
-    std::vector<long> at(size_t(nc) + 1);
-    for (long c = 0; c <= nc; ++c) at[size_t(c)] = c;
-    ranks::gather(sse.data(), at);
-  }
+  if (over_ranks_ && nc > 0) ranks::gather(sse.data(), nc);
   double total = 0;
   for (double s : sse) total += s;
   return total;

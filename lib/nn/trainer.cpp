@@ -79,6 +79,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   }
   std::vector<float> grad(static_cast<size_t>(P));                           // (P)
   const ranks::Span slice = ranks::my_share(P);                  // the parameters this process updates
+  const ranks::Span my_parts = ranks::my_share(ck.parts);        // the parts of each minibatch it computes
   std::vector<float> x(size_t(ck.batch) * fs);                    // (B, H, W, C)
   const bool weighted = ck.object_weight > 0 && ck.config.channels == 3;
   std::vector<float> weight(weighted ? x.size() : 0);             // (B, H, W, C)
@@ -106,9 +107,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
       const long b0 = bi * ck.batch, B = std::min<long>(ck.batch, long(order.size()) - b0);
       // The frames of this process's parts only (all of them in one process): each rank prepares
       // the images it computes; a frame's augmentation depends on its index alone.
-      const ranks::Span mine = ranks::my_share(ck.parts);
-      const long i0 = ranks::size() > 1 ? B * mine.begin / ck.parts : 0, i1 = ranks::size() > 1 ? B * mine.end / ck.parts : B;
-      for (long i = i0; i < i1; ++i) {
+      for (long i = B * my_parts.begin / ck.parts; i < B * my_parts.end / ck.parts; ++i) {
         frames_to_float(frames + order[b0 + i] * fs, fs, x.data() + i * fs);
         if (ck.augment_hue > 0 && ck.config.channels == 3) {
           std::mt19937_64 rng(ck.seed ^ (uint64_t(e) << 32) ^ uint64_t(b0 + i));
