@@ -1,5 +1,6 @@
 // cslens encode: a dataset's frames -> CAE features (raw tanh codes) plus the bounds the MTRNN uses
-// to rescale features to [-1, 1] and joints to [-0.8, 0.8] (format "cslens-features" v1).
+// to rescale features to [-1, 1] and joints to [-0.8, 0.8] (format "cslens-features" v1). The frames
+// are read a few thousand at a time, so a dataset larger than memory is encoded in bounded memory.
 #include <cstdio>
 
 #include <nlohmann/json.hpp>
@@ -7,6 +8,7 @@
 #include "commands.hpp"
 #include "options.hpp"
 #include "core/dataset.hpp"
+#include "core/frame_source.hpp"
 #include "nn/codec.hpp"
 #include "nn/features.hpp"
 
@@ -21,14 +23,15 @@ struct EncodeOptions {
 
 void run(const EncodeOptions& o) {
   const nn::CaeCodec codec = nn::CaeCodec::load(o.cae, conv_algorithm(o.conv));
-  const Dataset d = read_dataset(o.data);
+  const Dataset d = read_dataset(o.data, /*with_images=*/false);  // the frames are read a window at a time
   nn::check_frame_shape(codec.config(), d.H, d.W, d.C, o.data);
+  const DatasetFrames frames({o.data});
   nn::FeaturesFile ff;
   ff.N = d.N;
   ff.T = d.T;
   ff.F = codec.features();
   ff.D = d.D;
-  ff.features = codec.encode(d.images.data(), long(d.N) * d.T, o.threads);  // (N, T, F)
+  ff.features = codec.encode(frames, o.threads);  // (N, T, F)
   ff.joints = d.joints;
   ff.cae = o.cae;
   ff.dataset = o.data;

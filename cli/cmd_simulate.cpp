@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "core/eipl_layout.hpp"
+#include "core/progress.hpp"
 #include "world/robot.hpp"
 #include "render/composite.hpp"
 #include "world/config.hpp"
@@ -21,7 +22,7 @@ struct SimulateOptions {
   std::string config;
   std::string preview;
   std::string format = "hdf5";
-  int threads = 0, play = 108, play_stride = 4;
+  int threads = 0, play = 108, play_stride = 4, sequences = 0;
   long seed = -1;
   bool quiet = false;
 };
@@ -57,6 +58,29 @@ void write_preview(const std::string& path, const Dataset& d) {
   render::write_png(path, render::contact_sheet(rows, {"t = 0", "t = " + std::to_string(d.T / 2), "t = " + std::to_string(d.T - 1)}, 400));
 }
 
+// OUT/sequences.h5: `n` episodes of random tools, objects, colours and placements (the play
+// episodes' draws, with seed + 1) with every frame, recorded and written kSequencesPerPart at a
+// time, so that memory holds one part whatever n is (a dataset larger than memory).
+constexpr int kSequencesPerPart = 32;
+
+void write_sequences(const world::WorldConfig& c, int n, int threads, const std::string& path, bool quiet) {
+  const world::PlaySpec spec{n, 1, c.seed + 1};
+  Dataset header = world::simulate_play(c, spec, threads, 0, 0);  // the shape and attributes, no episode
+  header.N = n;
+  DatasetWriter out(path, header);
+  Dataset labels = header;  // the labels of every sequence, kept to the end
+  labels.N = 0;
+  Progress bar("sequences", n, !quiet);
+  for (int first = 0; first < n; first += kSequencesPerPart) {
+    const Dataset part = world::simulate_play(c, spec, threads, first, std::min(kSequencesPerPart, n - first));
+    out.write(first, part);
+    labels.labels.append(part.labels);
+    bar.update(first + part.N);
+  }
+  bar.finish();
+  out.finish(labels);
+}
+
 void run(const SimulateOptions& o) {
   world::WorldConfig c = world::load_config(o.config);
   if (o.seed >= 0) c.seed = uint64_t(o.seed);
@@ -89,7 +113,8 @@ void run(const SimulateOptions& o) {
                 "tasks recorded again with the object placed within %.1f cm)\n", o.out.c_str(), test.N,
                 held.object_jitter * 100);
   }
-  if (o.play > 0) write_dataset(o.out + "/play.h5", play);  // last: its presence means the job finished
+  if (o.play > 0) write_dataset(o.out + "/play.h5", play);  // its presence means the job finished
+  if (o.sequences > 0) write_sequences(c, o.sequences, threads, o.out + "/sequences.h5", o.quiet);
   double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!o.quiet) {
     print_table("Training tasks (effects measured from the simulation):", train_recs);
@@ -104,6 +129,7 @@ void run(const SimulateOptions& o) {
   std::printf("\nwrote %s/world.h5 (%d tasks) and %s/eval.h5 (%d tasks, %zu experiments)", o.out.c_str(), train.N,
               o.out.c_str(), eval.N, eval.experiment_name.size());
   if (o.play > 0) std::printf(", %s/play.h5 (%d play episodes, %d frames each)", o.out.c_str(), play.N, play.T);
+  if (o.sequences > 0) std::printf(", %s/sequences.h5 (%d sequences of %d frames)", o.out.c_str(), o.sequences, c.steps);
   std::printf(" in %.1f s\n", secs);
 }
 
@@ -123,6 +149,10 @@ void add_simulate(CLI::App& app) {
       ->capture_default_str()->check(CLI::Range(0, 100000));
   sub->add_option("--play-stride", o->play_stride, "Keep every n-th frame of a play episode")
       ->capture_default_str()->check(CLI::Range(1, 1000));
+  sub->add_option("--sequences", o->sequences,
+                  "Also record this many sequences of random tools, objects, colours and placements with every "
+                  "frame (sequences.h5, written a part at a time: for datasets larger than memory)")
+      ->capture_default_str()->check(CLI::Range(0, 10000000));
   sub->add_flag("--quiet", o->quiet, "Do not print the task tables");
   sub->callback([o] { run(*o); });
 }

@@ -11,7 +11,7 @@
 
 #include "commands.hpp"
 #include "options.hpp"
-#include "core/dataset.hpp"
+#include "core/frame_source.hpp"
 #include "core/progress.hpp"
 #include "core/ranks.hpp"
 #include "nn/codec.hpp"
@@ -26,6 +26,7 @@ struct TrainCaeOptions {
   int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
+  long buffer_frames = 65536;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };
@@ -97,30 +98,36 @@ void run(const CLI::App& app, TrainCaeOptions o) {
     ck.parts = o.parts;
   }
   ck.config.conv = conv_algorithm(o.conv);
-  Dataset d = read_dataset(o.data);
-  ck.dataset = o.data;
   const nn::CaeConfig& c = ck.config;
-  auto check_shape = [&](const Dataset& x, const std::string& path) {
-    try {
-      nn::check_frame_shape(c, x.H, x.W, x.C, path);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string(e.what()) + "; set --height/--width for another frame size");
-    }
-  };
-  check_shape(d, o.data);
+  ck.dataset = o.data;
+  std::vector<std::string> paths{o.data};
   for (const std::string& path : o.extra) {  // the extra frames follow the dataset's
-    Dataset x = read_dataset(path);
-    check_shape(x, path);
-    d.images.insert(d.images.end(), x.images.begin(), x.images.end());
+    paths.push_back(path);
     ck.dataset += " + " + path;
   }
-  const long M = long(d.images.size() / d.frame_size());
+  const DatasetFrames frames(paths);  // read a window at a time when they do not fit in --buffer-frames
+  try {  // the extra files' frames have the first file's size (DatasetFrames checks it)
+    nn::check_frame_shape(c, frames.height, frames.width, frames.channels, o.data);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(e.what()) + "; set --height/--width for another frame size");
+  }
+  const long M = frames.frames();
+  // The window decides the order of the frames only when they do not all fit in it.
+  if (!resuming || app.count("--buffer-frames")) {
+    if (resuming && std::min(o.buffer_frames, M) != std::min(ck.buffer_frames, M))
+      throw std::invalid_argument("--buffer-frames " + std::to_string(o.buffer_frames) + " differs from the checkpoint's " +
+                                  std::to_string(ck.buffer_frames) + " (" + o.out + ") on a dataset of " +
+                                  std::to_string(M) + " frames: a resumed run keeps its windows");
+    ck.buffer_frames = o.buffer_frames;
+  }
   char step[80] = "";
   if (ck.lr_step_epoch > 0)
     std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
   if (!o.quiet)
-    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d), batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s\n",
-                 resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels, ck.batch,
+    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s\n",
+                 resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels,
+                 M > ck.buffer_frames ? (", read in windows of " + std::to_string(ck.buffer_frames) + " frames").c_str() : "",
+                 ck.batch,
                  ck.parts, ck.lr, step, (unsigned long long)ck.seed, o.threads,
                  ranks::size() > 1 ? (" on each of " + std::to_string(ranks::size()) + " MPI ranks").c_str() : "",
                  resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
@@ -145,7 +152,7 @@ void run(const CLI::App& app, TrainCaeOptions o) {
   };
   const uint64_t sent0 = ranks::bytes_sent();
   const long steps0 = ck.adam_step;
-  nn::TrainResult res = nn::train_cae(ck, d.images.data(), M, o.epochs, o.threads, hooks);
+  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, hooks);
   if (res.status == nn::TrainStatus::NonFiniteLoss)
     throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
                              std::to_string(ck.epochs_done()) + ")");
@@ -187,6 +194,10 @@ void add_train_cae(CLI::App& app) {
                 "fixed parts of each minibatch whose gradients are added in order: the model depends on this, "
                 "not on --threads or the MPI ranks (at least one part per rank)")
       ->capture_default_str()->check(CLI::Range(1, 4096));
+  c->add_option("--buffer-frames", o->buffer_frames,
+                "frames held in memory at once (9,216 bytes each at 64x48): a dataset with more is read from its "
+                "files a window of sequences at a time, the windows drawn anew every epoch")
+      ->capture_default_str()->check(CLI::Range(1L, 1L << 40));
   c->add_option("--holdout", o->holdout, "fraction of frames held out to report each epoch")
       ->capture_default_str()->check(CLI::Range(0.0, 0.9));
   c->add_option("--augment-hue", o->augment_hue, "probability that a training frame's tool and object hues are rotated")

@@ -10,6 +10,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
+#include "core/frame_source.hpp"
 #include "core/gradcheck.hpp"
 #include "core/h5.hpp"
 #include "core/npy.hpp"
@@ -91,6 +92,86 @@ TEST(Dataset, RoundTrip) {
   EXPECT_EQ(e.seed, 42u);
   EXPECT_EQ(e.H, 4);
   EXPECT_EQ(e.W, 5);
+}
+
+TEST(Dataset, WrittenAPartAtATimeReadsBackAsTheWhole) {
+  const Dataset d = tiny_dataset();
+  Dataset header = d;
+  header.images.clear();
+  {
+    DatasetWriter w(tmp("parts.h5"), header);
+    Dataset second = d, first = d;  // sequence 1 first, then sequence 0: any order
+    for (Dataset* p : {&first, &second}) p->N = 1;
+    const size_t fi = d.images.size() / 2, fj = d.joints.size() / 2, fp = d.object_pose.size() / 2;
+    first.images.resize(fi), first.joints.resize(fj), first.object_pose.resize(fp);
+    second.images.erase(second.images.begin(), second.images.begin() + long(fi));
+    second.joints.erase(second.joints.begin(), second.joints.begin() + long(fj));
+    second.object_pose.erase(second.object_pose.begin(), second.object_pose.begin() + long(fp));
+    w.write(1, second);
+    EXPECT_THROW(w.finish(d), std::logic_error);  // sequence 0 is missing
+    w.write(0, first);
+    w.finish(d);
+  }
+  const Dataset e = read_dataset(tmp("parts.h5"));
+  EXPECT_EQ(e.images, d.images);
+  EXPECT_EQ(e.joints, d.joints);
+  EXPECT_EQ(e.object_pose, d.object_pose);
+  EXPECT_EQ(e.labels.name, d.labels.name);
+  // Without its frames: every other field, and the shape of the frames.
+  const Dataset header_only = read_dataset(tmp("parts.h5"), /*with_images=*/false);
+  EXPECT_TRUE(header_only.images.empty());
+  EXPECT_EQ(header_only.N, 2);
+  EXPECT_EQ(header_only.H, 4);
+  EXPECT_EQ(header_only.joints, d.joints);
+  // A writer destroyed before finish() leaves nothing.
+  { DatasetWriter w(tmp("unfinished.h5"), header); }
+  EXPECT_FALSE(fs::exists(tmp("unfinished.h5")));
+}
+
+TEST(FrameSource, ReadsTheFramesOfSeveralDatasetsBySequenceAndByRange) {
+  const Dataset a = tiny_dataset();
+  Dataset b = tiny_dataset();
+  b.T = 2;  // other sequence lengths in the second file
+  b.images.resize(size_t(b.N) * b.T * b.frame_size());
+  for (size_t i = 0; i < b.images.size(); ++i) b.images[i] = uint8_t(200 - i);
+  b.joints.resize(size_t(b.N) * b.T * 6);
+  b.object_pose.resize(size_t(b.N) * b.T * 7);
+  write_dataset(tmp("fa.h5"), a);
+  write_dataset(tmp("fb.h5"), b);
+  const DatasetFrames src({tmp("fa.h5"), tmp("fb.h5")});
+  ASSERT_EQ(src.sequences(), 4);
+  ASSERT_EQ(src.frames(), 2 * 3 + 2 * 2);
+  EXPECT_EQ(src.first_frame(3), 8);
+  EXPECT_EQ(src.sequence_of(7), 2);
+  std::vector<uint8_t> all = a.images;
+  all.insert(all.end(), b.images.begin(), b.images.end());
+  const size_t fs_ = size_t(src.frame_size());
+  std::vector<uint8_t> got(all.size());
+  src.read_frames(0, src.frames(), got.data());
+  EXPECT_EQ(got, all);
+  std::vector<uint8_t> part(4 * fs_);  // frames 5 to 8 cross both files and three sequences
+  src.read_frames(5, 4, part.data());
+  EXPECT_TRUE(std::equal(part.begin(), part.end(), all.begin() + long(5 * fs_)));
+  std::vector<uint8_t> seq(2 * fs_);
+  src.read(3, seq.data());
+  EXPECT_TRUE(std::equal(seq.begin(), seq.end(), all.begin() + long(8 * fs_)));
+  const FramesInMemory mem(all.data(), 10, 4, 5, 3, 4);  // sequences of 4, 4 and 2 frames
+  EXPECT_EQ(mem.sequences(), 3);
+  EXPECT_EQ(mem.length(2), 2);
+  std::vector<uint8_t> from_mem(3 * fs_);
+  mem.read_frames(3, 3, from_mem.data());
+  EXPECT_TRUE(std::equal(from_mem.begin(), from_mem.end(), all.begin() + long(3 * fs_)));
+  // Frames of another size are refused, naming the file.
+  Dataset c = tiny_dataset();
+  c.W = 6;
+  c.images.resize(size_t(c.N) * c.T * c.frame_size());
+  write_dataset(tmp("fc.h5"), c);
+  try {
+    DatasetFrames bad({tmp("fa.h5"), tmp("fc.h5")});
+    FAIL() << "frames of two sizes accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("fc.h5"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Dataset, RefusesOtherFormatVersion) {

@@ -5,7 +5,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <random>
 
+#include "core/frame_source.hpp"
 #include "core/gradcheck.hpp"
 #include "core/h5.hpp"
 #include "nn/augment.hpp"
@@ -191,6 +193,48 @@ TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
   EXPECT_NE(weighted.params, a.params) << "the object weight does not reach the gradient";
 }
 
+TEST(Training, WindowsOfADatasetLargerThanTheBufferTrainLikeAllFramesInMemory) {
+  // A dataset with more frames than ck.buffer_frames is read a window of sequences at a time.
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(8, 10, c.height, c.width);  // 80 frames, sequences of 10
+  const FramesInMemory by_sequence(d.images.data(), 80, c.height, c.width, 3, 10);
+  // With room for every frame, the windows are the whole set in file order: the same model as
+  // the frames handed over at once, however the frames are cut into sequences.
+  CaeCheckpoint whole = fresh(c, 5, 4, 2e-3), cut = fresh(c, 5, 4, 2e-3);
+  whole.augment_hue = cut.augment_hue = 0.5;
+  train_cae(whole, d.images.data(), 80, 3, 1);
+  train_cae(cut, by_sequence, 3, 2);
+  EXPECT_EQ(whole.params, cut.params);
+  // Windows of at most 25 frames (two sequences each): every training frame once per epoch, the
+  // same bits on 1 and 2 threads and after a resume, and about the loss of training in memory.
+  auto windowed = [&](int epochs, int threads, CaeCheckpoint ck) {
+    long batches = 0;
+    TrainHooks hooks;
+    hooks.on_batch = [&](int, long, long total, double) { batches = total; };
+    train_cae(ck, by_sequence, epochs, threads, hooks);
+    EXPECT_EQ(batches, 4 * ((80 - 8) / 4 / 4 + 1)) << "four windows of about 18 training frames in batches of 4";
+    return ck;
+  };
+  CaeCheckpoint w0 = fresh(c, 5, 4, 2e-3);
+  w0.augment_hue = 0.5;
+  w0.buffer_frames = 25;
+  const CaeCheckpoint a = windowed(30, 1, w0), b = windowed(30, 2, w0);
+  EXPECT_EQ(a.params, b.params);
+  EXPECT_NE(a.params, whole.params);  // another order of the frames
+  CaeCheckpoint half = windowed(15, 2, w0);
+  save_checkpoint(tmp("windowed.h5"), half);
+  CaeCheckpoint resumed = load_checkpoint(tmp("windowed.h5"));
+  EXPECT_EQ(resumed.buffer_frames, 25);
+  resumed = windowed(30, 1, resumed);
+  EXPECT_EQ(resumed.params, a.params);
+  CaeCheckpoint memory = fresh(c, 5, 4, 2e-3);
+  memory.augment_hue = 0.5;
+  train_cae(memory, d.images.data(), 80, 30, 1);
+  const double lw = a.history.back().holdout_loss, lm = memory.history.back().holdout_loss;
+  EXPECT_LT(lw, 0.5 * a.history.front().holdout_loss) << "windowed training does not learn";
+  EXPECT_NEAR(lw, lm, 0.25 * lm) << "windowed " << lw << ", in memory " << lm;
+}
+
 TEST(Training, LearningRateStepsAfterItsEpochAndSurvivesTheCheckpoint) {
   const CaeConfig c = tiny_config();
   auto d = nntest::synthetic_dataset(2, 10, c.height, c.width);
@@ -328,6 +372,18 @@ TEST(Codec, EncodesAndDecodesLikeTheModel) {
     EXPECT_EQ(y8[i], uint8_t(std::lround(y[i] * 255)));
   }
   EXPECT_THROW(check_frame_shape(c, 13, 16, 3, "x.h5"), std::invalid_argument);
+}
+
+TEST(Codec, EncodesAStreamedSourceToTheSameBitsAsAllFramesAtOnce) {
+  CaeConfig c = tiny_config();
+  CaeCheckpoint ck = fresh(c, 3, 4, 1e-3);
+  const CaeCodec codec(ck);
+  const long M = CaeCodec::kEncodeWindow + 300;  // a window and a part, sequences cut by the windows
+  std::vector<uint8_t> frames(size_t(M) * codec.frame_size());
+  std::mt19937 rng(1);
+  for (auto& v : frames) v = uint8_t(rng() & 0xff);
+  const FramesInMemory src(frames.data(), M, c.height, c.width, c.channels, 144);
+  EXPECT_EQ(codec.encode(src, 2), codec.encode(frames.data(), M, 1));
 }
 
 TEST(Features, ScaleAndUnscaleInvertEachOther) {

@@ -50,6 +50,23 @@ TEST(Play, SameSeedSameFramesOnAnyThreadCountAndSeedsDiffer) {
   EXPECT_NE(a.labels.name, other.labels.name);
 }
 
+TEST(Play, PartsOfTheSetAreTheSameEpisodesAsTheWholeSet) {
+  // simulate --sequences records and writes a part at a time: the parts must be the whole set's.
+  const WorldConfig c = small_world();
+  const Dataset whole = simulate_play(c, {5, 36, 3}, 2);
+  const Dataset head = simulate_play(c, {5, 36, 3}, 2, 0, 2), tail = simulate_play(c, {5, 36, 3}, 1, 2, 3);
+  ASSERT_EQ(head.N, 2);
+  ASSERT_EQ(tail.N, 3);
+  std::vector<uint8_t> images = head.images;
+  images.insert(images.end(), tail.images.begin(), tail.images.end());
+  EXPECT_EQ(images, whole.images);
+  std::vector<std::string> names = head.labels.name;
+  names.insert(names.end(), tail.labels.name.begin(), tail.labels.name.end());
+  EXPECT_EQ(names, whole.labels.name);
+  EXPECT_EQ(simulate_play(c, {5, 36, 3}, 1, 0, 0).N, 0);
+  EXPECT_THROW(simulate_play(c, {5, 36, 3}, 1, 4, 2), std::invalid_argument);
+}
+
 TEST(Play, DrawsVariedToolsAndObjects) {
   const WorldConfig c = small_world();
   const Dataset d = simulate_play(c, {12, 144, 3}, 2);  // one frame per episode: cheap

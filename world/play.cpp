@@ -84,23 +84,28 @@ std::string describe(const Episode& ep) {
 
 }  // namespace
 
-Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads) {
+Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads, int first, int count) {
   if (spec.episodes < 0) throw std::invalid_argument("play: episodes must be >= 0, got " + std::to_string(spec.episodes));
   if (spec.frame_stride < 1 || spec.frame_stride > c.steps)
     throw std::invalid_argument("play: frame stride must be in [1, " + std::to_string(c.steps) + "], got " +
                                 std::to_string(spec.frame_stride));
   if (c.actions.empty()) throw std::invalid_argument("play: the config has no actions");
-  const int N = spec.episodes;
-  std::vector<Recording> recs(static_cast<size_t>(N));
-  std::vector<std::string> names(static_cast<size_t>(N)), errors(static_cast<size_t>(N));
+  const int N = spec.episodes;  // redraws follow the whole set's numbering
+  if (count < 0) first = 0, count = N;
+  if (first < 0 || long(first) + count > N)
+    throw std::invalid_argument("play: episodes " + std::to_string(first) + " to " + std::to_string(long(first) + count) +
+                                " are outside the " + std::to_string(N));
+  const int K = count;
+  std::vector<Recording> recs(static_cast<size_t>(K));
+  std::vector<std::string> names(static_cast<size_t>(K)), errors(static_cast<size_t>(K));
   std::atomic<int> next{0};
   auto worker = [&] {
     Robot robot = Robot::nextage();
     render::Renderer cam(c.camera.width, c.camera.height, c.camera.supersample);
-    for (int i; (i = next++) < N;) {
+    for (int i; (i = next++) < K;) {
       // Draw again (episode i + N, i + 2N, ...) while the motion cannot be planned or recorded.
       for (int attempt = 0; attempt < 20; ++attempt) {
-        const Episode ep = draw(c, spec.seed, i + long(attempt) * N);
+        const Episode ep = draw(c, spec.seed, first + i + long(attempt) * N);
         WorldConfig w = c;
         w.object_jitter = 0;
         w.object_position += ep.offset;  // the motion is planned for the moved object
@@ -110,7 +115,7 @@ Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads) {
         w.excluded.clear();
         try {
           recs[size_t(i)] = record_task(w, robot, cam, {ep.tool.name, ep.object.name, ep.action.name});
-          names[size_t(i)] = "play " + std::to_string(i) + ": " + describe(ep);
+          names[size_t(i)] = "play " + std::to_string(first + i) + ": " + describe(ep);
           errors[size_t(i)].clear();
           break;
         } catch (const std::exception& e) {
@@ -119,14 +124,14 @@ Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads) {
       }
     }
   };
-  threads = std::max(1, std::min(threads, std::max(1, N)));
+  threads = std::max(1, std::min(threads, std::max(1, K)));
   std::vector<std::thread> pool;
   for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
   worker();
   for (auto& th : pool) th.join();
-  for (int i = 0; i < N; ++i)
+  for (int i = 0; i < K; ++i)
     if (!errors[size_t(i)].empty())
-      throw std::runtime_error("play episode " + std::to_string(i) + ": no plannable draw in 20 tries: " + errors[size_t(i)]);
+      throw std::runtime_error("play episode " + std::to_string(first + i) + ": no plannable draw in 20 tries: " + errors[size_t(i)]);
 
   // Keep every stride-th frame of each recording.
   const int S = spec.frame_stride, T = (c.steps + S - 1) / S;
@@ -134,7 +139,7 @@ Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads) {
   d.T = T;
   d.dt = c.dt * S;
   const size_t F = d.frame_size();
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < K; ++i) {
     const Recording& r = recs[size_t(i)];
     Recording k;
     k.task = r.task;

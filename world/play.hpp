@@ -29,6 +29,8 @@ struct PlaySpec {
 };
 
 // A dataset of kind "play": labels name the drawn tool, object and action ("play rake 0.33 m").
-Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads);
+// `count` >= 0 records only episodes [first, first + count) of the spec's, the same episodes as in
+// the whole set (a dataset larger than memory is recorded and written a part at a time).
+Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads, int first = 0, int count = -1);
 
 }  // namespace cslens::world

@@ -1,6 +1,7 @@
 add_library(cslens_core
   atomic_file.cpp
   dataset.cpp
+  frame_source.cpp
   eipl_layout.cpp
   h5.cpp
   npy.cpp

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.hpp"
 #include "core/h5.hpp"
 
 namespace cslens {
@@ -28,6 +29,7 @@ inline constexpr int kDatasetVersion = 1;
 struct Labels {
   std::vector<std::string> tool, object, action, effect, name;  // each [N]
   const std::vector<std::string>& column(const std::string& factor) const;  // throws on unknown
+  void append(const Labels& more);  // more's sequences after these
 };
 
 // /labels/{tool,object,action,effect,name} under `g`, as every cslens file with sequences stores them.
@@ -61,12 +63,36 @@ struct Dataset {
   const float* joint(int n, int t) const { return joints.data() + (size_t(n) * T + t) * D; }
   const float* pose(int n, int t) const { return object_pose.data() + (size_t(n) * T + t) * 7; }
 
-  void validate() const;  // throws std::invalid_argument naming the inconsistent field
+  // Throws std::invalid_argument naming the inconsistent field; with_images false: `images` may be
+  // empty (a dataset read without its frames).
+  void validate(bool with_images = true) const;
 };
 
 // Writes atomically (temporary file, then rename).
 void write_dataset(const std::string& path, const Dataset& d);
-// Throws std::runtime_error naming the file and the field or shape that is wrong.
-Dataset read_dataset(const std::string& path);
+// Throws std::runtime_error naming the file and the field or shape that is wrong. with_images
+// false reads everything but /images (N, T, H, W, C are still set from its shape): for a dataset
+// larger than memory, whose frames DatasetFrames (frame_source.hpp) reads a few at a time.
+Dataset read_dataset(const std::string& path, bool with_images = true);
+
+// Writes a dataset a few sequences at a time, for more frames than memory holds (simulate
+// --sequences): the layout of write_dataset (/images chunked by sequence, gzip), into a temporary
+// file that finish() renames over `path`; destroyed before finish(), it leaves `path` untouched.
+class DatasetWriter {
+ public:
+  // `header` gives N, T, H, W, C, D and the root attributes (kind, dt, seed, config).
+  DatasetWriter(const std::string& path, const Dataset& header);
+  // Sequences [n0, n0 + part.N) from `part`, which has the header's T, H, W, C and D.
+  void write(int n0, const Dataset& part);
+  // The labels (and an evaluation set's experiments) from `rest`; throws unless every sequence was
+  // written.
+  void finish(const Dataset& rest);
+
+ private:
+  AtomicFile file_;
+  H5::H5File h5_;
+  Dataset header_;
+  long written_ = 0;
+};
 
 }  // namespace cslens

@@ -278,9 +278,69 @@ std::vector<T> read(const H5::Group& g, const std::string& name, Shape* shape_ou
   });
 }
 
+// The selection of rows [row0, row0 + rows) of `ds`, checked against its shape.
+static H5::DataSpace row_selection(const H5::DataSet& ds, const std::string& file, const std::string& name,
+                                   hsize_t row0, hsize_t rows, Shape& count) {
+  H5::DataSpace space = ds.getSpace();
+  Shape shape(space.getSimpleExtentNdims());
+  space.getSimpleExtentDims(shape.data());
+  if (shape.empty() || row0 + rows > shape[0])
+    throw std::runtime_error(file + ": rows " + std::to_string(row0) + " to " + std::to_string(row0 + rows) +
+                             " of dataset /" + name + " with shape " + shape_str(shape) + " do not exist");
+  Shape start(shape.size(), 0);
+  start[0] = row0;
+  count = shape;
+  count[0] = rows;
+  space.selectHyperslab(H5S_SELECT_SET, count.data(), start.data());
+  return space;
+}
+
+template <class T>
+void write_rows(H5::Group& g, const std::string& name, hsize_t row0, hsize_t rows, const T* data) {
+  if (rows == 0) return;
+  const std::string target = target_of(g.getFileName());
+  bool ok = false;
+  try {
+    const H5::DataSet ds = g.openDataSet(name);
+    Shape count;
+    const H5::DataSpace file_space = row_selection(ds, target, name, row0, rows, count);
+    const H5::DataSpace mem(static_cast<int>(count.size()), count.data());
+    ok = H5Dwrite(ds.getId(), native_type<T>().getId(), mem.getId(), file_space.getId(), H5P_DEFAULT, data) >= 0;
+  } catch (const H5::Exception&) {
+    ok = false;
+  }
+  if (!ok)
+    throw std::runtime_error("cannot write " + target + " (rows " + std::to_string(row0) + " to " +
+                             std::to_string(row0 + rows) + " of dataset /" + name +
+                             "; the disk may be full; the previous file, if any, is kept)");
+}
+
+template <class T>
+void read_rows(const H5::Group& g, const std::string& name, hsize_t row0, hsize_t rows, T* out) {
+  if (rows == 0) return;
+  translated(g, "dataset /" + name, [&] {
+    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+    H5::DataSet ds = g.openDataSet(name);
+    const H5T_class_t cls = ds.getTypeClass();
+    if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw std::runtime_error("dataset " + name + " is not numeric");
+    Shape count;
+    H5::DataSpace file_space = row_selection(ds, g.getFileName(), name, row0, rows, count);
+    H5::DataSpace mem(static_cast<int>(count.size()), count.data());
+    try {
+      ds.read(out, native_type<T>(), mem, file_space);
+    } catch (const H5::Exception& e) {
+      throw std::runtime_error("cannot read rows " + std::to_string(row0) + " to " + std::to_string(row0 + rows) +
+                               " of dataset " + name + " (truncated file?): " + e.getDetailMsg());
+    }
+    return 0;
+  });
+}
+
 #define CSLENS_H5_INSTANTIATE(T)                                                            \
   template void write<T>(H5::Group&, const std::string&, const T*, const Shape&, hsize_t); \
-  template std::vector<T> read<T>(const H5::Group&, const std::string&, Shape*);
+  template std::vector<T> read<T>(const H5::Group&, const std::string&, Shape*);            \
+  template void write_rows<T>(H5::Group&, const std::string&, hsize_t, hsize_t, const T*); \
+  template void read_rows<T>(const H5::Group&, const std::string&, hsize_t, hsize_t, T*);
 CSLENS_H5_INSTANTIATE(float)
 CSLENS_H5_INSTANTIATE(double)
 CSLENS_H5_INSTANTIATE(uint8_t)

@@ -39,6 +39,15 @@ template <class T>
 std::vector<T> read(const H5::Group& g, const std::string& name, Shape* shape_out = nullptr);
 Shape shape_of(const H5::Group& g, const std::string& name);
 
+// Rows of a large array, for files written and read in pieces (datasets larger than memory): the
+// dataset is made by write with data == nullptr (nothing written yet); write_rows and read_rows
+// move its rows [row0, row0 + rows), each row the product of shape[1:] elements. Errors throw
+// naming the file and the dataset.
+template <class T>
+void write_rows(H5::Group& g, const std::string& name, hsize_t row0, hsize_t rows, const T* data);
+template <class T>
+void read_rows(const H5::Group& g, const std::string& name, hsize_t row0, hsize_t rows, T* out);
+
 void write_strings(H5::Group& g, const std::string& name, const std::vector<std::string>& s);
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name);
 

@@ -1,5 +1,6 @@
 #include "nn/checkpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -73,6 +74,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck) {
   h5::set_attr(t, "object_weight", ck.object_weight);
   h5::set_attr(t, "epoch_fraction", ck.epoch_fraction);
   h5::set_attr(t, "parts", int64_t(ck.parts));
+  h5::set_attr(t, "buffer_frames", int64_t(ck.buffer_frames));
   h5::set_attr(t, "frames", int64_t(ck.frames));
   h5::set_attr(t, "dataset", ck.dataset);
   h5::set_attr(t, "epochs_done", ck.epochs_done());
@@ -158,6 +160,10 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     if (ck.parts < 1 || ck.parts > 4096)
       throw std::runtime_error(path + ": /training attribute parts " + std::to_string(ck.parts) + " is outside [1, 4096]");
     ck.frames = long(h5::attr_int(t, "frames"));
+    // Files written before the window existed held every frame in memory.
+    ck.buffer_frames = h5::has_attr(t, "buffer_frames") ? long(h5::attr_int(t, "buffer_frames")) : std::max(ck.frames, 65536L);
+    if (ck.buffer_frames < 1)
+      throw std::runtime_error(path + ": /training attribute buffer_frames " + std::to_string(ck.buffer_frames) + " is below 1");
     ck.dataset = h5::attr_string(t, "dataset");
     ck.adam_step = long(h5::attr_int(t, "adam_step"));
     if (h5::exists(t, "adam_m")) {

@@ -7,7 +7,7 @@
 //       conv   weight [Cout, k, k, Cin]    linear weight [out, in]    deconv weight [Cin, k, k, Cout]
 //       each group has attributes kind, activation, in_shape, out_shape (and kernel/stride/padding)
 //   /history/train_loss, /history/holdout_loss, /history/seconds   float64 [epochs]
-//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, holdout, augment_hue, object_weight, epoch_fraction, parts, frames, dataset, epochs_done, adam_step;
+//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, holdout, augment_hue, object_weight, epoch_fraction, parts, buffer_frames, frames, dataset, epochs_done, adam_step;
 //              datasets adam_m, adam_v float32 [parameters]
 #pragma once
 #include <cstdint>
@@ -44,6 +44,8 @@ struct CaeCheckpoint {
   double epoch_fraction = 1;       // share of the training frames each epoch visits (trainer.hpp)
   int parts = 2;                   // fixed slices of each minibatch, gradients added in order (trainer.hpp);
                                    // files written before it existed trained with one slice per thread, 2 by default
+  long buffer_frames = 65536;      // frames held in memory at once: a dataset with more is read window by
+                                   // window (trainer.hpp); files written before it existed held all frames
   long frames = 0;                 // frames of the training dataset (checked on resume)
   std::string dataset;             // path it was trained on
   std::vector<EpochRecord> history;

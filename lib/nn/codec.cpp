@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/frame_source.hpp"
 #include "nn/runner.hpp"
 #include "nn/trainer.hpp"
 
@@ -36,6 +37,21 @@ std::vector<float> CaeCodec::encode(const uint8_t* frames, long n, int threads) 
     x.resize(size_t(b) * fs);
     frames_to_float(frames + i * fs, b * fs, x.data());
     runner.encode(ck_.params.data(), x.data(), b, out.data() + i * features());
+  }
+  return out;
+}
+
+std::vector<float> CaeCodec::encode(const FrameSource& src, int threads) const {
+  check_frame_shape(ck_.config, src.height, src.width, src.channels, "the frames to encode");
+  const long M = src.frames();
+  std::vector<float> out(size_t(M) * features());
+  std::vector<uint8_t> window;  // (kEncodeWindow, H, W, C)
+  for (long f = 0; f < M; f += kEncodeWindow) {
+    const long n = std::min(kEncodeWindow, M - f);
+    window.resize(size_t(n) * frame_size());
+    src.read_frames(f, n, window.data());
+    const std::vector<float> part = encode(window.data(), n, threads);
+    std::copy(part.begin(), part.end(), out.begin() + f * features());
   }
   return out;
 }

@@ -11,6 +11,10 @@
 
 #include "nn/checkpoint.hpp"
 
+namespace cslens {
+class FrameSource;
+}
+
 namespace cslens::nn {
 
 // Throws std::invalid_argument naming `source` and both shapes unless frames (H, W, C) match config.
@@ -28,6 +32,10 @@ class CaeCodec {
   long frame_size() const { return model_.frame_size(); }  // H*W*C
 
   std::vector<float> encode(const uint8_t* frames, long n, int threads = 1) const;       // (n, F)
+  // Every frame of `src` (M, F), read kEncodeWindow frames at a time (a dataset larger than memory):
+  // the same bits as encode() on all frames at once.
+  std::vector<float> encode(const FrameSource& src, int threads = 1) const;
+  static constexpr long kEncodeWindow = 4096;  // a multiple of encode()'s chunks
   std::vector<float> decode(const float* features, long n, int threads = 1) const;       // (n, H, W, C)
   std::vector<uint8_t> decode_u8(const float* features, long n, int threads = 1) const;  // (n, H, W, C)
 

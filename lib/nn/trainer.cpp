@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/frame_source.hpp"
 #include "core/optim.hpp"
 #include "core/ranks.hpp"
 #include "nn/augment.hpp"
@@ -30,6 +31,56 @@ void parallel(ranks::Span s, int threads, const std::function<void(long, long)>&
   for (auto& th : pool) th.join();
 }
 
+// The windows of an epoch: the sequences whose frames are in memory together, in loading order.
+// One window of every sequence in file order when all frames fit in `capacity`; otherwise the
+// sequences, shuffled with `seed` unless it is 0 (file order), cut greedily into windows of at most
+// `capacity` frames (a longer sequence is a window of its own).
+std::vector<std::vector<long>> windows_of(const FrameSource& src, long capacity, uint64_t seed) {
+  std::vector<long> seqs(size_t(src.sequences()));
+  for (long s = 0; s < src.sequences(); ++s) seqs[size_t(s)] = s;
+  if (src.frames() <= capacity) return {seqs};
+  if (seed != 0) shuffle(seqs, seed);
+  std::vector<std::vector<long>> out(1);
+  long in_window = 0;
+  for (long s : seqs) {
+    if (!out.back().empty() && in_window + src.length(s) > capacity) out.emplace_back(), in_window = 0;
+    out.back().push_back(s);
+    in_window += src.length(s);
+  }
+  return out;
+}
+
+// The frames of one window, read from the source when another window is asked for.
+class Window {
+ public:
+  explicit Window(const FrameSource& src) : src_(src), row_(size_t(src.sequences()), -1) {}
+  void load(const std::vector<long>& seqs) {
+    if (seqs == loaded_) return;
+    for (long s : loaded_) row_[size_t(s)] = -1;
+    long rows = 0;
+    for (long s : seqs) rows += src_.length(s);
+    bytes_.resize(size_t(rows) * size_t(src_.frame_size()));
+    rows = 0;
+    for (long s : seqs) {
+      row_[size_t(s)] = rows;
+      src_.read(s, bytes_.data() + size_t(rows) * size_t(src_.frame_size()));
+      rows += src_.length(s);
+    }
+    loaded_ = seqs;
+  }
+  bool holds(long s) const { return row_[size_t(s)] >= 0; }
+  const uint8_t* frame(long f) const {
+    const long s = src_.sequence_of(f);
+    return bytes_.data() + size_t(row_[size_t(s)] + f - src_.first_frame(s)) * size_t(src_.frame_size());
+  }
+
+ private:
+  const FrameSource& src_;
+  std::vector<long> row_;     // (S): each loaded sequence's first row in bytes_, -1 when not loaded
+  std::vector<long> loaded_;  // the sequences in bytes_, in order
+  std::vector<uint8_t> bytes_;
+};
+
 }  // namespace
 
 void frames_to_float(const uint8_t* in, long count, float* out) {
@@ -52,12 +103,21 @@ double learning_rate(const CaeCheckpoint& ck, int e) {
 
 TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epochs, int threads,
                       const TrainHooks& hooks) {
+  const CaeConfig& c = ck.config;
+  return train_cae(ck, FramesInMemory(frames, M, c.height, c.width, c.channels, std::max(1L, M)), epochs, threads, hooks);
+}
+
+TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int threads, const TrainHooks& hooks) {
   Cae<float> model(ck.config);
-  const long fs = model.frame_size();
+  const long fs = model.frame_size(), M = src.frames();
+  if (src.frame_size() != fs)
+    throw std::invalid_argument("train_cae: frames of " + std::to_string(src.frame_size()) + " values, the CAE takes " +
+                                std::to_string(fs));
   if (long(ck.params.size()) != model.num_params())
     throw std::invalid_argument("train_cae: params has " + std::to_string(ck.params.size()) + " values, need " +
                                 std::to_string(model.num_params()));
   if (ck.batch < 1) throw std::invalid_argument("batch must be at least 1");
+  if (ck.buffer_frames < 1) throw std::invalid_argument("train_cae: the window must hold at least one frame");
   if (ck.frames != 0 && ck.frames != M)
     throw std::invalid_argument("the checkpoint was trained on " + std::to_string(ck.frames) +
                                 " frames, this dataset has " + std::to_string(M));
@@ -83,64 +143,93 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   std::vector<float> x(size_t(ck.batch) * fs);                    // (B, H, W, C)
   const bool weighted = ck.object_weight > 0 && ck.config.channels == 3;
   std::vector<float> weight(weighted ? x.size() : 0);             // (B, H, W, C)
-  std::vector<float> xh;                                          // (held, H, W, C)
-  xh.resize(held.size() * fs);
-  for (size_t i = 0; i < held.size(); ++i) frames_to_float(frames + held[i] * fs, fs, xh.data() + i * fs);
+  Window window(src);
+  const std::vector<std::vector<long>> held_windows = windows_of(src, ck.buffer_frames, 0);
+  std::vector<float> xh;                                          // (held in a window, H, W, C)
+  // The held-out frames' squared error, window by window in file order (one window: all of them).
+  auto held_out_sse = [&](const float* params) {
+    double sse = 0;
+    for (const std::vector<long>& w : held_windows) {
+      window.load(w);
+      long n = 0;
+      for (long f : held) n += window.holds(src.sequence_of(f));
+      xh.resize(size_t(n) * fs);
+      n = 0;
+      for (long f : held)
+        if (window.holds(src.sequence_of(f))) frames_to_float(window.frame(f), fs, xh.data() + size_t(n++) * fs);
+      sse += runner.squared_error(params, xh.data(), n);
+    }
+    return sse;
+  };
 
   TrainResult result;
   if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
     throw std::invalid_argument("train_cae: epoch fraction " + std::to_string(ck.epoch_fraction) + " is outside (0, 1]");
-  const long per_epoch = std::max<long>(1, long(std::ceil(ck.epoch_fraction * double(train.size()))));
-  const long nb = (per_epoch + ck.batch - 1) / ck.batch;
+  std::vector<int> window_of(size_t(src.sequences()));  // (S)
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
     adam.lr = learning_rate(ck, e);
-    std::vector<long> order = train;
-    shuffle(order, ck.seed + 1000003ull * uint64_t(e + 1));
-    order.resize(size_t(std::min<long>(per_epoch, long(order.size()))));
+    // The epoch's windows and, in each, its training frames in the split's order, shuffled, the
+    // first ceil(fraction * count) kept.
+    const std::vector<std::vector<long>> wins = windows_of(src, ck.buffer_frames, ck.seed + 2000003ull * uint64_t(e + 1));
+    for (size_t w = 0; w < wins.size(); ++w)
+      for (long s : wins[w]) window_of[size_t(s)] = int(w);
+    std::vector<std::vector<long>> order(wins.size());
+    for (long f : train) order[size_t(window_of[size_t(src.sequence_of(f))])].push_back(f);
+    long nb = 0;
+    for (size_t w = 0; w < order.size(); ++w) {
+      shuffle(order[w], ck.seed + 1000003ull * uint64_t(e + 1) + 0x9E3779B97F4A7C15ull * w);
+      const long n = long(order[w].size());
+      order[w].resize(size_t(n == 0 ? 0 : std::min<long>(n, std::max<long>(1, long(std::ceil(ck.epoch_fraction * double(n)))))));
+      nb += (long(order[w].size()) + ck.batch - 1) / ck.batch;
+    }
     std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state
     Eigen::Map<Eigen::VectorXf> p(params.data(), P);
     Eigen::Map<const Eigen::VectorXf> g(grad.data(), P);
     double sse = 0;
-    long seen = 0;
-    for (long bi = 0; bi < nb; ++bi) {
-      const long b0 = bi * ck.batch, B = std::min<long>(ck.batch, long(order.size()) - b0);
-      // The frames of this process's parts only (all of them in one process): each rank prepares
-      // the images it computes; a frame's augmentation depends on its index alone.
-      for (long i = B * my_parts.begin / ck.parts; i < B * my_parts.end / ck.parts; ++i) {
-        frames_to_float(frames + order[b0 + i] * fs, fs, x.data() + i * fs);
-        if (ck.augment_hue > 0 && ck.config.channels == 3) {
-          std::mt19937_64 rng(ck.seed ^ (uint64_t(e) << 32) ^ uint64_t(b0 + i));
-          const double u = double(rng() >> 11) * 0x1.0p-53, angle = double(rng() >> 11) * 0x1.0p-53;
-          if (u < ck.augment_hue) rotate_hue(x.data() + i * fs, fs / 3, 2 * M_PI * angle);
+    long seen = 0, done = 0;
+    for (size_t w = 0; w < wins.size(); ++w) {
+      window.load(wins[w]);
+      const std::vector<long>& ow = order[w];
+      for (long b0 = 0; b0 < long(ow.size()); b0 += ck.batch) {
+        const long B = std::min<long>(ck.batch, long(ow.size()) - b0);
+        // The frames of this process's parts only (all of them in one process): each rank prepares
+        // the images it computes; a frame's augmentation depends on its place j in the epoch alone.
+        for (long i = B * my_parts.begin / ck.parts; i < B * my_parts.end / ck.parts; ++i) {
+          const uint64_t j = uint64_t(seen + i);
+          frames_to_float(window.frame(ow[size_t(b0 + i)]), fs, x.data() + i * fs);
+          if (ck.augment_hue > 0 && ck.config.channels == 3) {
+            std::mt19937_64 rng(ck.seed ^ (uint64_t(e) << 32) ^ j);
+            const double u = double(rng() >> 11) * 0x1.0p-53, angle = double(rng() >> 11) * 0x1.0p-53;
+            if (u < ck.augment_hue) rotate_hue(x.data() + i * fs, fs / 3, 2 * M_PI * angle);
+          }
+          if (weighted) object_weights(x.data() + i * fs, fs / 3, ck.object_weight, weight.data() + i * fs);
         }
-        if (weighted) object_weights(x.data() + i * fs, fs / 3, ck.object_weight, weight.data() + i * fs);
+        const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr);
+        ++done;
+        if (!ranks::every(std::isfinite(s) && g.segment(slice.begin, slice.size()).allFinite())) {
+          result.status = TrainStatus::NonFiniteLoss;
+          result.epoch = e + 1;
+          result.batch = done;
+          result.message = "the loss became " + std::string(std::isnan(s) ? "NaN" : "infinite or its gradient not finite") +
+                           " at epoch " + std::to_string(e + 1) + ", minibatch " + std::to_string(done) +
+                           "; training stopped at the last finished epoch (" + std::to_string(ck.epochs_done()) +
+                           "); a lower learning rate may help";
+          return result;
+        }
+        // Adam on this process's share of the parameters (all of them in one process), split over the
+        // threads; under MPI every rank then has the others' updated shares.
+        const Adam<float>::Step st = adam.begin_step(P);
+        parallel(slice, threads, [&](long i0, long i1) { adam.update(st, p.data(), g.data(), i0, i1); });
+        ranks::all_gather_slices(params.data(), P);
+        sse += s;
+        seen += B;
+        if (hooks.on_batch) hooks.on_batch(e + 1, done, nb, sse / double(seen * fs));
       }
-      const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr);
-      if (!ranks::every(std::isfinite(s) && g.segment(slice.begin, slice.size()).allFinite())) {
-        result.status = TrainStatus::NonFiniteLoss;
-        result.epoch = e + 1;
-        result.batch = bi + 1;
-        result.message = "the loss became " + std::string(std::isnan(s) ? "NaN" : "infinite or its gradient not finite") +
-                         " at epoch " + std::to_string(e + 1) + ", minibatch " + std::to_string(bi + 1) +
-                         "; training stopped at the last finished epoch (" + std::to_string(ck.epochs_done()) +
-                         "); a lower learning rate may help";
-        return result;
-      }
-      // Adam on this process's share of the parameters (all of them in one process), split over the
-      // threads; under MPI every rank then has the others' updated shares.
-      const Adam<float>::Step st = adam.begin_step(P);
-      parallel(slice, threads, [&](long i0, long i1) { adam.update(st, p.data(), g.data(), i0, i1); });
-      ranks::all_gather_slices(params.data(), P);
-      sse += s;
-      seen += B;
-      if (hooks.on_batch) hooks.on_batch(e + 1, bi + 1, nb, sse / double(seen * fs));
     }
     EpochRecord rec;
     rec.train_loss = sse / double(seen * fs);
-    rec.holdout_loss = held.empty() ? std::nan("")
-                                    : runner.squared_error(params.data(), xh.data(), long(held.size())) /
-                                          double(held.size() * fs);
+    rec.holdout_loss = held.empty() ? std::nan("") : held_out_sse(params.data()) / double(held.size() * fs);
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!std::isfinite(rec.train_loss) || !(held.empty() || std::isfinite(rec.holdout_loss))) {
       result.status = TrainStatus::NonFiniteLoss;  // e.g. the last step blew the weights up

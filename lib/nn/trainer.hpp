@@ -7,16 +7,22 @@
 // the parts; every rank takes the same Adam step), and a run resumed after epoch e continues
 // exactly as the uninterrupted run would:
 //   split    : frames shuffled with seed; the last round(holdout * M) are held out
-//   epoch e  : the training frames shuffled with seed + 1000003 (e + 1); the first
+//   window   : the frames in memory together (a dataset larger than memory is read a window at a
+//              time). When all M frames fit in ck.buffer_frames, one window of every sequence,
+//              loaded once; otherwise in epoch e the sequences shuffled with seed + 2000003 (e + 1)
+//              and cut into windows of at most buffer_frames frames, read one after the other
+//   epoch e  : in each window w, its training frames (in the split's order) shuffled with
+//              seed + 1000003 (e + 1) + 0x9E3779B97F4A7C15 w; the first
 //              ceil(ck.epoch_fraction * count) of that order (consecutive frames of a task are
 //              nearly alike, so an epoch may visit a seeded share of them; over the epochs every
-//              frame is visited); minibatches of B in that order, the last one smaller when B does
-//              not divide the number
+//              frame is visited); minibatches of B in that order, the last one of each window
+//              smaller when B does not divide the number
 //   rate     : Adam's learning rate in epoch e (0-based) is ck.lr, times ck.lr_step_factor from
 //              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none)
-//   augment  : the j-th frame of epoch e gets its hues rotated (augment.hpp) with probability
+//   augment  : the j-th frame of epoch e (counted over the windows) gets its hues rotated (augment.hpp) with probability
 //              ck.augment_hue, angle uniform in [0, 2 pi), from mt19937_64(seed ^ (e << 32) ^ j)
-//   held-out : MSE over the held-out frames in chunks of 128, added in chunk order
+//   held-out : MSE over the held-out frames in chunks of 128, added in chunk order, window by
+//              window with the windows in file order
 //   loss     : MSE; with ck.object_weight = lambda > 0 each value of the (augmented) frame weighs
 //              1 + lambda w(p), w the saturated-pixel blend of augment.hpp (tools and objects), so
 //              that the few pixels of the object, which carry the effect, count more than the table
@@ -27,6 +33,10 @@
 #include <vector>
 
 #include "nn/checkpoint.hpp"
+
+namespace cslens {
+class FrameSource;
+}
 
 namespace cslens::nn {
 
@@ -58,6 +68,8 @@ void split_frames(long M, double holdout, uint64_t seed, std::vector<long>& trai
 // `ck` left at the last finished epoch.
 TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epochs, int threads,
                       const TrainHooks& hooks = {});
+// The same on the frames of `src` (core/frame_source.hpp), e.g. datasets read a window at a time.
+TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int threads, const TrainHooks& hooks = {});
 
 // Frames uint8 (n, H, W, C) -> float in [0, 1]: x = float(v) / 255 (a division, as numpy does it).
 void frames_to_float(const uint8_t* in, long count, float* out);
