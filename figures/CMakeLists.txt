@@ -11,6 +11,7 @@ add_library(cslens_figures
   fig_overlay_strip.cpp
   fig9_pca.cpp
   fig_latent_charts.cpp
+  registry.cpp
   all_figures.cpp
   synthetic_run.cpp
 )

@@ -1,4 +1,5 @@
-// `cslens figures --run DIR --out OUT`: the whole figure set of a run directory. A figure whose
+// `cslens figures --run DIR --out OUT`: the whole figure set of a run directory, one figure per
+// entry of the registry (registry.hpp). A figure whose
 // inputs a run lacks is skipped with the reason (the missing file and the command that makes it);
 // a figure that can use model outputs but runs without them says what it drew instead.
 #pragma once
@@ -26,6 +27,7 @@ struct FigureSetOptions {
 
 struct FigureOutcome {
   std::string figure;
+  std::string caption;             // from the registry (registry.hpp)
   std::vector<std::string> files;  // empty when skipped
   std::string skipped;             // why, naming the missing file and its command
   std::string failed;              // an error while making it (the other figures are still made)

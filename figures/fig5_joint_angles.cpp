@@ -6,6 +6,7 @@
 #include "figures/csv.hpp"
 #include "figures/palette.hpp"
 #include "figures/figures.hpp"
+#include "figures/registry.hpp"
 #include "render/plot.hpp"
 
 namespace cslens::figures {
@@ -73,6 +74,26 @@ std::vector<std::string> fig5_joint_angles(const JointAnglesData& d, const Outpu
   if (out.svg) render::draw(f, out.path(stem, ".svg")), files.push_back(out.path(stem, ".svg"));
   csv.write(files[1]);
   return files;
+}
+
+// From a run (registry.hpp): the trained task the experiment should recall, and its generated motion.
+std::vector<std::string> make_fig5_joint_angles(FigureJob& job, const std::string&, FigureOutcome& oc) {
+  const Dataset& world = job.world;
+  const std::string& exp = job.joints_experiment;
+  const int n = target_sequence(world, expected_for(job.eval, exp));
+  JointAnglesData d;
+  d.T = world.T, d.D = world.D, d.dt = world.dt, d.lo = job.joint_lo, d.hi = job.joint_hi;
+  d.trained.assign(world.joint(n, 0), world.joint(n, 0) + size_t(world.T) * world.D);
+  d.title = "Joint angles, experiment " + exp + " (trained: " + world.labels.name[n] + ")";
+  const GeneratedJoints* gen = job.generated;
+  const int g = gen ? gen->index(exp) : -1;
+  if (g >= 0 && gen->T == world.T && gen->D == world.D) {
+    d.generated.assign(gen->of(g), gen->of(g) + size_t(gen->T) * gen->D);
+    d.generated_label = "generated";
+  } else {
+    oc.note = "trained data only: " + (gen ? "no generated motion of " + exp : job.data.missing_generated());
+  }
+  return fig5_joint_angles(d, job.out);
 }
 
 }  // namespace cslens::figures

@@ -5,6 +5,7 @@
 
 #include "figures/csv.hpp"
 #include "figures/figures.hpp"
+#include "figures/registry.hpp"
 #include "figures/inputs.hpp"
 #include "render/composite.hpp"
 
@@ -62,6 +63,23 @@ std::vector<std::string> fig6_image_grid(const ImageGridData& d, const Output& o
   render::write_png(files[0], img);
   csv.write(files[1]);
   return files;
+}
+
+// From a run (registry.hpp).
+std::vector<std::string> make_fig6_image_grid(FigureJob& job, const std::string&, FigureOutcome&) {
+  if (!job.predicted_mismatch.empty()) throw std::runtime_error(job.predicted_mismatch);
+  if (!job.predicted) throw MissingInput(job.data.missing_predicted());
+  ImageGridData d = job.grid_rows(true);
+  d.title = "Given (blue) and predicted (red) images";
+  if (d.rows.empty()) throw MissingInput(job.run.path("generated.h5") + " has none of the experiments " + job.rows[0] + "...");
+  return fig6_image_grid(d, job.out);
+}
+
+std::vector<std::string> make_fig6_target_grid(FigureJob& job, const std::string&, FigureOutcome&) {
+  ImageGridData d = job.grid_rows(false);
+  d.frames_word = "trained";
+  d.title = "Given frames (blue) and the trained task each experiment should recall (grey)";
+  return fig6_image_grid(d, job.out, "fig6_target_grid");
 }
 
 }  // namespace cslens::figures

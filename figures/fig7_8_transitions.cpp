@@ -4,6 +4,7 @@
 
 #include "figures/csv.hpp"
 #include "figures/figures.hpp"
+#include "figures/registry.hpp"
 #include "figures/inputs.hpp"
 #include "render/composite.hpp"
 #include "render/renderer.hpp"
@@ -65,6 +66,17 @@ std::vector<std::string> fig7_8_transitions(const world::WorldConfig& c, const M
   render::write_png(files[0], render::frame_grid(rows, st));
   csv.write(files[1]);
   return files;
+}
+
+// From a run (registry.hpp).
+std::vector<std::string> make_fig7_transitions(FigureJob& job, const std::string&, FigureOutcome& oc) {
+  return fig7_8_transitions(job.config, job.motion_for(job.fig7_experiment, oc), job.transitions, job.out,
+                            "fig7_transitions", "Transition of the robot's movement, experiment " + job.fig7_experiment);
+}
+
+std::vector<std::string> make_fig8_transitions(FigureJob& job, const std::string&, FigureOutcome& oc) {
+  return fig7_8_transitions(job.config, job.motion_for(job.fig8_experiment, oc), job.transitions, job.out,
+                            "fig8_transitions", "Transition of the robot's movement, experiment " + job.fig8_experiment);
 }
 
 }  // namespace cslens::figures

@@ -9,6 +9,7 @@
 #include "figures/palette.hpp"
 #include "figures/csv.hpp"
 #include "figures/figures.hpp"
+#include "figures/registry.hpp"
 #include "render/plot.hpp"
 
 namespace cslens::figures {
@@ -167,6 +168,13 @@ std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o
   save(fs, "fig9_scree");
   files.push_back(out.path("fig9_scree", ".csv")), scree.write(files.back());
   return files;
+}
+
+// From a run (registry.hpp).
+std::vector<std::string> make_fig9_pca(FigureJob& job, const std::string&, FigureOutcome& oc) {
+  const LatentData& latent = job.latent();
+  if (latent.recognized.rows() == 0) oc.note = "trained tasks only: " + job.run.path("recognized.h5") + " is missing";
+  return fig9_pca(latent, job.pca, job.out);
 }
 
 }  // namespace cslens::figures

@@ -9,6 +9,7 @@
 #include "analysis/pca.hpp"
 #include "figures/csv.hpp"
 #include "figures/figures.hpp"
+#include "figures/registry.hpp"
 #include "render/plot.hpp"
 
 namespace cslens::figures {
@@ -121,6 +122,17 @@ std::vector<std::string> fig_label_propagation(const LatentData& d, const PcaFig
   save(f, out, "fig_label_propagation", files);
   files.push_back(out.path("fig_label_propagation", ".csv")), csv.write(files.back());
   return files;
+}
+
+// From a run (registry.hpp).
+std::vector<std::string> make_fig_cluster_metrics(FigureJob& job, const std::string&, FigureOutcome&) {
+  return fig_cluster_metrics(job.latent(), job.pca, job.out);
+}
+
+std::vector<std::string> make_fig_label_propagation(FigureJob& job, const std::string&, FigureOutcome&) {
+  const LatentData& latent = job.latent();
+  job.run.require("recognized.h5");
+  return fig_label_propagation(latent, job.pca, job.out);
 }
 
 }  // namespace cslens::figures

@@ -4,6 +4,7 @@
 
 #include "figures/csv.hpp"
 #include "figures/figures.hpp"
+#include "figures/registry.hpp"
 #include "figures/inputs.hpp"
 #include "render/composite.hpp"
 #include "world/scene.hpp"
@@ -58,6 +59,33 @@ std::vector<std::string> fig_overlay_strip(const world::WorldConfig& c, const Ov
   render::write_png(files[0], render::frame_grid({row}, st));
   csv.write(files[1]);
   return files;
+}
+
+// From a run (registry.hpp): the predicted frames under the generated motion, else a recording.
+std::vector<std::string> make_fig_overlay_strip(FigureJob& job, const std::string&, FigureOutcome& oc) {
+  const Dataset& world = job.world;
+  const std::string& exp = job.fig7_experiment;
+  const GeneratedJoints* gen = job.generated;
+  const PredictedFrames* pred = job.predicted;
+  OverlayData d;
+  d.T = world.T, d.H = world.H, d.W = world.W, d.steps = job.steps;
+  const int g = gen ? gen->index(exp) : -1, b = pred ? pred->index(exp) : -1;
+  if (g >= 0 && b >= 0 && gen->T == world.T && gen->D == 6) {
+    d.frames.assign(pred->frame(b, 0), pred->frame(b, 0) + world.frame_size() * world.T);
+    d.joints.assign(gen->of(g), gen->of(g) + size_t(world.T) * 6);
+    d.frames_label = "predicted by the model", d.joints_label = "the generated motion";
+  } else {
+    const Dataset& eval = job.eval;
+    const int n = job.recorded_task(exp);
+    d.frames.assign(eval.frame(n, 0), eval.frame(n, 0) + eval.frame_size() * eval.T);
+    d.joints.assign(eval.joint(n, 0), eval.joint(n, 0) + size_t(eval.T) * 6);
+    d.frames_label = "recorded head camera, '" + eval.labels.name[n] + "'";
+    d.joints_label = "the same recording";
+    oc.note = "recorded frames and joints: " + (!job.predicted_mismatch.empty() ? job.predicted_mismatch
+                                                : pred ? job.data.missing_generated() : job.data.missing_predicted());
+  }
+  d.title = "Arm overlay through time, experiment " + exp;
+  return fig_overlay_strip(job.config, d, job.out);
 }
 
 }  // namespace cslens::figures

@@ -7,6 +7,7 @@
 
 #include "figures/csv.hpp"
 #include "figures/figures.hpp"
+#include "figures/registry.hpp"
 #include "figures/inputs.hpp"
 #include "render/composite.hpp"
 #include "render/plot.hpp"
@@ -110,6 +111,20 @@ std::vector<std::string> frames_compare(const FrameCompareData& d, const Output&
   if (out.svg) render::draw(f, out.path(stem + "_error", ".svg")), files.push_back(out.path(stem + "_error", ".svg"));
   csv.write(files[2]);
   return files;
+}
+
+// From a run (registry.hpp): an experiment's predicted frames against its trained task's.
+std::vector<std::string> make_frames_compare(FigureJob& job, const std::string& r, FigureOutcome&) {
+  const Dataset& world = job.world;
+  const int b = job.predicted->index(r);
+  const int n = target_sequence(world, expected_for(job.eval, r));
+  FrameCompareData d;
+  d.T = world.T, d.H = world.H, d.W = world.W, d.steps = job.steps;
+  d.predicted.assign(job.predicted->frame(b, 0), job.predicted->frame(b, 0) + world.frame_size() * world.T);
+  d.reference.assign(world.frame(n, 0), world.frame(n, 0) + world.frame_size() * world.T);
+  d.predicted_label = "predicted (" + r + ")", d.reference_label = "trained: " + world.labels.name[n];
+  d.title = "Experiment " + r + ": predicted vs trained frames";
+  return frames_compare(d, job.out, "frames_" + r);
 }
 
 }  // namespace cslens::figures

@@ -10,4 +10,4 @@ add_library(cslens_render
 )
 target_include_directories(cslens_render PUBLIC ${PROJECT_SOURCE_DIR})
 # Link OSMesa alone for GL: linking -lGL first gives blank images.
-target_link_libraries(cslens_render PUBLIC Eigen3::Eigen OpenCV::core PRIVATE cslens_core OpenCV::imgproc OpenCV::imgcodecs PkgConfig::OSMESA PkgConfig::PLPLOT cslens_warnings)
+target_link_libraries(cslens_render PUBLIC Eigen3::Eigen OpenCV::core cslens_core PRIVATE OpenCV::imgproc OpenCV::imgcodecs PkgConfig::OSMESA PkgConfig::PLPLOT cslens_warnings)

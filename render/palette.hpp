@@ -1,13 +1,11 @@
 // The colours the render layer draws with: an RGB triple and the neutral inks of axes, grids and
 // frame borders. Which label gets which colour is the callers' business (figures/palette.hpp).
 #pragma once
+#include "core/rgb.hpp"
 
 namespace cslens::render {
 
-struct Rgb {
-  unsigned char r = 0, g = 0, b = 0;
-  bool operator==(const Rgb& o) const { return r == o.r && g == o.g && b == o.b; }
-};
+using cslens::Rgb;
 
 // Borders of Fig. 6: given frames (initial and goal) blue, predicted frames red.
 inline constexpr Rgb kGivenBlue{0, 90, 230};

@@ -96,6 +96,14 @@ TEST(Mpi, CaeTrainingGivesTheSameModelForOneTwoAndFourRanksAndResumes) {
     EXPECT_NE(r.out.find("\"ranks\":" + std::to_string(np)), std::string::npos) << r.out;
     EXPECT_EQ(cae_state(out), want) << np << " ranks trained another CAE than one process";
   }
+  // Frames read a window at a time (--buffer-frames 30: one sequence of 24 per window): the
+  // windows are drawn alike on every rank, so two ranks train the one-process model.
+  const std::string windowed = " train-cae --data " + data + " --buffer-frames 30" +
+                               " --epochs 2 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --quiet --out ";
+  ASSERT_EQ(run(cli() + windowed + tmp("mpi_cae_win_ref.h5") + " --threads 2").code, 0);
+  ASSERT_EQ(run(mpirun(2) + windowed + tmp("mpi_cae_win_2.h5") + " --threads 1").code, 0);
+  EXPECT_EQ(cae_state(tmp("mpi_cae_win_2.h5")), cae_state(tmp("mpi_cae_win_ref.h5")));
+  EXPECT_NE(cae_state(tmp("mpi_cae_win_ref.h5")), want) << "the windows change the order of the frames";
   // One epoch, then --resume to two under two ranks: the uninterrupted two epochs.
   const std::string resumed = tmp("mpi_cae_resumed.h5");
   const std::string one = " train-cae --data " + data +

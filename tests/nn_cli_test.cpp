@@ -71,6 +71,29 @@ TEST_F(CaeCli, ResumeContinuesAndRefusesAnotherSeed) {
   EXPECT_NE(r.out.find("--seed 99 differs"), std::string::npos) << r.out;
 }
 
+TEST_F(CaeCli, FramesBeyondTheBufferAreReadInWindowsAndTheWindowsSurviveTheCheckpoint) {
+  // 24 frames in two sequences, a buffer of 12: one sequence in memory at a time.
+  const std::string train = cli() + " train-cae --data " + path("world.h5") + " --out " + path("win.h5") +
+                            " --threads 2 --buffer-frames 12";
+  fs::remove(path("win.h5"));
+  CmdResult r = sh(train + " --epochs 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("read in windows of 12 frames"), std::string::npos) << r.out;
+  r = sh(train + " --epochs 2 --resume --quiet");  // the stored window carries on
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("win.h5") +
+         " --epochs 3 --resume --buffer-frames 100 --quiet");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("--buffer-frames 100 differs from the checkpoint's 12"), std::string::npos) << r.out;
+  // A buffer that holds every frame either way changes nothing, so a resume may name another one.
+  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume_big.h5") +
+         " --epochs 1 --buffer-frames 1000 --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume_big.h5") +
+         " --epochs 2 --resume --buffer-frames 24 --quiet");
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
 TEST_F(CaeCli, NanStopsTrainingAndKeepsTheLastGoodCheckpoint) {
   // minibatches of 8: the first step at lr 1e30 blows the weights up, the second sees NaN
   CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("nan.h5") +

@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/rgb.hpp"
+
 namespace cslens::nn {
 
 double mse_u8(const uint8_t* a, const uint8_t* b, long count);  // frames scaled to [0, 1]
@@ -24,7 +26,7 @@ struct Centroid {
   double x = 0, y = 0;
 };
 
-using Rgb = std::array<uint8_t, 3>;
+using cslens::Rgb;
 Centroid colour_centroid(const uint8_t* frame, int H, int W, Rgb colour, int tolerance);
 Centroid palette_centroid(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette, int target,
                           double chroma_tolerance = 0.05, double min_brightness = 0.3);
