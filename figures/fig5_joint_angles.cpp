@@ -80,7 +80,7 @@ std::vector<std::string> fig5_joint_angles(const JointAnglesData& d, const Outpu
 std::vector<std::string> make_fig5_joint_angles(FigureJob& job, const std::string&, FigureOutcome& oc) {
   const Dataset& world = job.world;
   const std::string& exp = job.joints_experiment;
-  const int n = target_sequence(world, expected_for(job.eval, exp));
+  const int n = target_sequence(world, expected_for(job.eval, exp), job.config);
   JointAnglesData d;
   d.T = world.T, d.D = world.D, d.dt = world.dt, d.lo = job.joint_lo, d.hi = job.joint_hi;
   d.trained.assign(world.joint(n, 0), world.joint(n, 0) + size_t(world.T) * world.D);

@@ -117,7 +117,7 @@ std::vector<std::string> frames_compare(const FrameCompareData& d, const Output&
 std::vector<std::string> make_frames_compare(FigureJob& job, const std::string& r, FigureOutcome&) {
   const Dataset& world = job.world;
   const int b = job.predicted->index(r);
-  const int n = target_sequence(world, expected_for(job.eval, r));
+  const int n = target_sequence(world, expected_for(job.eval, r), job.config);
   FrameCompareData d;
   d.T = world.T, d.H = world.H, d.W = world.W, d.steps = job.steps;
   d.predicted.assign(job.predicted->frame(b, 0), job.predicted->frame(b, 0) + world.frame_size() * world.T);

@@ -37,7 +37,7 @@ Expected expected_for(const Dataset& eval, const std::string& experiment) {
   return rows[std::min<size_t>(k, rows.size() - 1)];
 }
 
-int target_sequence(const Dataset& d, const Expected& e) {
+int target_sequence(const Dataset& d, const Expected& e, const world::WorldConfig& config) {
   const Labels& l = d.labels;
   auto find = [&](auto object_ok) {
     for (int n = 0; n < d.N; ++n)
@@ -45,8 +45,17 @@ int target_sequence(const Dataset& d, const Expected& e) {
     return -1;
   };
   int n = find([&](const std::string& o) { return o == e.object; });
-  if (n < 0 && e.object == "short object") n = find([](const std::string& o) { return o == "short box"; });
-  if (n < 0 && e.object == "short object") n = find([](const std::string& o) { return o.rfind("short", 0) == 0; });
+  if (n < 0 && (e.object == world::kShortObject || e.object == world::kTallObject)) {
+    auto of_class = [&](const std::string& o, bool box_only) {
+      try {
+        return config.object_class(o) == e.object && (!box_only || config.object(o).shape == world::ObjectShape::Box);
+      } catch (const std::invalid_argument&) {
+        return false;  // an object the config does not know
+      }
+    };
+    n = find([&](const std::string& o) { return of_class(o, true); });
+    if (n < 0) n = find([&](const std::string& o) { return of_class(o, false); });
+  }
   if (n < 0)
     throw std::invalid_argument("no training sequence with tool '" + e.tool + "', object '" + e.object + "', action '" +
                                 e.action + "' (expected for experiment " + e.experiment + ")");

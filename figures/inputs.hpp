@@ -23,8 +23,9 @@ int experiment_index(const Dataset& eval, const std::string& name);
 Expected expected_for(const Dataset& eval, const std::string& experiment);
 
 // The training sequence whose labels match `e`: same tool and action, and the object named, or for
-// "short object" a short box first, then any short object. Throws std::invalid_argument if none.
-int target_sequence(const Dataset& train, const Expected& e);
+// an object class ("short object", "tall object": WorldConfig::object_class) a trained object of
+// that class, a box first. Throws std::invalid_argument if none.
+int target_sequence(const Dataset& train, const Expected& e, const world::WorldConfig& config);
 
 // Per-joint min and max over all sequences and steps: (D) each.
 void joint_bounds(const Dataset& d, std::vector<float>& lo, std::vector<float>& hi);

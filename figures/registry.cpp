@@ -133,7 +133,7 @@ ImageGridData FigureJob::grid_rows(bool with_predicted) const {
       row.frames.assign(predicted->frame(b, 0), predicted->frame(b, 0) + fs * predicted->T);
       row.label = "Exp. " + r;
     } else {
-      const int n = target_sequence(world, expected_for(eval, r));
+      const int n = target_sequence(world, expected_for(eval, r), config);
       row.frames = copy_frames(world, n);
       row.frames_border = render::kRecordedGrey;
       row.label = "Exp. " + r + "\n" + world.labels.name[n];

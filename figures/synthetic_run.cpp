@@ -57,18 +57,24 @@ void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
   const world::WorldConfig& c = world::default_config();
   const auto train_tasks = c.training_tasks();
   const auto eval_tasks = c.evaluation_tasks();
-  Dataset train = make_set(train_tasks, o.T, rng), eval = make_set(eval_tasks, o.T, rng);
-  eval.kind = "evaluation";
-  for (auto& e : c.experiments) {
-    eval.experiment_name.push_back(e.name);
-    int seq = 0;
-    for (int n = 0; n < eval.N; ++n)
-      if (eval.labels.object[n] == e.object && eval.labels.action[n] == e.action) seq = n;
-    eval.experiment_sequence.push_back(seq);
-    eval.goal_images.insert(eval.goal_images.end(), eval.frame(seq, o.T - 1), eval.frame(seq, o.T - 1) + eval.frame_size());
+  Dataset train, eval;
+  if (o.world) {
+    train = make_set(train_tasks, o.T, rng), eval = make_set(eval_tasks, o.T, rng);
+    eval.kind = "evaluation";
+    for (auto& e : c.experiments) {
+      eval.experiment_name.push_back(e.name);
+      int seq = 0;
+      for (int n = 0; n < eval.N; ++n)
+        if (eval.labels.object[n] == e.object && eval.labels.action[n] == e.action) seq = n;
+      eval.experiment_sequence.push_back(seq);
+      eval.goal_images.insert(eval.goal_images.end(), eval.frame(seq, o.T - 1), eval.frame(seq, o.T - 1) + eval.frame_size());
+    }
+    for (auto& x : c.expected) eval.expected.push_back({x.experiment, x.tool, x.object, x.action, x.effect});
+    write_dataset(dir + "/world.h5", train), write_dataset(dir + "/eval.h5", eval);
+  } else {  // the model outputs of the datasets already there (e.g. simulated from a user's config)
+    train = read_dataset(dir + "/world.h5"), eval = read_dataset(dir + "/eval.h5");
   }
-  for (auto& x : c.expected) eval.expected.push_back({x.experiment, x.tool, x.object, x.action, x.effect});
-  if (o.world) write_dataset(dir + "/world.h5", train), write_dataset(dir + "/eval.h5", eval);
+  const int T = train.T;
 
   // Cs(0): a centre per (action, tool) plus noise.
   std::normal_distribution<double> noise(0.0, 0.08);
@@ -91,20 +97,20 @@ void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
     h5::write_strings(g, "name", train.labels.name);
   }
   const int E = int(eval.experiment_name.size());
-  std::vector<float> gj(size_t(E) * o.T * 6);
+  std::vector<float> gj(size_t(E) * T * 6);
   for (int e = 0; e < E; ++e)
-    for (int t = 0; t < o.T; ++t)
+    for (int t = 0; t < T; ++t)
       for (int j = 0; j < 6; ++j)
-        gj[(size_t(e) * o.T + t) * 6 + j] = eval.joint(eval.experiment_sequence[e], t)[j] + float(0.05 * std::sin(0.1 * t));
+        gj[(size_t(e) * T + t) * 6 + j] = eval.joint(eval.experiment_sequence[e], t)[j] + float(0.05 * std::sin(0.1 * t));
   // recognized.h5 and generated.h5 through their writers: 3 features, 6 joints, one restart.
   const int F = 3, IO = F + 6;
   mtrnn::Generated gen;
-  gen.B = E, gen.T = o.T, gen.F = F, gen.D = 6, gen.H = 48, gen.W = 64;
+  gen.B = E, gen.T = T, gen.F = F, gen.D = 6, gen.H = 48, gen.W = 64;
   gen.names = eval.experiment_name;
   gen.cs0.resize(E, o.cs);
   gen.io0 = mtrnn::MatR<double>::Zero(E, IO);
-  gen.io.assign(size_t(E) * o.T * IO, 0.0);
-  gen.features.assign(size_t(E) * o.T * F, 0.f);
+  gen.io.assign(size_t(E) * T * IO, 0.0);
+  gen.features.assign(size_t(E) * T * F, 0.f);
   gen.joints = gj;
   {
     const char* as[] = {"pull low", "pull low", "pull low", "pull high"};
@@ -129,7 +135,7 @@ void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
   if (o.generated) {
     for (int e = 0; e < E; ++e) {
       const uint8_t* p = eval.frame(eval.experiment_sequence[e], 0);
-      gen.frames.insert(gen.frames.end(), p, p + eval.frame_size() * o.T);
+      gen.frames.insert(gen.frames.end(), p, p + eval.frame_size() * T);
     }
     for (size_t i = 0; i < gen.frames.size(); i += 7) gen.frames[i] = uint8_t(std::min(255, gen.frames[i] + 25));  // not a copy
     mtrnn::write_generated(dir + "/generated.h5", gen, "model.h5", "cae.h5");

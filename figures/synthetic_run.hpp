@@ -9,8 +9,8 @@
 namespace cslens::figures {
 
 struct SyntheticRunOptions {
-  int T = 144;          // steps of every sequence
-  bool world = true;    // world.h5 and eval.h5 (false: the directory already holds real ones)
+  int T = 144;          // steps of every sequence (with world false: those of the run's world.h5)
+  bool world = true;    // world.h5 and eval.h5 (false: the directory already holds real ones, read)
   bool model = true;    // model.h5
   bool recognized = true;
   bool generated = true;

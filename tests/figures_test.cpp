@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -19,6 +20,7 @@
 #include "figures/figures.hpp"
 #include "figures/inputs.hpp"
 #include "figures/synthetic_run.hpp"
+#include "world/config.hpp"
 
 using namespace cslens;
 namespace fs = std::filesystem;
@@ -105,7 +107,7 @@ TEST(Figures, WholeSetFromASyntheticRun) {
 TEST(Figures, JointAnglesCsvHoldsTheRescaledTrainedAndGeneratedAngles) {
   const Dataset world = read_dataset((run_dir() / "world.h5").string());
   const Dataset eval = read_dataset((run_dir() / "eval.h5").string());
-  const int n = figures::target_sequence(world, figures::expected_for(eval, "A_X"));
+  const int n = figures::target_sequence(world, figures::expected_for(eval, "A_X"), world::default_config());
   EXPECT_EQ(world.labels.name[n], "rake/short box/pull low");
   std::vector<float> lo, hi;
   figures::joint_bounds(world, lo, hi);
@@ -252,6 +254,42 @@ TEST(Figures, DefaultExperimentsFallBackToTheEvaluationSetsOwn) {
   chosen.fig8_experiment = "B_Z";
   EXPECT_THROW(figures::make_figures(figures::RunDir(dir.string()), (dir / "figs2").string(), chosen),
                std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+TEST(Figures, AUsersOwnEvaluationSetMakesEveryFigure) {
+  // A world config of a user's own: another unknown tool (a long stick, no head), other objects (a
+  // tall cylinder and a ball), other actions and three experiments named C, D and E, whose
+  // expected rows name object classes ("tall object") rather than objects. Simulated for real;
+  // the model outputs are synthetic.
+  const fs::path dir = fs::temp_directory_path() / ("cslens-figures-user-" + std::to_string(::getpid()));
+  int rc = 0;
+  const std::string out = run_cli("simulate --config " + std::string(CSLENS_SOURCE_DIR) +
+                                  "/tests/data/user_eval_world.json --out " + dir.string() + " --play 0 --quiet", rc);
+  ASSERT_EQ(rc, 0) << out;
+  figures::SyntheticRunOptions o;
+  o.world = false;
+  figures::write_synthetic_run(dir.string(), o);
+  std::vector<figures::FigureOutcome> res;
+  ASSERT_NO_THROW(res = figures::make_figures(figures::RunDir(dir.string()), (dir / "figs").string(), small()));
+  std::set<std::string> made;
+  for (auto& r : res) {
+    EXPECT_TRUE(r.failed.empty()) << r.figure << ": " << r.failed;
+    EXPECT_TRUE(r.skipped.empty()) << r.figure << ": " << r.skipped;
+    made.insert(r.figure);
+  }
+  for (const char* f : {"fig5_joint_angles", "fig6_image_grid", "fig6_target_grid", "frames_C_Z", "frames_D_W",
+                        "frames_E_Z", "fig7_transitions", "fig8_transitions", "fig9_pca"})
+    EXPECT_EQ(made.count(f), 1u) << f;
+  // The experiments stand in for the paper's (Fig. 5 and 7: the first, Fig. 8: the last), and a
+  // "tall object" is the trained tall box.
+  const auto fig5 = read_csv(dir / "figs" / "fig5_joint_angles.csv");
+  ASSERT_FALSE(fig5.empty());
+  const Dataset world = read_dataset((dir / "world.h5").string());
+  const Dataset eval = read_dataset((dir / "eval.h5").string());
+  const world::WorldConfig c = world::parse_config(world.config_json);
+  EXPECT_EQ(world.labels.object[figures::target_sequence(world, figures::expected_for(eval, "C_Z"), c)], "tall box");
+  EXPECT_EQ(world.labels.object[figures::target_sequence(world, figures::expected_for(eval, "D_W"), c)], "short box");
   fs::remove_all(dir);
 }
 

@@ -7,12 +7,6 @@
 
 namespace cslens::verdict {
 
-std::string object_class(const world::WorldConfig& c, const std::string& object) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const auto& a : c.actions) lowest = std::min(lowest, a.hand_height);
-  return c.object(object).height() < lowest ? kShortObject : kTallObject;
-}
-
 std::string class_of_field(const world::WorldConfig& c, const std::string& field) {
   if (field == kShortObject || field == kTallObject) return field;
   return object_class(c, field);

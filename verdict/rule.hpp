@@ -23,8 +23,8 @@
 
 namespace cslens::verdict {
 
-inline constexpr const char* kShortObject = "short object";
-inline constexpr const char* kTallObject = "tall object";
+using world::kShortObject;
+using world::kTallObject;
 
 struct Combination {
   std::string tool, object_class, action;
@@ -35,7 +35,7 @@ struct Combination {
 };
 
 // "short object" or "tall object" for an object of the config (training or evaluation).
-std::string object_class(const world::WorldConfig& c, const std::string& object);
+inline std::string object_class(const world::WorldConfig& c, const std::string& object) { return c.object_class(object); }
 // The class of an expected row's object field: a class name as it stands, or an object's class.
 std::string class_of_field(const world::WorldConfig& c, const std::string& object_or_class);
 // The training tool of the same shape as `tool` (with or without a head), nearest in handle length;

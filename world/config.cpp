@@ -1,5 +1,6 @@
 #include "world/config.hpp"
 
+#include <limits>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -289,6 +290,12 @@ const ObjectSpec& WorldConfig::object(const std::string& name) const {
   for (auto& o : objects) if (o.name == name) return o;
   for (auto& o : eval_objects) if (o.name == name) return o;
   throw std::invalid_argument("no object named '" + name + "' in the world config");
+}
+
+std::string WorldConfig::object_class(const std::string& name) const {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const auto& a : actions) lowest = std::min(lowest, a.hand_height);
+  return object(name).height() < lowest ? kShortObject : kTallObject;
 }
 
 const ActionSpec& WorldConfig::action(const std::string& name) const {

@@ -82,10 +82,16 @@ struct WorldConfig {
   const ToolSpec& tool(const std::string& name) const;      // training or evaluation tool
   const ObjectSpec& object(const std::string& name) const;  // training or evaluation object
   const ActionSpec& action(const std::string& name) const;
+  // "short object" when the object is lower than the lowest stroke (a high and a low stroke both
+  // pass over it), else "tall object": the object classes of the paper's Table II.
+  std::string object_class(const std::string& object) const;
   bool allowed(const std::string& object, const std::string& action) const;
   std::vector<TaskSpec> training_tasks() const;    // tools x objects x actions minus excluded
   std::vector<TaskSpec> evaluation_tasks() const;  // eval tool x eval objects x allowed actions
 };
+
+inline constexpr const char* kShortObject = "short object";
+inline constexpr const char* kTallObject = "tall object";
 
 WorldConfig parse_config(const std::string& json_text);  // throws std::invalid_argument naming the field
 WorldConfig load_config(const std::string& path);         // "" = the embedded default
