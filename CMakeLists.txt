@@ -31,7 +31,11 @@ find_package(CHOLMOD REQUIRED)  # SuiteSparse::CHOLMOD
 if(CSLENS_WITH_MPI)
   find_package(MPI COMPONENTS C QUIET)  # optional: without it every command runs as one process
 endif()
-message(STATUS "cslens: MPI ${MPI_C_FOUND} (${MPI_C_VERSION})")
+if(MPI_C_FOUND)
+  message(STATUS "cslens: MPI found (${MPI_C_VERSION}): train-cae, train-mtrnn, recognize and sweep share over ranks")
+else()
+  message(STATUS "cslens: built without MPI (CSLENS_WITH_MPI=${CSLENS_WITH_MPI}): every command runs as one process")
+endif()
 
 # Shared warning set, applied per target (see cslens_warnings()).
 add_library(cslens_warnings INTERFACE)

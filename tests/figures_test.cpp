@@ -262,7 +262,9 @@ TEST(Figures, AUsersOwnEvaluationSetMakesEveryFigure) {
   // tall cylinder and a ball), other actions and three experiments named C, D and E, whose
   // expected rows name object classes ("tall object") rather than objects. Simulated for real;
   // the model outputs are synthetic.
-  const fs::path dir = fs::temp_directory_path() / ("cslens-figures-user-" + std::to_string(::getpid()));
+  // Kept in the build tree, as the small run is, for a person to look at the figures.
+  const fs::path dir = fs::path(CSLENS_BINARY_DIR) / "test-runs" / "user-eval";
+  fs::remove_all(dir);
   int rc = 0;
   const std::string out = run_cli("simulate --config " + std::string(CSLENS_SOURCE_DIR) +
                                   "/tests/data/user_eval_world.json --out " + dir.string() + " --play 0 --quiet", rc);
@@ -290,7 +292,6 @@ TEST(Figures, AUsersOwnEvaluationSetMakesEveryFigure) {
   const world::WorldConfig c = world::parse_config(world.config_json);
   EXPECT_EQ(world.labels.object[figures::target_sequence(world, figures::expected_for(eval, "C_Z"), c)], "tall box");
   EXPECT_EQ(world.labels.object[figures::target_sequence(world, figures::expected_for(eval, "D_W"), c)], "short box");
-  fs::remove_all(dir);
 }
 
 TEST(Figures, AFigureThatFailsIsReportedAndTheOthersAreMade) {

@@ -2,8 +2,13 @@
 // thread counts, variety of the drawn tools and objects, and refusals of bad specs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <set>
+#include <unistd.h>
 
+#include "core/dataset.hpp"
 #include "world/config.hpp"
 #include "world/play.hpp"
 
@@ -65,6 +70,25 @@ TEST(Play, PartsOfTheSetAreTheSameEpisodesAsTheWholeSet) {
   EXPECT_EQ(names, whole.labels.name);
   EXPECT_EQ(simulate_play(c, {5, 36, 3}, 1, 0, 0).N, 0);
   EXPECT_THROW(simulate_play(c, {5, 36, 3}, 1, 4, 2), std::invalid_argument);
+}
+
+TEST(PlayCli, SimulateSequencesWritesEveryFrameOfEachSequenceAPartAtATime) {
+  // 33 sequences: two parts of the writer (32 and 1), the second part the whole set's last episode.
+  const std::string dir = (std::filesystem::temp_directory_path() / ("cslens-sequences-" + std::to_string(::getpid()))).string();
+  const std::string config = std::string(CSLENS_SOURCE_DIR) + "/tests/data/small_world.json";
+  const std::string cmd = std::string(CSLENS_CLI) + " simulate --config " + config + " --out " + dir +
+                          " --play 0 --sequences 33 --quiet --threads 2 > " + dir + ".log 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  const Dataset d = read_dataset(dir + "/sequences.h5");
+  EXPECT_EQ(d.kind, "play");
+  ASSERT_EQ(d.N, 33);
+  EXPECT_EQ(d.T, 144);  // every frame
+  EXPECT_EQ(d.labels.name[32].rfind("play 32: ", 0), 0u) << d.labels.name[32];
+  const WorldConfig c = load_config(config);
+  const Dataset last = simulate_play(c, {33, 1, c.seed + 1}, 2, 32, 1);  // seed + 1: not the play episodes
+  EXPECT_TRUE(std::equal(last.images.begin(), last.images.end(), d.frame(32, 0)));
+  EXPECT_EQ(last.labels.name[0], d.labels.name[32]);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Play, DrawsVariedToolsAndObjects) {

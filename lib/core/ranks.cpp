@@ -17,7 +17,9 @@ namespace cslens::ranks {
 namespace {
 
 int g_rank = 0, g_size = 1;
+#ifdef CSLENS_HAVE_MPI
 bool g_mpi = false;  // MPI_Init was called
+#endif
 uint64_t g_sent = 0;
 double g_comm_seconds = 0;  // wall time inside the collectives (transfer and waiting for the others)
 
