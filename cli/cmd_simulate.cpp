@@ -65,20 +65,19 @@ constexpr int kSequencesPerPart = 32;
 
 void write_sequences(const world::WorldConfig& c, int n, int threads, const std::string& path, bool quiet) {
   const world::PlaySpec spec{n, 1, c.seed + 1};
-  Dataset header = world::simulate_play(c, spec, threads, 0, 0);  // the shape and attributes, no episode
+  Dataset header = world::empty_dataset(c, "play");  // every frame: the world's steps and dt
   header.N = n;
   DatasetWriter out(path, header);
-  Dataset labels = header;  // the labels of every sequence, kept to the end
-  labels.N = 0;
+  Dataset rest;  // the labels of every sequence, kept to the end
   Progress bar("sequences", n, !quiet);
   for (int first = 0; first < n; first += kSequencesPerPart) {
     const Dataset part = world::simulate_play(c, spec, threads, first, std::min(kSequencesPerPart, n - first));
     out.write(first, part);
-    labels.labels.append(part.labels);
+    rest.labels.append(part.labels);
     bar.update(first + part.N);
   }
   bar.finish();
-  out.finish(labels);
+  out.finish(rest);
 }
 
 void run(const SimulateOptions& o) {

@@ -62,6 +62,16 @@ int target_sequence(const Dataset& d, const Expected& e, const world::WorldConfi
   return n;
 }
 
+std::string default_experiment(const Dataset& eval, const std::string& paper, bool last) {
+  const auto& names = eval.experiment_name;
+  if (names.empty() || std::find(names.begin(), names.end(), paper) != names.end()) return paper;
+  return last ? names.back() : names.front();
+}
+
+world::WorldConfig config_of(const Dataset& d) {
+  return d.config_json.empty() ? world::default_config() : world::parse_config(d.config_json);
+}
+
 void joint_bounds(const Dataset& d, std::vector<float>& lo, std::vector<float>& hi) {
   lo.assign(d.D, 1e30f), hi.assign(d.D, -1e30f);
   for (size_t i = 0; i < size_t(d.N) * d.T; ++i)
@@ -142,8 +152,7 @@ const Dataset& RunData::eval() {
 }
 const world::WorldConfig& RunData::config() {
   if (!config_) {
-    const std::string& j = world().config_json;
-    config_ = std::make_unique<world::WorldConfig>(j.empty() ? world::default_config() : world::parse_config(j));
+    config_ = std::make_unique<world::WorldConfig>(config_of(world()));
   }
   return *config_;
 }

@@ -27,6 +27,13 @@ Expected expected_for(const Dataset& eval, const std::string& experiment);
 // that class, a box first. Throws std::invalid_argument if none.
 int target_sequence(const Dataset& train, const Expected& e, const world::WorldConfig& config);
 
+// The experiment a figure shows unless told otherwise: `paper` (e.g. "A_X") when the evaluation set
+// has it, else the set's first experiment (its last with `last`); `paper` when the set has none.
+std::string default_experiment(const Dataset& eval, const std::string& paper, bool last);
+
+// The world config a dataset was recorded with (its `config` attribute), else the default world.
+world::WorldConfig config_of(const Dataset& d);
+
 // Per-joint min and max over all sequences and steps: (D) each.
 void joint_bounds(const Dataset& d, std::vector<float>& lo, std::vector<float>& hi);
 

@@ -65,11 +65,9 @@ FigureJob::FigureJob(const RunDir& run_dir, const std::string& out_dir, const Fi
   // The paper's experiments (A_X for Figs. 5 and 7, B_Y for Fig. 8) fall back to the first and the
   // last experiment of an evaluation set that lacks them; a name the caller chose must exist.
   auto resolve = [&](const std::string& name, const char* paper_default, bool last) {
-    const auto& names = eval.experiment_name;
-    if (name == paper_default && !names.empty() && std::find(names.begin(), names.end(), name) == names.end())
-      return last ? names.back() : names.front();
-    experiment_index(eval, name);  // throws, listing the valid names
-    return name;
+    const std::string chosen = name == paper_default ? default_experiment(eval, name, last) : name;
+    experiment_index(eval, chosen);  // throws, listing the valid names
+    return chosen;
   };
   joints_experiment = resolve(o.joints_experiment, "A_X", false);
   fig7_experiment = resolve(o.fig7_experiment, "A_X", false);

@@ -11,7 +11,6 @@
 #include "core/text_file.hpp"
 #include "figures/inputs.hpp"
 #include "mtrnn/checkpoint.hpp"
-#include "world/config.hpp"
 
 namespace cslens::exports {
 namespace {
@@ -345,13 +344,9 @@ std::string notebook_json(const figures::RunDir& run, const std::string& noteboo
   nb.markdown("fig5-title", "## Fig. 5: joint angles\n");
   if (need("Fig. 5", {"world.h5", "eval.h5", "recognized.h5"})) {
     try {
-      // The paper's A_X, else the evaluation set's first experiment (as cslens figures chooses).
-      const auto& names = eval->experiment_name;
-      const std::string exp = names.empty() || std::find(names.begin(), names.end(), "A_X") != names.end() ? "A_X" : names[0];
+      const std::string exp = figures::default_experiment(*eval, "A_X", false);  // as cslens figures chooses
       const Expected e = figures::expected_for(*eval, exp);
-      world::WorldConfig config = world::default_config();
-      if (!world->config_json.empty()) config = world::parse_config(world->config_json);
-      const int target = figures::target_sequence(*world, e, config);
+      const int target = figures::target_sequence(*world, e, figures::config_of(*world));
       std::string src = replace_all(kFig5, "@EXPERIMENT@", py_str(exp));
       src = replace_all(src, "@TARGET_NAME@", world->labels.name[target]);
       nb.code("fig5", replace_all(src, "@TARGET@", std::to_string(target)), fig + "fig5_joint_angles.png", "Fig. 5");

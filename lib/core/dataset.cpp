@@ -124,28 +124,43 @@ void write_dataset(const std::string& path, const Dataset& d) {
   w.finish(d);
 }
 
+namespace {
+
+// Frames are uint8 RGB: floats in [0, 1] cast to uint8 would be trained on as black frames.
+void require_uint8(const H5::H5File& f, const char* name) {
+  const H5::DataSet ds = f.openDataSet(name);
+  if (ds.getTypeClass() != H5T_INTEGER || ds.getIntType().getSize() != 1 || ds.getIntType().getSign() != H5T_SGN_NONE)
+    throw std::runtime_error(std::string("/") + name + " must be uint8 (0 to 255 RGB); convert float frames in [0, 1] with "
+                             "np.round(x * 255).astype(np.uint8)");
+}
+
+}  // namespace
+
+h5::Shape dataset_frames_shape(const H5::H5File& f, const std::string& path) {
+  h5::check_format(f, path, kDatasetFormat, kDatasetVersion);
+  try {
+    if (!h5::exists(f, "images")) throw std::runtime_error("missing dataset images");
+    require_uint8(f, "images");
+    const h5::Shape s = h5::shape_of(f, "images");
+    if (s.size() != 5)
+      throw std::runtime_error("/images has shape " + h5::shape_str(s) + ", expected [N, T, H, W, C]");
+    return s;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+}
+
 Dataset read_dataset(const std::string& path, bool with_images) {
   H5::H5File f = h5::open_read(path);
-  h5::check_format(f, path, kDatasetFormat, kDatasetVersion);
+  h5::Shape s = dataset_frames_shape(f, path);
   Dataset d;
   try {
     d.kind = h5::has_attr(f, "kind") ? h5::attr_string(f, "kind") : "training";
     d.dt = h5::attr_double(f, "dt");
     d.seed = static_cast<uint64_t>(h5::attr_int(f, "seed"));
     d.config_json = h5::attr_string(f, "config");
-    h5::Shape s;
-    // Frames are uint8 RGB: floats in [0, 1] cast to uint8 would be trained on as black frames.
-    for (const char* name : {"images", "experiments/goal"}) {
-      if (!h5::exists(f, name)) continue;
-      const H5::DataSet ds = f.openDataSet(name);
-      if (ds.getTypeClass() != H5T_INTEGER || ds.getIntType().getSize() != 1 || ds.getIntType().getSign() != H5T_SGN_NONE)
-        throw std::runtime_error(std::string("/") + name + " must be uint8 (0 to 255 RGB); convert float frames in [0, 1] with "
-                                 "np.round(x * 255).astype(np.uint8)");
-    }
+    if (h5::exists(f, "experiments/goal")) require_uint8(f, "experiments/goal");
     if (with_images) d.images = h5::read<uint8_t>(f, "images", &s);
-    else s = h5::shape_of(f, "images");
-    if (s.size() != 5)
-      throw std::runtime_error("/images has shape " + h5::shape_str(s) + ", expected [N, T, H, W, C]");
     d.N = int(s[0]); d.T = int(s[1]); d.H = int(s[2]); d.W = int(s[3]); d.C = int(s[4]);
     d.joints = h5::read<float>(f, "joints", &s);
     if (s.size() != 3 || int(s[0]) != d.N || int(s[1]) != d.T)

@@ -74,6 +74,9 @@ void write_dataset(const std::string& path, const Dataset& d);
 // false reads everything but /images (N, T, H, W, C are still set from its shape): for a dataset
 // larger than memory, whose frames DatasetFrames (frame_source.hpp) reads a few at a time.
 Dataset read_dataset(const std::string& path, bool with_images = true);
+// The shape [N, T, H, W, C] of an open dataset's /images, after checking its format and that the
+// frames are uint8 (the checks read_dataset makes of the frames); throws naming `path`.
+h5::Shape dataset_frames_shape(const H5::H5File& f, const std::string& path);
 
 // Writes a dataset a few sequences at a time, for more frames than memory holds (simulate
 // --sequences): the layout of write_dataset (/images chunked by sequence, gzip), into a temporary

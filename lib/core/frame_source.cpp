@@ -51,17 +51,19 @@ void FramesInMemory::read(long s, uint8_t* out) const {
 DatasetFrames::DatasetFrames(const std::vector<std::string>& paths) : paths_(paths) {
   if (paths.empty()) throw std::invalid_argument("DatasetFrames: no dataset given");
   for (const std::string& path : paths) {
-    const Dataset header = read_dataset(path, /*with_images=*/false);  // every check but the frames' bytes
+    H5::H5File f = h5::open_read(path);
+    const h5::Shape s = dataset_frames_shape(f, path);  // only the frames: the rest of the file is not read
+    const int N = int(s[0]), T = int(s[1]), H = int(s[2]), W = int(s[3]), C = int(s[4]);
     if (files_.empty()) {
-      height = header.H, width = header.W, channels = header.C;
-    } else if (header.H != height || header.W != width || header.C != channels) {
-      throw std::runtime_error(path + ": frames are " + std::to_string(header.H) + "x" + std::to_string(header.W) + "x" +
-                               std::to_string(header.C) + ", those of " + paths[0] + " are " + std::to_string(height) +
+      height = H, width = W, channels = C;
+    } else if (H != height || W != width || C != channels) {
+      throw std::runtime_error(path + ": frames are " + std::to_string(H) + "x" + std::to_string(W) + "x" +
+                               std::to_string(C) + ", those of " + paths[0] + " are " + std::to_string(height) +
                                "x" + std::to_string(width) + "x" + std::to_string(channels));
     }
-    files_.push_back(h5::open_read(path));
-    for (int n = 0; n < header.N; ++n) first_.push_back(first_.back() + header.T);
-    first_sequence_.push_back(first_sequence_.back() + header.N);
+    files_.push_back(f);
+    for (int n = 0; n < N; ++n) first_.push_back(first_.back() + T);
+    first_sequence_.push_back(first_sequence_.back() + N);
   }
 }
 

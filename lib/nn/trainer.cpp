@@ -151,13 +151,12 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
     double sse = 0;
     for (const std::vector<long>& w : held_windows) {
       window.load(w);
-      long n = 0;
-      for (long f : held) n += window.holds(src.sequence_of(f));
-      xh.resize(size_t(n) * fs);
-      n = 0;
+      std::vector<long> here;  // the held-out frames in this window, in the split's order
       for (long f : held)
-        if (window.holds(src.sequence_of(f))) frames_to_float(window.frame(f), fs, xh.data() + size_t(n++) * fs);
-      sse += runner.squared_error(params, xh.data(), n);
+        if (window.holds(src.sequence_of(f))) here.push_back(f);
+      xh.resize(here.size() * fs);
+      for (size_t i = 0; i < here.size(); ++i) frames_to_float(window.frame(here[i]), fs, xh.data() + i * fs);
+      sse += runner.squared_error(params, xh.data(), long(here.size()));
     }
     return sse;
   };
