@@ -11,7 +11,6 @@
 
 #include "commands.hpp"
 #include "options.hpp"
-#include "core/paths.hpp"
 #include "core/dataset.hpp"
 #include "mtrnn/results_io.hpp"
 #include "nn/codec.hpp"
@@ -111,10 +110,12 @@ void run(const GenerateOptions& o) {
     }
   }
   mtrnn::Generated g = mtrnn::generate_unscaled(ck, cs0, io0, T, names);
-  std::string cae = o.cae.empty() ? resolve_recorded_path(ck.cae, o.model) : o.cae;
-  if (o.cae.empty() && cae.empty() && !ck.cae.empty())  // say so rather than quietly write no frames
-    std::fprintf(stderr, "cslens generate: no frames decoded: the CAE %s that %s records is not found (nor beside it); "
-                 "give --cae FILE\n", ck.cae.c_str(), o.model.c_str());
+  std::string cae = o.cae.empty() ? ck.cae : o.cae;  // the model's CAE, found from the model's folder
+  if (o.cae.empty() && !cae.empty() && !std::filesystem::is_regular_file(cae)) {  // say so, not quietly no frames
+    std::fprintf(stderr, "cslens generate: no frames decoded: the CAE %s that %s records is not found; give --cae FILE\n",
+                 cae.c_str(), o.model.c_str());
+    cae.clear();
+  }
   if (cae == "none") cae.clear();
   if (!cae.empty()) decode_frames(cae, conv_algorithm(o.conv), g);
   mtrnn::write_generated(o.out, g, o.model, cae);

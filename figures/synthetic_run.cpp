@@ -127,8 +127,8 @@ void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
     r.restart_cs0 = gen.cs0;
     r.best_restart.assign(E, 0);
     mtrnn::RecognitionRun run;
-    run.model = "model.h5";
-    run.eval = "eval_features.h5";
+    run.model = dir + "/model.h5";
+    run.eval = dir + "/eval_features.h5";
     mtrnn::write_recognized(dir + "/recognized.h5", eval.experiment_name, eval.experiment_sequence, r, gen,
                             gen.io0.cast<float>(), run);
   }
@@ -138,7 +138,7 @@ void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
       gen.frames.insert(gen.frames.end(), p, p + eval.frame_size() * T);
     }
     for (size_t i = 0; i < gen.frames.size(); i += 7) gen.frames[i] = uint8_t(std::min(255, gen.frames[i] + 25));  // not a copy
-    mtrnn::write_generated(dir + "/generated.h5", gen, "model.h5", "cae.h5");
+    mtrnn::write_generated(dir + "/generated.h5", gen, dir + "/model.h5", dir + "/cae.h5");
   }
 }
 

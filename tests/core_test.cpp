@@ -208,13 +208,26 @@ TEST(Dataset, ValidateNamesField) {
   EXPECT_FALSE(fs::exists(tmp("bad.h5")));
 }
 
-TEST(Paths, RecordedSourceIsFoundBesideTheRecorder) {
+TEST(Paths, SourcesAreRecordedRelativeToTheRecordersFolder) {
+  EXPECT_EQ(recorded_path("runs/a/cae.h5", "runs/a/model.h5"), "cae.h5");
+  EXPECT_EQ(recorded_path("runs/a/x/../play.h5", "runs/a/sub/../cae.h5"), "play.h5");
+  EXPECT_EQ(recorded_path("runs/a/w.h5 + runs/a/p.h5", "runs/a/cae.h5"), "w.h5 + p.h5");
+  EXPECT_EQ(recorded_path("/data/world.h5", "runs/a/model.h5"), "/data/world.h5");  // outside: absolute
+  EXPECT_EQ(recorded_path("runs/b/cae.h5", "runs/a/model.h5"), (fs::current_path() / "runs/b/cae.h5").string());
+  EXPECT_EQ(recorded_path("", "runs/a/model.h5"), "");
+}
+
+TEST(Paths, RecordedSourceIsFoundFromTheRecordersFolder) {
   const std::string dir = tmp("moved_run");
   fs::create_directories(dir);
   std::ofstream(dir + "/cae.h5") << "x";
+  EXPECT_EQ(resolve_recorded_path("cae.h5", dir + "/model.h5"), dir + "/cae.h5");
+  EXPECT_EQ(resolve_recorded_path(recorded_path(dir + "/cae.h5", dir + "/model.h5"), dir + "/model.h5"), dir + "/cae.h5");
+  // Files of older versions recorded paths from the writer's working directory.
   EXPECT_EQ(resolve_recorded_path("runs/old/cae.h5", dir + "/model.h5"), dir + "/cae.h5");
   EXPECT_EQ(resolve_recorded_path(dir + "/cae.h5", "/elsewhere/model.h5"), dir + "/cae.h5");
-  EXPECT_EQ(resolve_recorded_path("runs/old/none.h5", dir + "/model.h5"), "");
+  EXPECT_EQ(resolve_recorded_path("none.h5", dir + "/model.h5"), dir + "/none.h5");  // where it should be
+  EXPECT_EQ(resolve_recorded_path("cae.h5 + none.h5", dir + "/model.h5"), dir + "/cae.h5 + " + dir + "/none.h5");
   EXPECT_EQ(resolve_recorded_path("", dir + "/model.h5"), "");
 }
 

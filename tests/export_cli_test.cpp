@@ -93,19 +93,39 @@ TEST_F(Export, MovedRunDirectoryStillWorks) {
   // The notebook written in the original folder runs in the copy: its paths are relative.
   Result r = sh(check() + " notebook " + moved + "/report.ipynb " + cli() + " " + moved);
   EXPECT_EQ(r.code, 0) << r.out;
-  // model.h5 records its CAE as a path of the machine that wrote it: generate finds it beside.
-  ASSERT_EQ(sh(std::string(CSLENS_PYTHON) + " -c \"import h5py; f = h5py.File('" + moved +
-               "/model.h5', 'r+'); f.attrs['cae'] = 'elsewhere/gone/cae.h5'\"").code, 0);
+  // Every source a file records is a path relative to the file's own folder, present in the copy.
+  const std::string py = std::string(CSLENS_PYTHON) + " -c \"import h5py, glob, os, sys\n"
+      "bad = []\n"
+      "for p in sorted(glob.glob('" + moved + "/*.h5')):\n"
+      "  f = h5py.File(p, 'r')\n"
+      "  for obj in (f, f.get('training')):\n"
+      "    for a in ('cae', 'features', 'dataset', 'model', 'eval', 'source'):\n"
+      "      v = obj.attrs.get(a) if obj is not None else None\n"
+      "      if isinstance(v, bytes): v = v.decode()\n"
+      "      if not isinstance(v, str) or not v: continue\n"
+      "      for part in v.split(' + '):\n"
+      "        if os.path.isabs(part) or not os.path.isfile(os.path.join(os.path.dirname(p), part)): bad.append((p, a, part))\n"
+      "print(bad); sys.exit(1 if bad else 0)\"";
+  r = sh(py);
+  EXPECT_EQ(r.code, 0) << r.out;
   const std::string gen = cli() + " generate --model " + moved + "/model.h5 --recognized " + moved +
                           "/recognized.h5 --out " + moved + "/generated_again.h5";
+  const std::string has_frames = std::string(CSLENS_PYTHON) + " -c \"import h5py, sys; sys.exit(0 if 'frames' in h5py.File('" +
+                                 moved + "/generated_again.h5', 'r') else 1)\"";
+  r = sh(gen);  // generate finds the model's CAE from the model's folder
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(sh(has_frames).code, 0) << "no frames decoded in the moved run";
+  // A model.h5 of an older version records its CAE as a path from the working directory of the
+  // command that wrote it: generate finds it beside.
+  ASSERT_EQ(sh(std::string(CSLENS_PYTHON) + " -c \"import h5py; f = h5py.File('" + moved +
+               "/model.h5', 'r+'); f.attrs['cae'] = 'elsewhere/gone/cae.h5'\"").code, 0);
   r = sh(gen);
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(sh(std::string(CSLENS_PYTHON) + " -c \"import h5py, sys; sys.exit(0 if 'frames' in h5py.File('" + moved +
-               "/generated_again.h5', 'r') else 1)\"").code, 0) << "no frames decoded in the moved run";
+  EXPECT_EQ(sh(has_frames).code, 0) << "no frames decoded from an older model.h5";
   fs::remove(moved + "/cae.h5");  // and when it is nowhere, generate says so
   r = sh(gen);
   EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("no frames decoded: the CAE elsewhere/gone/cae.h5"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("no frames decoded: the CAE " + moved + "/elsewhere/gone/cae.h5"), std::string::npos) << r.out;
   fs::remove_all(moved);
 }
 

@@ -10,6 +10,7 @@
 
 #include "core/h5.hpp"
 #include "mtrnn/checkpoint.hpp"
+#include "mtrnn/results_io.hpp"
 #include "nn/checkpoint.hpp"
 #include "mtrnn_test_util.hpp"
 
@@ -149,7 +150,8 @@ TEST(MtrnnCli, GenerateDecodesFramesWithTheCae) {
   ASSERT_EQ(g.code, 0) << g.out;
   H5::H5File f = cslens::h5::open_read(tmp("cli_frames.h5"));
   EXPECT_EQ(cslens::h5::shape_of(f, "frames"), (cslens::h5::Shape{2, 24, 48, 64, 3}));
-  EXPECT_EQ(cslens::h5::attr_string(f, "cae"), tmp("cli_cae.h5"));
+  EXPECT_EQ(cslens::h5::attr_string(f, "cae"), "cli_cae.h5");  // relative to generated.h5's folder
+  EXPECT_EQ(cslens::mtrnn::read_generated(tmp("cli_frames.h5")).cae, tmp("cli_cae.h5"));  // found from there
   // A CAE with another code size is refused with both sizes named.
   cae.config.features = 5;
   cae.params = nn::Cae<float>(cae.config).init_params(5);

@@ -170,7 +170,7 @@ TEST(MtrnnCheckpoint, RoundTrip) {
   EXPECT_EQ(ck.arch.n_image, data.F);
   EXPECT_EQ(ck.labels.name, data.labels.name);
   EXPECT_EQ(ck.norm.joints_max, data.norm.joints_max);
-  EXPECT_EQ(ck.cae, "cae.h5");
+  EXPECT_EQ(ck.cae, tmp("cae.h5"));  // the features file's "cae.h5", found from its folder
   EXPECT_EQ(ck.io0.cast<float>(), data.io_frame(0));
   EXPECT_EQ(ck.loss_log.size(), 8u);  // iterations 0, 2, 4, 6
   EXPECT_EQ(ck.cs0(), tr.cs0());

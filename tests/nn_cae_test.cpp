@@ -286,7 +286,7 @@ TEST(Checkpoint, RoundTripKeepsEverything) {
   const CaeConfig c = tiny_config();
   auto d = nntest::synthetic_dataset(1, 6, c.height, c.width);
   CaeCheckpoint ck = fresh(c, 9, 2, 2e-3);
-  ck.dataset = "synthetic.h5";
+  ck.dataset = tmp("synthetic.h5");
   ck.object_weight = 3;
   train_cae(ck, d.images.data(), 6, 2, 1);
   save_checkpoint(tmp("rt.h5"), ck);
@@ -300,7 +300,7 @@ TEST(Checkpoint, RoundTripKeepsEverything) {
   EXPECT_EQ(b.seed, 9u);
   EXPECT_EQ(b.lr, 2e-3);
   EXPECT_EQ(b.object_weight, 3);
-  EXPECT_EQ(b.dataset, "synthetic.h5");
+  EXPECT_EQ(b.dataset, tmp("synthetic.h5"));  // recorded relative to rt.h5, found from there
   ASSERT_EQ(b.history.size(), 2u);
   EXPECT_EQ(b.history[1].train_loss, ck.history[1].train_loss);
   // the weights sit where the README says, row-major [Cout, k, k, Cin]

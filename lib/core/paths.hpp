@@ -1,13 +1,21 @@
-// Paths that files record of their sources (model.h5's `cae`, `features`, ...) are relative to the
-// working directory of the command that wrote them. After a run folder is moved or shared they no
-// longer resolve as written; the source is then looked for beside the file that recorded it.
+// The paths that files record of their sources (model.h5's `cae`, `features`, `dataset`, ...).
+//
+// A file records each source relative to its own folder, so that a run directory keeps working
+// after it is moved or shared; a source outside that folder's tree is recorded by its absolute
+// path. The structs of the formats hold paths usable from the working directory: writers call
+// recorded_path, readers resolve_recorded_path. A value with several sources joins them with " + ".
 #pragma once
 #include <string>
 
 namespace cslens {
 
-// `recorded` when it names an existing file; else the file of the same name in the folder of
-// `recorder` (the file holding the record) when that exists; else "".
+// What a file written to `recorder` records of `source` (a path from the working directory).
+std::string recorded_path(const std::string& source, const std::string& recorder);
+
+// The path from the working directory of what `recorder` records as `recorded`. Looked for, in
+// order: relative to the recorder's folder (how files record their sources); as written, from the
+// working directory (files of versions before 2026-12-17); a file of the same name beside the
+// recorder. When none exists, the first: the place the file should be. "" stays "".
 std::string resolve_recorded_path(const std::string& recorded, const std::string& recorder);
 
 }  // namespace cslens

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/h5.hpp"
+#include "core/paths.hpp"
 
 namespace cslens::mtrnn {
 namespace {
@@ -61,9 +62,9 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck) {
     h5::set_attr(f, "steps", ck.T);
     h5::set_attr(f, "iteration", int64_t(ck.iteration));
     h5::set_attr(f, "loss", ck.loss);
-    h5::set_attr(f, "features", ck.features);
-    h5::set_attr(f, "cae", ck.cae);
-    h5::set_attr(f, "dataset", ck.dataset);
+    h5::set_attr(f, "features", recorded_path(ck.features, path));
+    h5::set_attr(f, "cae", recorded_path(ck.cae, path));
+    h5::set_attr(f, "dataset", recorded_path(ck.dataset, path));
     h5::set_attr(f, "scalar", "float32");
     const TrainConfig& t = ck.train;
     h5::set_attr(f, "optimizer", to_string(t.optimizer));
@@ -164,9 +165,9 @@ Checkpoint load_checkpoint(const std::string& path) {
                                std::to_string(a.n_image) + " image nodes");
     ck.iteration = long(h5::attr_int(f, "iteration"));
     ck.loss = h5::attr_double(f, "loss");
-    ck.features = h5::attr_string(f, "features");
-    ck.cae = h5::attr_string(f, "cae");
-    ck.dataset = h5::attr_string(f, "dataset");
+    ck.features = resolve_recorded_path(h5::attr_string(f, "features"), path);
+    ck.cae = resolve_recorded_path(h5::attr_string(f, "cae"), path);
+    ck.dataset = resolve_recorded_path(h5::attr_string(f, "dataset"), path);
     TrainConfig& t = ck.train;
     t.optimizer = optimizer_from_string(h5::attr_string(f, "optimizer"));
     t.lr = h5::attr_double(f, "lr");

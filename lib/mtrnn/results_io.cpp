@@ -2,6 +2,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/h5.hpp"
+#include "core/paths.hpp"
 #include "mtrnn/session.hpp"
 
 #include <cmath>
@@ -60,8 +61,8 @@ void write_generated(const std::string& path, const Generated& g, const std::str
     h5::write<float>(f, "joints", g.joints.data(), {B, T, hsize_t(g.D)});
     if (!g.frames.empty())
       h5::write<uint8_t>(f, "frames", g.frames.data(), {B, T, hsize_t(g.H), hsize_t(g.W), 3}, 1);
-    h5::set_attr(f, "model", model);
-    h5::set_attr(f, "cae", cae);
+    h5::set_attr(f, "model", recorded_path(model, path));
+    h5::set_attr(f, "cae", recorded_path(cae, path));
     h5::set_attr(f, "steps", int64_t(g.T));
     h5::close(f, af.target_path());  // surfaces write errors before the rename
   }
@@ -132,8 +133,8 @@ void write_recognized(const std::string& path, const std::vector<std::string>& n
     h5::write<double>(f, "generated/io", g.io.data(), {E, hsize_t(g.T), hsize_t(io0.cols())});
     h5::write<float>(f, "generated/features", g.features.data(), {E, hsize_t(g.T), hsize_t(g.F)});
     h5::write<float>(f, "generated/joints", g.joints.data(), {E, hsize_t(g.T), hsize_t(g.D)});
-    h5::set_attr(f, "model", run.model);
-    h5::set_attr(f, "eval", run.eval);
+    h5::set_attr(f, "model", recorded_path(run.model, path));
+    h5::set_attr(f, "eval", recorded_path(run.eval, path));
     h5::set_attr(f, "iterations", int64_t(run.iterations));
     h5::set_attr(f, "lr", run.lr);
     h5::set_attr(f, "lr_end", run.lr_end);
@@ -191,8 +192,8 @@ GeneratedFile read_generated(const std::string& path) {
                                ", " + std::to_string(g.T) + ", H, W, 3]");
     g.H = int(s[2]), g.W = int(s[3]);
   }
-  out.model = h5::has_attr(f, "model") ? h5::attr_string(f, "model") : "";
-  out.cae = h5::has_attr(f, "cae") ? h5::attr_string(f, "cae") : "";
+  out.model = h5::has_attr(f, "model") ? resolve_recorded_path(h5::attr_string(f, "model"), path) : "";
+  out.cae = h5::has_attr(f, "cae") ? resolve_recorded_path(h5::attr_string(f, "cae"), path) : "";
   return out;
 }
 

@@ -48,7 +48,7 @@ void write_generated(const std::string& path, const Generated& g, const std::str
 // and the field or shape that is wrong (format and version, row counts, finiteness).
 struct GeneratedFile {
   Generated g;
-  std::string model, cae;  // as recorded
+  std::string model, cae;  // the sources it records, as paths from here (core/paths.hpp)
 };
 GeneratedFile read_generated(const std::string& path);
 

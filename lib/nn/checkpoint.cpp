@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/h5.hpp"
+#include "core/paths.hpp"
 
 namespace cslens::nn {
 
@@ -19,7 +20,7 @@ std::string layer_list(const Cae<float>& m) {
   return s;
 }
 
-void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck) {
+void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck, const std::string& path) {
   const CaeConfig& c = ck.config;
   Cae<float> model(c);
   if (long(ck.params.size()) != model.num_params())
@@ -76,7 +77,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck) {
   h5::set_attr(t, "parts", int64_t(ck.parts));
   h5::set_attr(t, "buffer_frames", int64_t(ck.buffer_frames));
   h5::set_attr(t, "frames", int64_t(ck.frames));
-  h5::set_attr(t, "dataset", ck.dataset);
+  h5::set_attr(t, "dataset", recorded_path(ck.dataset, path));
   h5::set_attr(t, "epochs_done", ck.epochs_done());
   h5::set_attr(t, "adam_step", int64_t(ck.adam_step));
   const hsize_t P = ck.params.size();
@@ -102,7 +103,7 @@ void save_checkpoint(const std::string& path, const CaeCheckpoint& ck) {
   AtomicFile out(path);
   try {
     H5::H5File f = h5::create(out.temp_path());
-    write_checkpoint(f, ck);
+    write_checkpoint(f, ck, path);
     h5::close(f, out.target_path());  // surfaces write errors before the rename
   } catch (const H5::Exception& e) {
     throw std::runtime_error("cannot write CAE checkpoint " + path + ": " + e.getDetailMsg());
@@ -164,7 +165,7 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     ck.buffer_frames = h5::has_attr(t, "buffer_frames") ? long(h5::attr_int(t, "buffer_frames")) : std::max(ck.frames, 65536L);
     if (ck.buffer_frames < 1)
       throw std::runtime_error(path + ": /training attribute buffer_frames " + std::to_string(ck.buffer_frames) + " is below 1");
-    ck.dataset = h5::attr_string(t, "dataset");
+    ck.dataset = resolve_recorded_path(h5::attr_string(t, "dataset"), path);
     ck.adam_step = long(h5::attr_int(t, "adam_step"));
     if (h5::exists(t, "adam_m")) {
       const h5::Shape P{hsize_t(model.num_params())};

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/h5.hpp"
+#include "core/paths.hpp"
 
 namespace cslens::nn {
 
@@ -54,8 +55,8 @@ void write_features(const std::string& path, const FeaturesFile& ff) {
     h5::set_attr(f, "feature_range_hi", ff.feature_range.hi);
     h5::set_attr(f, "joint_range_lo", ff.joint_range.lo);
     h5::set_attr(f, "joint_range_hi", ff.joint_range.hi);
-    h5::set_attr(f, "cae", ff.cae);
-    h5::set_attr(f, "dataset", ff.dataset);
+    h5::set_attr(f, "cae", recorded_path(ff.cae, path));
+    h5::set_attr(f, "dataset", recorded_path(ff.dataset, path));
     h5::write(f, "features", ff.features.data(), S{N, T, F});
     h5::write(f, "joints", ff.joints.data(), S{N, T, D});
     h5::write(f, "bounds/features_min", ff.bounds.features_min.data(), S{F});
@@ -119,8 +120,8 @@ FeaturesFile read_features(const std::string& path) {
       ff.feature_range = {h5::attr_double(f, "feature_range_lo"), h5::attr_double(f, "feature_range_hi")};
       ff.joint_range = {h5::attr_double(f, "joint_range_lo"), h5::attr_double(f, "joint_range_hi")};
     }
-    if (h5::has_attr(f, "cae")) ff.cae = h5::attr_string(f, "cae");
-    if (h5::has_attr(f, "dataset")) ff.dataset = h5::attr_string(f, "dataset");
+    if (h5::has_attr(f, "cae")) ff.cae = resolve_recorded_path(h5::attr_string(f, "cae"), path);
+    if (h5::has_attr(f, "dataset")) ff.dataset = resolve_recorded_path(h5::attr_string(f, "dataset"), path);
     if (h5::exists(f, "labels/name")) ff.labels = read_labels(f);
     if (h5::exists(f, "experiments/name")) {
       ff.experiment_name = h5::read_strings(f, "experiments/name");
