@@ -6,9 +6,6 @@
 #define EIGEN_DEFAULT_DENSE_INDEX_TYPE long long
 #include <Eigen/Core>
 #include <algorithm>
-#include <cstdint>
-#include <memory>
-#include <vector>
 
 namespace cslens::nn {
 
@@ -16,43 +13,17 @@ namespace {
 
 using I = Eigen::Index;  // long long here: see above
 
-// Eigen's blocking with packing buffers we own (so Eigen allocates nothing itself). The buffers
-// are per thread and only grow: allocating, zeroing and faulting in megabytes on every product
-// cost more than the packing itself.
-template <class Scalar>
-class Blocking : public Eigen::internal::level3_blocking<Scalar, Scalar> {
- public:
-  Blocking(I kc, I mc, I nc) {
-    this->m_kc = kc;
-    this->m_mc = mc;
-    this->m_nc = nc;
-    const size_t a = size_t(kc * mc), b = size_t(kc * nc), pad = 64 / sizeof(Scalar);
-    thread_local std::unique_ptr<Scalar[]> buffer;  // uninitialised: packing overwrites it
-    thread_local size_t capacity = 0;
-    if (capacity < a + b + 2 * pad) {
-      capacity = a + b + 2 * pad;
-      buffer.reset(new Scalar[capacity]);
-    }
-    Scalar* base = align(buffer.get());
-    this->m_blockA = base;
-    this->m_blockB = align(base + a);
-  }
-
- private:
-  static Scalar* align(Scalar* p) {  // round up to 64 bytes, as Eigen's packed loads expect
-    return reinterpret_cast<Scalar*>((reinterpret_cast<std::uintptr_t>(p) + 63) & ~std::uintptr_t(63));
-  }
-};
-
+// C += op(A) op(B) through Eigen's public product on maps of the caller's arrays. Measured against
+// Eigen's internal GEMM entry point with packing buffers of our own (bench/RESULTS.md, "GEMM through
+// Eigen's public interface"): the same speed, so only public interfaces are used.
 template <class Scalar, int LhsOrder, int RhsOrder>
 void run(I M, I N, I K, const Scalar* A, I lda, const Scalar* B, I ldb, Scalar* C, I ldc) {
-  I kc = K, mc = M, nc = N;
-  Eigen::internal::computeProductBlockingSizes<Scalar, Scalar, 1, I>(kc, mc, nc, 1);
-  Blocking<Scalar> blocking(kc, mc, nc);
-  // C += 1 * op(A) op(B)
-  Eigen::internal::general_matrix_matrix_product<I, Scalar, LhsOrder, false, Scalar, RhsOrder, false, Eigen::ColMajor,
-                                                 1>::run(M, N, K, A, lda, B, ldb, C, 1, ldc, Scalar(1), blocking,
-                                                         nullptr);
+  using Stride = Eigen::OuterStride<>;
+  using Mat = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor>;
+  using Lhs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, LhsOrder>;
+  using Rhs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, RhsOrder>;
+  Eigen::Map<Mat, 0, Stride>(C, M, N, Stride(ldc)).noalias() +=
+      Eigen::Map<const Lhs, 0, Stride>(A, M, K, Stride(lda)) * Eigen::Map<const Rhs, 0, Stride>(B, K, N, Stride(ldb));
 }
 
 }  // namespace

@@ -6,10 +6,10 @@
 // (M x K, Op::N) or the transpose of a stored K x M matrix (Op::T); op(B) is K x N likewise.
 //
 // gemm.cpp may be compiled for the build machine's CPU (CSLENS_NN_NATIVE). It runs Eigen's GEMM
-// (blocking, packing, micro-kernel) through its internal entry point, with Eigen's index type set
-// to `long long` in that file alone, so every Eigen symbol it instantiates is its own and never
-// merges with the SSE2 build of the same template elsewhere; it allocates only std::vectors, and
-// this header includes no Eigen, so no Eigen object crosses between the two configurations.
+// (blocking, packing, micro-kernel) through Eigen's public product on maps of the arrays, with
+// Eigen's index type set to `long long` in that file alone, so every Eigen symbol it instantiates is
+// its own and never merges with the SSE2 build of the same template elsewhere; this header includes
+// no Eigen, so no Eigen object crosses between the two configurations.
 #pragma once
 
 namespace cslens::nn {

@@ -69,6 +69,7 @@ class Window {
     loaded_ = seqs;
   }
   bool holds(long s) const { return row_[size_t(s)] >= 0; }
+  const FrameSource& source() const { return src_; }
   const uint8_t* frame(long f) const {
     const long s = src_.sequence_of(f);
     return bytes_.data() + size_t(row_[size_t(s)] + f - src_.first_frame(s)) * size_t(src_.frame_size());
@@ -107,8 +108,9 @@ TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epoc
   return train_cae(ck, FramesInMemory(frames, M, c.height, c.width, c.channels, std::max(1L, M)), epochs, threads, hooks);
 }
 
-TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int threads, const TrainHooks& hooks) {
-  Cae<float> model(ck.config);
+namespace {
+
+void check_training_inputs(const CaeCheckpoint& ck, const Cae<float>& model, const FrameSource& src) {
   const long fs = model.frame_size(), M = src.frames();
   if (src.frame_size() != fs)
     throw std::invalid_argument("train_cae: frames of " + std::to_string(src.frame_size()) + " values, the CAE takes " +
@@ -121,22 +123,110 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   if (ck.frames != 0 && ck.frames != M)
     throw std::invalid_argument("the checkpoint was trained on " + std::to_string(ck.frames) +
                                 " frames, this dataset has " + std::to_string(M));
+  if (ck.parts < 1) throw std::invalid_argument("train_cae: parts must be at least 1, got " + std::to_string(ck.parts));
+  if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
+    throw std::invalid_argument("train_cae: epoch fraction " + std::to_string(ck.epoch_fraction) + " is outside (0, 1]");
+}
+
+// Adam continued from the checkpoint's state, if it holds one.
+void restore_adam(const CaeCheckpoint& ck, long P, Adam<float>& adam) {
+  if (ck.adam_m.empty()) return;
+  if (long(ck.adam_m.size()) != P || long(ck.adam_v.size()) != P)
+    throw std::invalid_argument("train_cae: Adam state size differs from the parameter count");
+  adam.state.m = Eigen::Map<const Eigen::VectorXf>(ck.adam_m.data(), P);
+  adam.state.v = Eigen::Map<const Eigen::VectorXf>(ck.adam_v.data(), P);
+  adam.state.t = ck.adam_step;
+}
+
+// An epoch's plan: its windows and, in each, its training frames in the split's order, shuffled,
+// the first ceil(fraction * count) kept.
+struct EpochPlan {
+  std::vector<std::vector<long>> windows;  // sequences of each window, in loading order
+  std::vector<std::vector<long>> order;    // training frames of each window, in training order
+  long batches = 0;
+};
+
+EpochPlan plan_epoch(const CaeCheckpoint& ck, const FrameSource& src, const std::vector<long>& train, int e) {
+  EpochPlan plan;
+  plan.windows = windows_of(src, ck.buffer_frames, ck.seed + 2000003ull * uint64_t(e + 1));
+  std::vector<int> window_of(size_t(src.sequences()));  // (S)
+  for (size_t w = 0; w < plan.windows.size(); ++w)
+    for (long s : plan.windows[w]) window_of[size_t(s)] = int(w);
+  plan.order.resize(plan.windows.size());
+  for (long f : train) plan.order[size_t(window_of[size_t(src.sequence_of(f))])].push_back(f);
+  for (size_t w = 0; w < plan.order.size(); ++w) {
+    std::vector<long>& o = plan.order[w];
+    shuffle(o, ck.seed + 1000003ull * uint64_t(e + 1) + 0x9E3779B97F4A7C15ull * w);
+    const long n = long(o.size());
+    o.resize(size_t(n == 0 ? 0 : std::min<long>(n, std::max<long>(1, long(std::ceil(ck.epoch_fraction * double(n)))))));
+    plan.batches += (long(o.size()) + ck.batch - 1) / ck.batch;
+  }
+  return plan;
+}
+
+// Frame `f`, the j-th of epoch e, as the network's input x (fs values) with its hue augmentation
+// and, when weighted, its object weights.
+void prepare_frame(const CaeCheckpoint& ck, const uint8_t* frame, long fs, int e, uint64_t j, float* x, float* weight) {
+  frames_to_float(frame, fs, x);
+  if (ck.augment_hue > 0 && ck.config.channels == 3) {
+    std::mt19937_64 rng(ck.seed ^ (uint64_t(e) << 32) ^ j);
+    const double u = double(rng() >> 11) * 0x1.0p-53, angle = double(rng() >> 11) * 0x1.0p-53;
+    if (u < ck.augment_hue) rotate_hue(x, fs / 3, 2 * M_PI * angle);
+  }
+  if (weight) object_weights(x, fs / 3, ck.object_weight, weight);
+}
+
+// The held-out frames' squared error, window by window in file order (one window: all of them).
+double held_out_sse(CaeRunner<float>& runner, Window& window, const std::vector<std::vector<long>>& windows,
+                    const std::vector<long>& held, const float* params) {
+  const FrameSource& src = window.source();
+  const long fs = src.frame_size();
+  double sse = 0;
+  std::vector<float> x;  // (held in a window, H, W, C)
+  for (const std::vector<long>& w : windows) {
+    window.load(w);
+    std::vector<long> here;  // the held-out frames in this window, in the split's order
+    for (long f : held)
+      if (window.holds(src.sequence_of(f))) here.push_back(f);
+    x.resize(here.size() * fs);
+    for (size_t i = 0; i < here.size(); ++i) frames_to_float(window.frame(here[i]), fs, x.data() + i * fs);
+    sse += runner.squared_error(params, x.data(), long(here.size()));
+  }
+  return sse;
+}
+
+// The finished epoch into the checkpoint: parameters, the whole optimiser state, the record.
+void commit_epoch(CaeCheckpoint& ck, std::vector<float> params, Adam<float>& adam, const EpochRecord& rec) {
+  const long P = long(params.size());
+  ranks::all_gather_slices(adam.state.m.data(), P);
+  ranks::all_gather_slices(adam.state.v.data(), P);
+  ck.params = std::move(params);
+  ck.adam_m.assign(adam.state.m.data(), adam.state.m.data() + P);
+  ck.adam_v.assign(adam.state.v.data(), adam.state.v.data() + P);
+  ck.adam_step = adam.state.t;
+  ck.history.push_back(rec);
+}
+
+std::string stopped_at(const CaeCheckpoint& ck) {
+  return "; training stopped at the last finished epoch (" + std::to_string(ck.epochs_done()) +
+         "); a lower learning rate may help";
+}
+
+}  // namespace
+
+TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int threads, const TrainHooks& hooks) {
+  Cae<float> model(ck.config);
+  check_training_inputs(ck, model, src);
+  const long fs = model.frame_size(), M = src.frames();
   ck.frames = M;
   std::vector<long> train, held;
   split_frames(M, ck.holdout, ck.seed, train, held);
   if (train.empty()) throw std::invalid_argument("no training frames left after the held-out split");
 
-  if (ck.parts < 1) throw std::invalid_argument("train_cae: parts must be at least 1, got " + std::to_string(ck.parts));
   CaeRunner<float> runner(model, threads, ck.parts, /*over_ranks=*/true);  // the same model for any threads or ranks
   Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp); lr set per epoch
   const long P = model.num_params();
-  if (!ck.adam_m.empty()) {
-    if (long(ck.adam_m.size()) != P || long(ck.adam_v.size()) != P)
-      throw std::invalid_argument("train_cae: Adam state size differs from the parameter count");
-    adam.state.m = Eigen::Map<const Eigen::VectorXf>(ck.adam_m.data(), P);
-    adam.state.v = Eigen::Map<const Eigen::VectorXf>(ck.adam_v.data(), P);
-    adam.state.t = ck.adam_step;
-  }
+  restore_adam(ck, P, adam);
   std::vector<float> grad(static_cast<size_t>(P));                           // (P)
   const ranks::Span slice = ranks::my_share(P);                  // the parameters this process updates
   const ranks::Span my_parts = ranks::my_share(ck.parts);        // the parts of each minibatch it computes
@@ -145,65 +235,27 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   std::vector<float> weight(weighted ? x.size() : 0);             // (B, H, W, C)
   Window window(src);
   const std::vector<std::vector<long>> held_windows = windows_of(src, ck.buffer_frames, 0);
-  std::vector<float> xh;                                          // (held in a window, H, W, C)
-  // The held-out frames' squared error, window by window in file order (one window: all of them).
-  auto held_out_sse = [&](const float* params) {
-    double sse = 0;
-    for (const std::vector<long>& w : held_windows) {
-      window.load(w);
-      std::vector<long> here;  // the held-out frames in this window, in the split's order
-      for (long f : held)
-        if (window.holds(src.sequence_of(f))) here.push_back(f);
-      xh.resize(here.size() * fs);
-      for (size_t i = 0; i < here.size(); ++i) frames_to_float(window.frame(here[i]), fs, xh.data() + i * fs);
-      sse += runner.squared_error(params, xh.data(), long(here.size()));
-    }
-    return sse;
-  };
 
   TrainResult result;
-  if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
-    throw std::invalid_argument("train_cae: epoch fraction " + std::to_string(ck.epoch_fraction) + " is outside (0, 1]");
-  std::vector<int> window_of(size_t(src.sequences()));  // (S)
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
     adam.lr = learning_rate(ck, e);
-    // The epoch's windows and, in each, its training frames in the split's order, shuffled, the
-    // first ceil(fraction * count) kept.
-    const std::vector<std::vector<long>> wins = windows_of(src, ck.buffer_frames, ck.seed + 2000003ull * uint64_t(e + 1));
-    for (size_t w = 0; w < wins.size(); ++w)
-      for (long s : wins[w]) window_of[size_t(s)] = int(w);
-    std::vector<std::vector<long>> order(wins.size());
-    for (long f : train) order[size_t(window_of[size_t(src.sequence_of(f))])].push_back(f);
-    long nb = 0;
-    for (size_t w = 0; w < order.size(); ++w) {
-      shuffle(order[w], ck.seed + 1000003ull * uint64_t(e + 1) + 0x9E3779B97F4A7C15ull * w);
-      const long n = long(order[w].size());
-      order[w].resize(size_t(n == 0 ? 0 : std::min<long>(n, std::max<long>(1, long(std::ceil(ck.epoch_fraction * double(n)))))));
-      nb += (long(order[w].size()) + ck.batch - 1) / ck.batch;
-    }
+    const EpochPlan plan = plan_epoch(ck, src, train, e);
     std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state
     Eigen::Map<Eigen::VectorXf> p(params.data(), P);
     Eigen::Map<const Eigen::VectorXf> g(grad.data(), P);
     double sse = 0;
     long seen = 0, done = 0;
-    for (size_t w = 0; w < wins.size(); ++w) {
-      window.load(wins[w]);
-      const std::vector<long>& ow = order[w];
+    for (size_t w = 0; w < plan.windows.size(); ++w) {
+      window.load(plan.windows[w]);
+      const std::vector<long>& ow = plan.order[w];
       for (long b0 = 0; b0 < long(ow.size()); b0 += ck.batch) {
         const long B = std::min<long>(ck.batch, long(ow.size()) - b0);
         // The frames of this process's parts only (all of them in one process): each rank prepares
         // the images it computes; a frame's augmentation depends on its place j in the epoch alone.
-        for (long i = B * my_parts.begin / ck.parts; i < B * my_parts.end / ck.parts; ++i) {
-          const uint64_t j = uint64_t(seen + i);
-          frames_to_float(window.frame(ow[size_t(b0 + i)]), fs, x.data() + i * fs);
-          if (ck.augment_hue > 0 && ck.config.channels == 3) {
-            std::mt19937_64 rng(ck.seed ^ (uint64_t(e) << 32) ^ j);
-            const double u = double(rng() >> 11) * 0x1.0p-53, angle = double(rng() >> 11) * 0x1.0p-53;
-            if (u < ck.augment_hue) rotate_hue(x.data() + i * fs, fs / 3, 2 * M_PI * angle);
-          }
-          if (weighted) object_weights(x.data() + i * fs, fs / 3, ck.object_weight, weight.data() + i * fs);
-        }
+        for (long i = B * my_parts.begin / ck.parts; i < B * my_parts.end / ck.parts; ++i)
+          prepare_frame(ck, window.frame(ow[size_t(b0 + i)]), fs, e, uint64_t(seen + i), x.data() + i * fs,
+                        weighted ? weight.data() + i * fs : nullptr);
         const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr);
         ++done;
         if (!ranks::every(std::isfinite(s) && g.segment(slice.begin, slice.size()).allFinite())) {
@@ -211,9 +263,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
           result.epoch = e + 1;
           result.batch = done;
           result.message = "the loss became " + std::string(std::isnan(s) ? "NaN" : "infinite or its gradient not finite") +
-                           " at epoch " + std::to_string(e + 1) + ", minibatch " + std::to_string(done) +
-                           "; training stopped at the last finished epoch (" + std::to_string(ck.epochs_done()) +
-                           "); a lower learning rate may help";
+                           " at epoch " + std::to_string(e + 1) + ", minibatch " + std::to_string(done) + stopped_at(ck);
           return result;
         }
         // Adam on this process's share of the parameters (all of them in one process), split over the
@@ -223,28 +273,21 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
         ranks::all_gather_slices(params.data(), P);
         sse += s;
         seen += B;
-        if (hooks.on_batch) hooks.on_batch(e + 1, done, nb, sse / double(seen * fs));
+        if (hooks.on_batch) hooks.on_batch(e + 1, done, plan.batches, sse / double(seen * fs));
       }
     }
     EpochRecord rec;
     rec.train_loss = sse / double(seen * fs);
-    rec.holdout_loss = held.empty() ? std::nan("") : held_out_sse(params.data()) / double(held.size() * fs);
+    rec.holdout_loss = held.empty() ? std::nan("") : held_out_sse(runner, window, held_windows, held, params.data()) / double(held.size() * fs);
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!std::isfinite(rec.train_loss) || !(held.empty() || std::isfinite(rec.holdout_loss))) {
       result.status = TrainStatus::NonFiniteLoss;  // e.g. the last step blew the weights up
       result.epoch = e + 1;
       result.message = "the held-out loss became " + std::to_string(rec.holdout_loss) + " after epoch " +
-                       std::to_string(e + 1) + "; training stopped at the last finished epoch (" +
-                       std::to_string(ck.epochs_done()) + "); a lower learning rate may help";
+                       std::to_string(e + 1) + stopped_at(ck);
       return result;
     }
-    ranks::all_gather_slices(adam.state.m.data(), P);  // the whole optimiser state for the checkpoint
-    ranks::all_gather_slices(adam.state.v.data(), P);
-    ck.params = params;
-    ck.adam_m.assign(adam.state.m.data(), adam.state.m.data() + P);
-    ck.adam_v.assign(adam.state.v.data(), adam.state.v.data() + P);
-    ck.adam_step = adam.state.t;
-    ck.history.push_back(rec);
+    commit_epoch(ck, std::move(params), adam, rec);
     if (hooks.on_epoch) hooks.on_epoch(ck);
   }
   result.epoch = ck.epochs_done();
