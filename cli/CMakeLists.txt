@@ -9,7 +9,6 @@ add_executable(cslens
   cmd_generate.cpp
   points_input.cpp
   cluster_run.cpp
-  scene_palette.cpp
   cmd_pca.cpp
   cmd_cluster.cpp
   cmd_score.cpp

@@ -19,7 +19,7 @@
 #include "nn/features.hpp"
 #include "nn/frames_file.hpp"
 #include "nn/quality.hpp"
-#include "scene_palette.hpp"
+#include "world/palette.hpp"
 
 namespace cslens::cli {
 namespace {
@@ -45,7 +45,7 @@ nlohmann::json measure(const Dataset& d, const std::vector<uint8_t>& rec, const 
     j["objects"] = nlohmann::json::object();  // no colours to find objects by
     return j;
   }
-  const Palette pal = palette_from(d, path);
+  const world::Palette pal = world::palette_from(d, path);
   std::map<std::string, std::vector<double>> err;  // per object: centroid distances (px)
   std::map<std::string, long> missing;
   for (int n = 0; n < d.N; ++n) {

@@ -13,6 +13,7 @@
 #include "nn/augment.hpp"
 #include "nn/codec.hpp"
 #include "nn/features.hpp"
+#include "nn/quality.hpp"
 #include "nn/runner.hpp"
 #include "nn/trainer.hpp"
 #include "nn_synthetic.hpp"
@@ -426,4 +427,33 @@ TEST(Augment, ObjectWeightsCountToolsAndObjectsOnly) {
   const float expect[4] = {1.f, 1.f, 5.f, 3.f};
   for (int i = 0; i < 4; ++i)
     for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(w[3 * i + ch], expect[i], 1e-5) << "pixel " << i;
+}
+
+// generate --dataset's measure: how far the object's centroid moved between two frames.
+TEST(Quality, ObjectCentroidShiftsFindMovedLostAndRecolouredObjects) {
+  const int H = 16, W = 16, K = 4;
+  const long fs = long(H) * W * 3;
+  const Rgb table{200, 180, 150}, red{220, 30, 30}, orange{220, 120, 30};
+  std::vector<uint8_t> recorded(size_t(K) * fs), other(size_t(K) * fs), colour(size_t(K) * fs);
+  auto fill = [&](std::vector<uint8_t>& f, int k, Rgb c, int x0, int y0, int side) {
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const bool in = side > 0 && x >= x0 && x < x0 + side && y >= y0 && y < y0 + side;
+        for (int ch = 0; ch < 3; ++ch) f[size_t(k * fs + (y * W + x) * 3 + ch)] = in ? c[ch] : table[ch];
+      }
+  };
+  fill(recorded, 0, red, 4, 4, 3), fill(other, 0, red, 7, 4, 3);     // moved 3 px right
+  fill(recorded, 1, red, 0, 0, 0), fill(other, 1, red, 7, 4, 3);     // not in the recording
+  fill(recorded, 2, red, 4, 4, 3), fill(other, 2, red, 0, 0, 0);     // lost
+  fill(recorded, 3, red, 4, 4, 3), fill(other, 3, orange, 8, 4, 3);  // redrawn orange, 4 px right
+  for (int k = 0; k < K; ++k) fill(colour, k, orange, 4, 4, 3);      // where the decoder draws it orange
+  const std::vector<std::vector<Rgb>> scenes(K, {table, {128, 128, 128}, red});
+  const std::vector<double> d = object_centroid_shifts(recorded.data(), other.data(), K, H, W, scenes, 3);
+  EXPECT_NEAR(d[0], 3.0, 1e-12);
+  EXPECT_TRUE(std::isnan(d[1]));
+  EXPECT_TRUE(std::isinf(d[2]));
+  EXPECT_TRUE(std::isinf(d[3]));  // by its true colour the orange object is lost
+  const std::vector<double> c = object_centroid_shifts(recorded.data(), other.data(), K, H, W, scenes, 3, colour.data());
+  EXPECT_NEAR(c[3], 4.0, 1e-12);  // by the colour the decoder gives it, it moved 4 px
+  EXPECT_THROW(object_centroid_shifts(recorded.data(), other.data(), K, H, W, {}, 3), std::invalid_argument);
 }

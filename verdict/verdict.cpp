@@ -154,6 +154,135 @@ std::string letter_of(const std::string& experiment) { return experiment.substr(
 
 }  // namespace
 
+namespace {
+
+// What the verdict of one run reads once and every recognised set is judged against.
+struct Judging {
+  const figures::RunDir& run;
+  const Dataset& eval;
+  const world::WorldConfig& c;
+  const mtrnn::Checkpoint& ck;
+  const nn::CaeCodec& cae;
+  const LatentSpace& space;
+  const world::Robot& robot;
+  int threads;
+};
+
+// Training task n recognised without its own Cs(0) (leave-one-out validation): judged against its
+// own labels.
+SequenceInput validation_input(const Judging& j, const std::string& name, int n) {
+  const Labels& l = j.ck.labels;
+  if (n < 0 || n >= j.ck.S)
+    throw std::runtime_error(j.run.path("recognized_validation.h5") + ": sequence " + std::to_string(n) +
+                             " is not a training sequence of model.h5");
+  SequenceInput in;
+  in.name = name;
+  in.set = "validation";
+  in.object = l.object[n];
+  in.object_class = object_class(j.c, in.object);
+  in.performed_action = l.action[n];
+  in.observed_effect = l.effect[n];
+  in.tool_in_hand = trained_tool_like(j.c, l.tool[n]);
+  in.feasible = feasible(j.c, l, in.object_class, in.observed_effect);
+  in.acceptable = acceptable(j.c, l, in.object_class, in.observed_effect, l.tool[n], in.performed_action);
+  in.acceptable_source = "derived from the training labels (leave-one-out validation)";
+  return in;
+}
+
+// The latent evidence of point q read in the trained space without training task n.
+Evidence leave_one_out_evidence(const Judging& j, int n, const analysis::Points& q) {
+  const Labels& l = j.ck.labels;
+  analysis::Points rest(j.space.trained.rows() - 1, j.space.trained.cols());
+  Labels lr;
+  for (long k = 0, i = 0; k < j.space.trained.rows(); ++k) {
+    if (k == n) continue;
+    rest.row(i++) = j.space.trained.row(k);
+    lr.tool.push_back(l.tool[k]), lr.object.push_back(l.object[k]);
+    lr.action.push_back(l.action[k]), lr.effect.push_back(l.effect[k]);
+    lr.name.push_back(l.name[k]);
+  }
+  return latent_evidence(make_latent_space(rest, lr, j.c), q)[0];
+}
+
+// Evaluation sequence n, recognised as `name` in `set` ("experiment" or "grid"). An experiment
+// is judged by its Table II rows when eval.h5 has them (derived_matches: whether the rule derived
+// from the training labels gives the same rows), else by the derived rule.
+SequenceInput evaluation_input(const Judging& j, const std::string& name, int n, const std::string& set,
+                               bool& derived_matches) {
+  const Dataset& eval = j.eval;
+  const world::WorldConfig& c = j.c;
+  if (n < 0 || n >= eval.N)
+    throw std::runtime_error(j.run.path("recognized.h5") + ": sequence " + std::to_string(n) + " of " + name +
+                             " is not in eval.h5 (" + std::to_string(eval.N) + " sequences)");
+  SequenceInput in;
+  in.name = name;
+  in.set = set;
+  in.tool_in_hand = trained_tool_like(c, c.eval_tool.name);
+  in.object = eval.labels.object[n];
+  in.object_class = object_class(c, in.object);
+  in.performed_action = eval.labels.action[n];
+  in.observed_effect = eval.labels.effect[n];
+  std::vector<Combination> table;
+  if (set == "experiment") {
+    for (const auto& x : c.experiments)
+      if (x.name == in.name && x.goal_unmoved) in.observed_effect = "does not move";
+    for (const auto& row : eval.expected)
+      if (row.experiment == letter_of(in.name) || row.experiment == in.name) {
+        table.push_back({row.tool, class_of_field(c, row.object), row.action, 0});
+        in.observed_effect = row.effect;
+      }
+  }
+  in.feasible = feasible(c, j.ck.labels, in.object_class, in.observed_effect);
+  const std::vector<Combination> derived =
+      acceptable(c, j.ck.labels, in.object_class, in.observed_effect, c.eval_tool.name, in.performed_action);
+  if (set != "experiment") {
+    in.acceptable = derived;
+    in.acceptable_source = "derived from the training labels";
+  } else if (!table.empty()) {
+    in.acceptable = table;
+    in.acceptable_source = "Table II (eval.h5 /experiments/expected)";
+    bool same = derived.size() == table.size();
+    for (const auto& k : table) same = same && std::find(derived.begin(), derived.end(), k) != derived.end();
+    derived_matches = derived_matches && same;
+  } else {
+    in.acceptable = derived;
+    in.acceptable_source = "derived from the training labels (no Table II for this experiment)";
+    derived_matches = false;
+  }
+  return in;
+}
+
+// Every sequence of one recognised set: its inputs, then the images, the motion and the execution
+// of each, then its verdict into out.sequences.
+void judge_set(const Judging& j, const mtrnn::Recognized& r, const std::string& set, const std::string& executed,
+               RunVerdict& out, bool& derived_matches) {
+  const std::string exec_cmd = command_for(executed, j.run.dir());
+  const Played played = read_played(j.run, executed, exec_cmd);
+  const std::vector<uint8_t> frames = decode_all(j.cae, r, j.threads);
+  const int H = j.cae.config().height, W = j.cae.config().width;
+  const size_t per_seq = size_t(r.T) * H * W * 3;
+  const bool validation = set == "validation";
+  const std::vector<Evidence> lat = validation ? std::vector<Evidence>() : latent_evidence(j.space, r.cs0);
+  for (size_t e = 0; e < r.names.size(); ++e) {
+    const int n = r.sequence[e];
+    const SequenceInput in = validation ? validation_input(j, r.names[e], n)
+                                        : evaluation_input(j, r.names[e], n, set, derived_matches);
+    Evidence latent = validation ? leave_one_out_evidence(j, n, r.cs0.row(long(e))) : lat[e];
+    Evidence img = image_evidence(j.c, frames.data() + e * per_seq, r.T, H, W);
+    Evidence mot = motion_evidence(j.c, j.robot, r.joints.data() + e * size_t(r.T) * r.D, r.T);
+    std::optional<std::string> ex;
+    std::string miss = played.missing;
+    if (played.present) {
+      auto it = played.effect.find(in.name);
+      if (it != played.effect.end()) ex = it->second;
+      else miss = in.name + " was not executed (" + exec_cmd + ")";
+    }
+    out.sequences.push_back(judge(in, latent, std::move(img), std::move(mot), ex, miss));
+  }
+}
+
+}  // namespace
+
 RunVerdict judge_run(const std::string& dir, int threads) {
   const figures::RunDir run(dir);
   RunVerdict out;
@@ -171,119 +300,21 @@ RunVerdict judge_run(const std::string& dir, int threads) {
   out.prior_weight = rec.prior_weight;
   out.prior_sigma = rec.prior_sigma;
   const world::Robot robot = world::Robot::nextage();
-  const std::string in_hand = trained_tool_like(c, c.eval_tool.name);
   out.table_ii_present = !eval.expected.empty();
   if (!out.table_ii_present)
     out.notes.push_back(run.path("eval.h5") + " has no /experiments/expected: the experiments are judged by the "
                         "generalised rule (acceptable combinations derived from the training labels)");
   bool derived_matches = out.table_ii_present;
-
-  auto judge_set = [&](const mtrnn::Recognized& r, const std::string& set, const Played& played,
-                       const std::string& exec_cmd) {
-    const std::vector<uint8_t> frames = decode_all(cae, r, threads);
-    const int H = cae.config().height, W = cae.config().width;
-    const size_t per_seq = size_t(r.T) * H * W * 3;
-    // The images, the motion and the execution of sequence e, then the verdict.
-    const auto finish = [&](const SequenceInput& in, size_t e, const Evidence& latent) {
-      Evidence img = image_evidence(c, frames.data() + e * per_seq, r.T, H, W);
-      Evidence mot = motion_evidence(c, robot, r.joints.data() + e * size_t(r.T) * r.D, r.T);
-      std::optional<std::string> ex;
-      std::string miss = played.missing;
-      if (played.present) {
-        auto it = played.effect.find(in.name);
-        if (it != played.effect.end()) ex = it->second;
-        else miss = in.name + " was not executed (" + exec_cmd + ")";
-      }
-      out.sequences.push_back(judge(in, latent, std::move(img), std::move(mot), ex, miss));
-    };
-    const bool validation = set == "validation";
-    const std::vector<Evidence> lat = validation ? std::vector<Evidence>() : latent_evidence(space, r.cs0);
-    for (size_t e = 0; e < r.names.size(); ++e) {
-      SequenceInput in;
-      in.name = r.names[e];
-      in.set = set;
-      in.tool_in_hand = in_hand;
-      const int n = r.sequence[e];
-      if (validation) {
-        // A training task recognised without its own Cs(0): judged against its own labels, its
-        // latent evidence read in the trained space without it.
-        if (n < 0 || n >= ck.S)
-          throw std::runtime_error(run.path("recognized_validation.h5") + ": sequence " + std::to_string(n) +
-                                   " is not a training sequence of model.h5");
-        in.object = ck.labels.object[n];
-        in.object_class = object_class(c, in.object);
-        in.performed_action = ck.labels.action[n];
-        in.observed_effect = ck.labels.effect[n];
-        in.tool_in_hand = trained_tool_like(c, ck.labels.tool[n]);
-        in.feasible = feasible(c, ck.labels, in.object_class, in.observed_effect);
-        in.acceptable = acceptable(c, ck.labels, in.object_class, in.observed_effect, ck.labels.tool[n], in.performed_action);
-        in.acceptable_source = "derived from the training labels (leave-one-out validation)";
-        analysis::Points rest(space.trained.rows() - 1, space.trained.cols());
-        Labels lr;
-        for (long k = 0, i = 0; k < space.trained.rows(); ++k) {
-          if (k == n) continue;
-          rest.row(i++) = space.trained.row(k);
-          lr.tool.push_back(ck.labels.tool[k]), lr.object.push_back(ck.labels.object[k]);
-          lr.action.push_back(ck.labels.action[k]), lr.effect.push_back(ck.labels.effect[k]);
-          lr.name.push_back(ck.labels.name[k]);
-        }
-        finish(in, e, latent_evidence(make_latent_space(rest, lr, c), r.cs0.row(long(e)))[0]);
-        continue;
-      }
-      if (n < 0 || n >= eval.N)
-        throw std::runtime_error(run.path("recognized.h5") + ": sequence " + std::to_string(n) + " of " + in.name +
-                                 " is not in eval.h5 (" + std::to_string(eval.N) + " sequences)");
-      in.object = eval.labels.object[n];
-      in.object_class = object_class(c, in.object);
-      in.performed_action = eval.labels.action[n];
-      in.observed_effect = eval.labels.effect[n];
-      if (set == "experiment") {
-        for (const auto& x : c.experiments)
-          if (x.name == in.name && x.goal_unmoved) in.observed_effect = "does not move";
-        std::vector<Combination> table;
-        for (const auto& row : eval.expected)
-          if (row.experiment == letter_of(in.name) || row.experiment == in.name) {
-            table.push_back({row.tool, class_of_field(c, row.object), row.action, 0});
-            in.observed_effect = row.effect;
-          }
-        in.feasible = feasible(c, ck.labels, in.object_class, in.observed_effect);
-        const std::vector<Combination> derived =
-            acceptable(c, ck.labels, in.object_class, in.observed_effect, c.eval_tool.name, in.performed_action);
-        if (!table.empty()) {
-          in.acceptable = table;
-          in.acceptable_source = "Table II (eval.h5 /experiments/expected)";
-          bool same = derived.size() == table.size();
-          for (const auto& k : table) same = same && std::find(derived.begin(), derived.end(), k) != derived.end();
-          derived_matches = derived_matches && same;
-        } else {
-          in.acceptable = derived;
-          in.acceptable_source = "derived from the training labels (no Table II for this experiment)";
-          derived_matches = false;
-        }
-      } else {
-        in.feasible = feasible(c, ck.labels, in.object_class, in.observed_effect);
-        in.acceptable = acceptable(c, ck.labels, in.object_class, in.observed_effect, c.eval_tool.name, in.performed_action);
-        in.acceptable_source = "derived from the training labels";
-      }
-      finish(in, e, lat[e]);
-    }
-  };
-  judge_set(rec, "experiment", read_played(run, "executed.h5", command_for("executed.h5", dir)),
-            command_for("executed.h5", dir));
-  if (run.has("recognized_grid.h5")) {
-    const mtrnn::Recognized grid = mtrnn::read_recognized(run.path("recognized_grid.h5"));
-    judge_set(grid, "grid", read_played(run, "executed_grid.h5", command_for("executed_grid.h5", dir)),
-              command_for("executed_grid.h5", dir));
-  } else {
+  const Judging j{run, eval, c, ck, cae, space, robot, threads};
+  judge_set(j, rec, "experiment", "executed.h5", out, derived_matches);
+  if (run.has("recognized_grid.h5"))
+    judge_set(j, mtrnn::read_recognized(run.path("recognized_grid.h5")), "grid", "executed_grid.h5", out, derived_matches);
+  else
     out.notes.push_back(run.path("recognized_grid.h5") + " is missing, so there is no detection grid (make it with: " +
                         command_for("recognized_grid.h5", dir) + ")");
-  }
-  if (run.has("recognized_validation.h5")) {
-    const mtrnn::Recognized val = mtrnn::read_recognized(run.path("recognized_validation.h5"));
-    judge_set(val, "validation",
-              read_played(run, "executed_validation.h5", command_for("executed_validation.h5", dir)),
-              command_for("executed_validation.h5", dir));
-  }
+  if (run.has("recognized_validation.h5"))
+    judge_set(j, mtrnn::read_recognized(run.path("recognized_validation.h5")), "validation", "executed_validation.h5",
+              out, derived_matches);
   out.table_ii_derived = derived_matches;
   return out;
 }

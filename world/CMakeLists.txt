@@ -10,6 +10,7 @@ add_library(cslens_world
   config.cpp
   effects.cpp
   physics.cpp
+  palette.cpp
   play.cpp
   robot.cpp
   scene.cpp

@@ -130,21 +130,10 @@ std::vector<std::string> strings(const json& j, const std::string& key, const st
 
 }  // namespace
 
-WorldConfig parse_config(const std::string& text) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw std::invalid_argument(std::string("config: not valid JSON: ") + e.what());
-  }
-  WorldConfig c;
-  c.json = text;
-  const std::string r = "config";
-  if (!j.is_object()) fail("(top level)", "must be a JSON object");
-  if (j.contains("format") && j["format"] != "cslens-world-config") fail("format", "expected \"cslens-world-config\"");
-  if (j.contains("version") && j["version"] != 1) fail("version", "this cslens reads version 1");
-  c.seed = static_cast<uint64_t>(num_or(j, "seed", "", 0, 0, 4e9));
+namespace {
 
+// The table, physics, timing, camera, placements and motion.
+void parse_scene(const json& j, WorldConfig& c) {
   const json& table = field(j, "table", "");
   c.table_height = num(table, "height", "table", -1, 1);
   c.table_size = vec(table, "size", "table", 2);
@@ -182,7 +171,10 @@ WorldConfig parse_config(const std::string& text) {
   c.stroke_s = num(mo, "stroke_s", "motion", 0.1, 100);
   c.tip_past_object = num(mo, "tip_past_object", "motion", -0.5, 0.5);
   c.push_clearance = num(mo, "push_clearance", "motion", 0.0, 0.5);
+}
 
+// The tools, objects and actions, the excluded combinations and the training choice.
+void parse_task_lists(const json& j, WorldConfig& c) {
   const json& tools = array(j, "tools", "");
   for (size_t i = 0; i < tools.size(); ++i) c.tools.push_back(parse_tool(tools[i], "tools[" + std::to_string(i) + "]"));
   const json& objects = array(j, "objects", "");
@@ -209,7 +201,10 @@ WorldConfig parse_config(const std::string& text) {
   }
   c.training_tools = strings(j, "training_tools", "");
   c.training_objects = strings(j, "training_objects", "");
+}
 
+// The evaluation: its tool, objects, experiments and expected rows (Table II).
+void parse_evaluation(const json& j, WorldConfig& c) {
   const json& ev = field(j, "evaluation", "");
   c.eval_tool = parse_tool(field(ev, "tool", "evaluation"), "evaluation.tool");
   const json& eo = array(ev, "objects", "evaluation");
@@ -232,33 +227,57 @@ WorldConfig parse_config(const std::string& text) {
                             str(ex[i], "action", p), str(ex[i], "effect", p)});
     }
   }
+}
 
+// Every name the config refers to is defined in it.
+void check_references(const WorldConfig& c) {
   // Cross-references.
   for (size_t i = 0; i < c.training_tools.size(); ++i) {
     bool found = false;
-    for (auto& t : c.tools) found |= t.name == c.training_tools[i];
+    for (const auto& t : c.tools) found |= t.name == c.training_tools[i];
     if (!found) fail("training_tools[" + std::to_string(i) + "]", "no tool named '" + c.training_tools[i] + "'");
   }
   for (size_t i = 0; i < c.training_objects.size(); ++i) {
     bool found = false;
-    for (auto& o : c.objects) found |= o.name == c.training_objects[i];
+    for (const auto& o : c.objects) found |= o.name == c.training_objects[i];
     if (!found) fail("training_objects[" + std::to_string(i) + "]", "no object named '" + c.training_objects[i] + "'");
   }
   for (size_t i = 0; i < c.experiments.size(); ++i) {
-    auto& e = c.experiments[i];
+    const auto& e = c.experiments[i];
     std::string p = "evaluation.experiments[" + std::to_string(i) + "]";
     bool found = false;
-    for (auto& o : c.eval_objects) found |= o.name == e.object;
+    for (const auto& o : c.eval_objects) found |= o.name == e.object;
     if (!found) fail(p + ".object", "no evaluation object named '" + e.object + "'");
     found = false;
-    for (auto& a : c.actions) found |= a.name == e.action;
+    for (const auto& a : c.actions) found |= a.name == e.action;
     if (!found) fail(p + ".action", "no action named '" + e.action + "'");
   }
   for (size_t i = 0; i < c.excluded.size(); ++i) {
     bool found = false;
-    for (auto& a : c.actions) found |= a.name == c.excluded[i].action;
+    for (const auto& a : c.actions) found |= a.name == c.excluded[i].action;
     if (!found) fail("excluded[" + std::to_string(i) + "].action", "no action named '" + c.excluded[i].action + "'");
   }
+}
+
+}  // namespace
+
+WorldConfig parse_config(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw std::invalid_argument(std::string("config: not valid JSON: ") + e.what());
+  }
+  WorldConfig c;
+  c.json = text;
+  if (!j.is_object()) fail("(top level)", "must be a JSON object");
+  if (j.contains("format") && j["format"] != "cslens-world-config") fail("format", "expected \"cslens-world-config\"");
+  if (j.contains("version") && j["version"] != 1) fail("version", "this cslens reads version 1");
+  c.seed = static_cast<uint64_t>(num_or(j, "seed", "", 0, 0, 4e9));
+  parse_scene(j, c);
+  parse_task_lists(j, c);
+  parse_evaluation(j, c);
+  check_references(c);
   return c;
 }
 

@@ -94,4 +94,41 @@ double median(std::vector<double> v) {
   return 0.5 * (hi + *std::max_element(v.begin(), v.begin() + m));
 }
 
+namespace {
+
+// Mean colour of frame within 1.5 px of (cx, cy).
+Rgb colour_around(const uint8_t* frame, int H, int W, double cx, double cy) {
+  double sum[3] = {0, 0, 0};
+  int count = 0;
+  for (int y = std::max(0, int(cy) - 2); y <= std::min(H - 1, int(cy) + 2); ++y)
+    for (int x = std::max(0, int(cx) - 2); x <= std::min(W - 1, int(cx) + 2); ++x) {
+      if (std::hypot(x - cx, y - cy) > 1.5) continue;
+      for (int c = 0; c < 3; ++c) sum[c] += frame[(long(y) * W + x) * 3 + c];
+      ++count;
+    }
+  Rgb out{0, 0, 0};
+  for (int c = 0; c < 3; ++c) out[c] = uint8_t(std::lround(count ? sum[c] / count : 0));
+  return out;
+}
+
+}  // namespace
+
+std::vector<double> object_centroid_shifts(const uint8_t* recorded, const uint8_t* other, int K, int H, int W,
+                                           const std::vector<std::vector<Rgb>>& scenes, long min_pixels,
+                                           const uint8_t* colour_from) {
+  if (long(scenes.size()) != K) throw std::invalid_argument("object_centroid_shifts: one scene per frame pair");
+  std::vector<double> out;
+  const long fs = long(H) * W * 3;
+  for (long k = 0; k < K; ++k) {
+    std::vector<Rgb> scene = scenes[size_t(k)];
+    if (scene.size() < 3) { out.push_back(NAN); continue; }  // no object colour known
+    const Centroid a = palette_centroid(recorded + k * fs, H, W, scene, 2);
+    if (a.pixels < min_pixels) { out.push_back(NAN); continue; }
+    if (colour_from) scene[2] = colour_around(colour_from + k * fs, H, W, a.x, a.y);
+    const Centroid b = palette_centroid(other + k * fs, H, W, scene, 2);
+    out.push_back(b.pixels == 0 ? INFINITY : std::hypot(a.x - b.x, a.y - b.y));
+  }
+  return out;
+}
+
 }  // namespace cslens::nn

@@ -34,6 +34,17 @@ Centroid palette_centroid(const uint8_t* frame, int H, int W, const std::vector<
 std::vector<Centroid> palette_centroids(const uint8_t* frame, int H, int W, const std::vector<Rgb>& palette,
                                         double chroma_tolerance = 0.05, double min_brightness = 0.3);
 
+// Whether the object moved between pairs of frames: for k < K, the distance (px) between the
+// centroids of scenes[k]'s entry 2 (the object) in recorded + k and in other + k (frames
+// (K, H, W, 3)); NaN where the recorded frame shows fewer than min_pixels of it, +inf where the other
+// frame lost it. With colour_from (K, H, W, 3) the object is looked for in `other` by the colour it
+// has in colour_from around the recorded centroid (the mean within 1.5 px) instead of its true
+// colour: a decoder that shifts an object's hue then no longer makes it "lost", and what remains is
+// the position error.
+std::vector<double> object_centroid_shifts(const uint8_t* recorded, const uint8_t* other, int K, int H, int W,
+                                           const std::vector<std::vector<Rgb>>& scenes, long min_pixels,
+                                           const uint8_t* colour_from = nullptr);
+
 // Median of v (copied); NaN for an empty vector.
 double median(std::vector<double> v);
 

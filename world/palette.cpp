@@ -1,22 +1,22 @@
-#include "scene_palette.hpp"
+#include "world/palette.hpp"
 
 #include <cmath>
 #include <stdexcept>
 
 #include "world/config.hpp"
 
-namespace cslens::cli {
+namespace cslens::world {
 
 namespace {
 
-nn::Rgb rgb_of(const Eigen::Vector3f& c) {
+Rgb rgb_of(const Eigen::Vector3f& c) {
   return {uint8_t(std::lround(255 * c.x())), uint8_t(std::lround(255 * c.y())), uint8_t(std::lround(255 * c.z()))};
 }
 
 }  // namespace
 
-std::vector<nn::Rgb> Palette::scene(const std::string& tool_name, const nn::Rgb& object_colour) const {
-  std::vector<nn::Rgb> s = {table, {128, 128, 128}, object_colour};
+std::vector<Rgb> Palette::scene(const std::string& tool_name, const Rgb& object_colour) const {
+  std::vector<Rgb> s = {table, {128, 128, 128}, object_colour};
   auto t = tool.find(tool_name);
   if (t != tool.end()) s.push_back(t->second);
   return s;
@@ -25,9 +25,9 @@ std::vector<nn::Rgb> Palette::scene(const std::string& tool_name, const nn::Rgb&
 Palette palette_from(const Dataset& d, const std::string& path) {
   if (d.config_json.empty())
     throw std::runtime_error(path + ": no world config attribute, so no object colours (a dataset of cslens simulate has one)");
-  world::WorldConfig c;
+  WorldConfig c;
   try {
-    c = world::parse_config(d.config_json);  // the world's own parser
+    c = parse_config(d.config_json);  // the world's own parser
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": cannot read object colours from the config attribute: " + e.what());
   }
@@ -40,4 +40,4 @@ Palette palette_from(const Dataset& d, const std::string& path) {
   return p;
 }
 
-}  // namespace cslens::cli
+}  // namespace cslens::world
