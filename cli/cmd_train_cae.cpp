@@ -41,64 +41,117 @@ void check_same(const CLI::App& app, const char* opt, const std::string& given, 
                                 path + "); a resumed run keeps its seed, batch, split and architecture");
 }
 
-void run(const CLI::App& app, TrainCaeOptions o) {
-  const bool root = ranks::root();
-  if (!root) o.quiet = true, o.json = false;  // rank 0 speaks for the run
+// The checkpoint at o.out, its fixed settings checked against the command line; a new learning
+// rate (and step) is allowed.
+nn::CaeCheckpoint resumed_checkpoint(const CLI::App& app, const TrainCaeOptions& o) {
+  nn::CaeCheckpoint ck = nn::load_checkpoint(o.out);
+  const nn::CaeConfig& c = ck.config;
+  check_same(app, "--seed", std::to_string(o.seed), std::to_string(ck.seed), o.out);
+  check_same(app, "--batch", std::to_string(o.batch), std::to_string(ck.batch), o.out);
+  check_same(app, "--holdout", std::to_string(o.holdout), std::to_string(ck.holdout), o.out);
+  check_same(app, "--augment-hue", std::to_string(o.augment_hue), std::to_string(ck.augment_hue), o.out);
+  check_same(app, "--object-weight", std::to_string(o.object_weight), std::to_string(ck.object_weight), o.out);
+  check_same(app, "--epoch-fraction", std::to_string(o.epoch_fraction), std::to_string(ck.epoch_fraction), o.out);
+  check_same(app, "--parts", std::to_string(o.parts), std::to_string(ck.parts), o.out);
+  check_same(app, "--conv-channels", o.conv_channels, c.conv_channels_str(), o.out);
+  for (auto [opt, v, s] : {std::tuple{"--height", o.height, c.height}, {"--width", o.width, c.width},
+                           {"--kernel", o.kernel, c.kernel}, {"--stride", o.stride, c.stride},
+                           {"--padding", o.padding, c.padding}, {"--hidden", o.hidden, c.hidden},
+                           {"--features", o.features, c.features}})
+    check_same(app, opt, std::to_string(v), std::to_string(s), o.out);
+  if (app.count("--lr")) ck.lr = o.lr;
+  if (app.count("--lr-step-epoch")) ck.lr_step_epoch = o.lr_step_epoch;
+  if (app.count("--lr-step-factor")) ck.lr_step_factor = o.lr_step_factor;
+  return ck;
+}
+
+// A new model of the command line's architecture, initialised with its seed.
+nn::CaeCheckpoint fresh_checkpoint(const TrainCaeOptions& o) {
   nn::CaeCheckpoint ck;
+  nn::CaeConfig& c = ck.config;
+  c.height = o.height;
+  c.width = o.width;
+  c.conv_channels = nn::CaeConfig::parse_channels(o.conv_channels);
+  c.kernel = o.kernel;
+  c.stride = o.stride;
+  c.padding = o.padding;
+  c.hidden = o.hidden;
+  c.features = o.features;
+  nn::Cae<float> model(c);  // validates the architecture
+  if (o.init != "he" && o.init != "torch") throw std::invalid_argument("--init must be 'he' or 'torch', got '" + o.init + "'");
+  ck.params = model.init_params(o.seed, o.init == "he" ? nn::Cae<float>::Init::He : nn::Cae<float>::Init::Torch);
+  ck.lr = o.lr;
+  ck.lr_step_epoch = o.lr_step_epoch;
+  ck.lr_step_factor = o.lr_step_factor;
+  ck.batch = o.batch;
+  ck.seed = o.seed;
+  ck.holdout = o.holdout;
+  ck.augment_hue = o.augment_hue;
+  ck.object_weight = o.object_weight;
+  ck.epoch_fraction = o.epoch_fraction;
+  ck.parts = o.parts;
+  return ck;
+}
+
+// The window of frames in memory. It decides the order of the frames only when they do not all
+// fit in it, so a resumed run may change it only then.
+void set_window(const CLI::App& app, const TrainCaeOptions& o, bool resuming, long M, nn::CaeCheckpoint& ck) {
+  if (resuming && !app.count("--buffer-frames")) return;
+  if (resuming && std::min(o.buffer_frames, M) != std::min(ck.buffer_frames, M))
+    throw std::invalid_argument("--buffer-frames " + std::to_string(o.buffer_frames) + " differs from the checkpoint's " +
+                                std::to_string(ck.buffer_frames) + " (" + o.out + ") on a dataset of " +
+                                std::to_string(M) + " frames: a resumed run keeps its windows");
+  ck.buffer_frames = o.buffer_frames;
+}
+
+void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, bool resuming) {
+  const nn::CaeConfig& c = ck.config;
+  char step[80] = "";
+  if (ck.lr_step_epoch > 0)
+    std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
+  std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s\n",
+               resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels,
+               M > ck.buffer_frames ? (", read in windows of " + std::to_string(ck.buffer_frames) + " frames").c_str() : "",
+               ck.batch, ck.parts, ck.lr, step, (unsigned long long)ck.seed, o.threads,
+               ranks::size() > 1 ? (" on each of " + std::to_string(ranks::size()) + " MPI ranks").c_str() : "",
+               resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
+}
+
+// A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch.
+nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress>& bar) {
+  nn::TrainHooks hooks;
+  hooks.on_batch = [&o, &bar](int epoch, long done, long total, double loss) {
+    if (o.quiet) return;
+    if (done == 1) bar = std::make_unique<Progress>("epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), total, true,
+                                                   Progress::Piped::FinishOnly);
+    char s[64];
+    std::snprintf(s, sizeof s, "loss %.5f", loss);
+    bar->update(done, s);
+  };
+  hooks.on_epoch = [&o, &bar](const nn::CaeCheckpoint& now) {
+    if (ranks::root()) nn::save_checkpoint(o.out, now);  // atomic: the previous checkpoint survives a crash here
+    if (o.quiet || !bar) return;
+    const nn::EpochRecord& r = now.history.back();
+    char s[160];
+    std::snprintf(s, sizeof s, "train %.5f (%.1f dB), held-out %.5f (%.1f dB), %.1f s", r.train_loss,
+                  psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
+    bar->finish(s);
+  };
+  return hooks;
+}
+
+void run(const CLI::App& app, TrainCaeOptions o) {
+  if (!ranks::root()) o.quiet = true, o.json = false;  // rank 0 speaks for the run
   const bool resuming = o.resume && std::filesystem::exists(o.out);
-  if (resuming) {
-    ck = nn::load_checkpoint(o.out);
-    const nn::CaeConfig& c = ck.config;
-    check_same(app, "--seed", std::to_string(o.seed), std::to_string(ck.seed), o.out);
-    check_same(app, "--batch", std::to_string(o.batch), std::to_string(ck.batch), o.out);
-    check_same(app, "--holdout", std::to_string(o.holdout), std::to_string(ck.holdout), o.out);
-    check_same(app, "--augment-hue", std::to_string(o.augment_hue), std::to_string(ck.augment_hue), o.out);
-    check_same(app, "--object-weight", std::to_string(o.object_weight), std::to_string(ck.object_weight), o.out);
-    check_same(app, "--epoch-fraction", std::to_string(o.epoch_fraction), std::to_string(ck.epoch_fraction), o.out);
-    check_same(app, "--parts", std::to_string(o.parts), std::to_string(ck.parts), o.out);
-    check_same(app, "--conv-channels", o.conv_channels, c.conv_channels_str(), o.out);
-    for (auto [opt, v, s] : {std::tuple{"--height", o.height, c.height}, {"--width", o.width, c.width},
-                             {"--kernel", o.kernel, c.kernel}, {"--stride", o.stride, c.stride},
-                             {"--padding", o.padding, c.padding}, {"--hidden", o.hidden, c.hidden},
-                             {"--features", o.features, c.features}})
-      check_same(app, opt, std::to_string(v), std::to_string(s), o.out);
-    if (app.count("--lr")) ck.lr = o.lr;  // a new learning rate (and step) is allowed
-    if (app.count("--lr-step-epoch")) ck.lr_step_epoch = o.lr_step_epoch;
-    if (app.count("--lr-step-factor")) ck.lr_step_factor = o.lr_step_factor;
-    if (ck.epochs_done() >= o.epochs) {  // a finished run (reproduce resumes every training stage)
-      if (o.json) {
-        std::printf("%s\n", nlohmann::json{{"out", o.out}, {"epochs", ck.epochs_done()}, {"complete", true}}.dump().c_str());
-      } else if (!o.quiet) {
-        std::fprintf(stderr, "%s already holds %d of %d epochs: nothing to do\n", o.out.c_str(), ck.epochs_done(), o.epochs);
-      }
-      return;
-    }
-  } else {
-    nn::CaeConfig& c = ck.config;
-    c.height = o.height;
-    c.width = o.width;
-    c.conv_channels = nn::CaeConfig::parse_channels(o.conv_channels);
-    c.kernel = o.kernel;
-    c.stride = o.stride;
-    c.padding = o.padding;
-    c.hidden = o.hidden;
-    c.features = o.features;
-    nn::Cae<float> model(c);  // validates the architecture
-    if (o.init != "he" && o.init != "torch") throw std::invalid_argument("--init must be 'he' or 'torch', got '" + o.init + "'");
-    ck.params = model.init_params(o.seed, o.init == "he" ? nn::Cae<float>::Init::He : nn::Cae<float>::Init::Torch);
-    ck.lr = o.lr;
-    ck.lr_step_epoch = o.lr_step_epoch;
-    ck.lr_step_factor = o.lr_step_factor;
-    ck.batch = o.batch;
-    ck.seed = o.seed;
-    ck.holdout = o.holdout;
-    ck.augment_hue = o.augment_hue;
-    ck.object_weight = o.object_weight;
-    ck.epoch_fraction = o.epoch_fraction;
-    ck.parts = o.parts;
+  nn::CaeCheckpoint ck = resuming ? resumed_checkpoint(app, o) : fresh_checkpoint(o);
+  if (resuming && ck.epochs_done() >= o.epochs) {  // a finished run (reproduce resumes every training stage)
+    if (o.json)
+      std::printf("%s\n", nlohmann::json{{"out", o.out}, {"epochs", ck.epochs_done()}, {"complete", true}}.dump().c_str());
+    else if (!o.quiet)
+      std::fprintf(stderr, "%s already holds %d of %d epochs: nothing to do\n", o.out.c_str(), ck.epochs_done(), o.epochs);
+    return;
   }
   ck.config.conv = conv_algorithm(o.conv);
-  const nn::CaeConfig& c = ck.config;
   ck.dataset = o.data;
   std::vector<std::string> paths{o.data};
   for (const std::string& path : o.extra) {  // the extra frames follow the dataset's
@@ -107,52 +160,17 @@ void run(const CLI::App& app, TrainCaeOptions o) {
   }
   const DatasetFrames frames(paths);  // read a window at a time when they do not fit in --buffer-frames
   try {  // the extra files' frames have the first file's size (DatasetFrames checks it)
-    nn::check_frame_shape(c, frames.height, frames.width, frames.channels, o.data);
+    nn::check_frame_shape(ck.config, frames.height, frames.width, frames.channels, o.data);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string(e.what()) + "; set --height/--width for another frame size");
   }
   const long M = frames.frames();
-  // The window decides the order of the frames only when they do not all fit in it.
-  if (!resuming || app.count("--buffer-frames")) {
-    if (resuming && std::min(o.buffer_frames, M) != std::min(ck.buffer_frames, M))
-      throw std::invalid_argument("--buffer-frames " + std::to_string(o.buffer_frames) + " differs from the checkpoint's " +
-                                  std::to_string(ck.buffer_frames) + " (" + o.out + ") on a dataset of " +
-                                  std::to_string(M) + " frames: a resumed run keeps its windows");
-    ck.buffer_frames = o.buffer_frames;
-  }
-  char step[80] = "";
-  if (ck.lr_step_epoch > 0)
-    std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
-  if (!o.quiet)
-    std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s\n",
-                 resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels,
-                 M > ck.buffer_frames ? (", read in windows of " + std::to_string(ck.buffer_frames) + " frames").c_str() : "",
-                 ck.batch,
-                 ck.parts, ck.lr, step, (unsigned long long)ck.seed, o.threads,
-                 ranks::size() > 1 ? (" on each of " + std::to_string(ranks::size()) + " MPI ranks").c_str() : "",
-                 resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
+  set_window(app, o, resuming, M, ck);
+  if (!o.quiet) announce(o, ck, M, resuming);
   std::unique_ptr<Progress> bar;
-  nn::TrainHooks hooks;
-  hooks.on_batch = [&](int epoch, long done, long total, double loss) {
-    if (o.quiet) return;
-    if (done == 1) bar = std::make_unique<Progress>("epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), total, true,
-                                                   Progress::Piped::FinishOnly);  // a log gets one line per epoch
-    char s[64];
-    std::snprintf(s, sizeof s, "loss %.5f", loss);
-    bar->update(done, s);
-  };
-  hooks.on_epoch = [&](const nn::CaeCheckpoint& now) {
-    if (root) nn::save_checkpoint(o.out, now);  // atomic: the previous checkpoint survives a crash here
-    if (o.quiet || !bar) return;
-    const nn::EpochRecord& r = now.history.back();
-    char s[160];
-    std::snprintf(s, sizeof s, "train %.5f (%.1f dB), held-out %.5f (%.1f dB), %.1f s", r.train_loss,
-                  psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
-    bar->finish(s);
-  };
   const uint64_t sent0 = ranks::bytes_sent();
   const long steps0 = ck.adam_step;
-  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, hooks);
+  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar));
   if (res.status == nn::TrainStatus::NonFiniteLoss)
     throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
                              std::to_string(ck.epochs_done()) + ")");

@@ -123,94 +123,76 @@ std::string effect_from_displacement(double dx, double dy, bool sphere) {
   return -dx >= std::abs(dy) ? "slides toward" : "slides sideways";
 }
 
-Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int T, int H, int W) {
-  Evidence e;
-  e.kind = "images";
-  // The palette: table, the robot's grey, every tool, every object (training and evaluation).
-  std::vector<nn::Rgb> palette = {rgb8(c.table_rgb), {128, 128, 128}};
-  std::vector<std::string> tool_of, object_of;  // palette index -> name ("" for table and grey)
-  tool_of = {"", ""};
-  object_of = {"", ""};
+namespace {
+
+// Every colour the world draws: table, the robot's grey, every tool, every object (training and
+// evaluation), with what each entry stands for ("" where it is not a tool or not an object).
+struct WorldColours {
+  std::vector<nn::Rgb> palette;
+  std::vector<std::string> tool_of, object_of;  // entry -> tool, object name
+  std::vector<std::string> trained_of, class_of;  // entry -> trained tool it resembles, object class
+};
+
+WorldColours world_colours(const world::WorldConfig& c) {
+  WorldColours w;
+  w.palette = {rgb8(c.table_rgb), {128, 128, 128}};
+  w.tool_of = {"", ""};
+  w.object_of = {"", ""};
   std::vector<const world::ToolSpec*> tools;
   for (const auto& t : c.tools) tools.push_back(&t);
   if (!c.eval_tool.name.empty()) tools.push_back(&c.eval_tool);
-  for (const auto* t : tools) palette.push_back(rgb8(t->rgb)), tool_of.push_back(t->name), object_of.push_back("");
+  for (const auto* t : tools) w.palette.push_back(rgb8(t->rgb)), w.tool_of.push_back(t->name), w.object_of.push_back("");
   std::vector<const world::ObjectSpec*> objects;
   for (const auto& o : c.objects) objects.push_back(&o);
   for (const auto& o : c.eval_objects) objects.push_back(&o);
-  for (const auto* o : objects) palette.push_back(rgb8(o->rgb)), tool_of.push_back(""), object_of.push_back(o->name);
-  const int P = int(palette.size());
-  const size_t fs = size_t(H) * W * 3;
-  std::vector<std::string> trained_of(P), class_of(P);  // palette index -> trained tool, object class
-  for (int k = 0; k < P; ++k) {
-    if (!tool_of[k].empty()) trained_of[k] = trained_tool_like(c, tool_of[k]);
-    if (!object_of[k].empty()) class_of[k] = object_class(c, object_of[k]);
+  for (const auto* o : objects) w.palette.push_back(rgb8(o->rgb)), w.tool_of.push_back(""), w.object_of.push_back(o->name);
+  for (size_t k = 0; k < w.palette.size(); ++k) {
+    w.trained_of.push_back(w.tool_of[k].empty() ? "" : trained_tool_like(c, w.tool_of[k]));
+    w.class_of.push_back(w.object_of[k].empty() ? "" : object_class(c, w.object_of[k]));
   }
-  std::vector<std::vector<nn::Centroid>> cen(T);  // (T, P): every entry's pixels, one pass per frame
-  for (int t = 0; t < T; ++t) cen[t] = nn::palette_centroids(frames + t * fs, H, W, palette);
-  // Tool: pixels and frames seen, per trained tool.
+  return w;
+}
+
+using Centroids = std::vector<std::vector<nn::Centroid>>;  // (T, palette entries)
+
+// Tool: the trained tool whose colours cover the most pixels over the predicted frames, seen in at
+// least a tenth of them and kToolPixelRatio times the next.
+void read_tool(const world::WorldConfig& c, const WorldColours& w, const Centroids& cen, Evidence& e) {
+  const int T = int(cen.size());
   std::map<std::string, long> pixels, seen;
   for (const auto& t : c.training_tools) pixels[t] = 0, seen[t] = 0;
   for (int t = 1; t < T; ++t)
-    for (int k = 0; k < P; ++k) {
-      if (trained_of[k].empty()) continue;
-      pixels[trained_of[k]] += cen[t][k].pixels;
-      if (cen[t][k].pixels >= kMinPixels) seen[trained_of[k]]++;
+    for (size_t k = 0; k < w.palette.size(); ++k) {
+      if (w.trained_of[k].empty()) continue;
+      pixels[w.trained_of[k]] += cen[t][k].pixels;
+      if (cen[t][k].pixels >= kMinPixels) seen[w.trained_of[k]]++;
     }
-  {
-    std::vector<std::pair<long, std::string>> order;
-    for (auto& [t, n] : pixels) order.push_back({n, t});
-    std::sort(order.rbegin(), order.rend());
-    Reading r;
-    r.label = order.empty() || order[0].first == 0 ? "" : order[0].second;
-    const long second = order.size() > 1 ? order[1].first : 0;
-    r.decided = !r.label.empty() && seen[r.label] * 10 >= (T - 1) && order[0].first >= kToolPixelRatio * second;
-    std::string counts;
-    for (auto& [t, n] : pixels) counts += (counts.empty() ? "" : ", ") + t + " " + std::to_string(n) + " px in " +
-                                          std::to_string(seen[t]) + " frames";
-    r.why = counts;
-    e.factors["tool"] = r;
-    e.detail["tool_pixels"] = pixels;
-    e.detail["tool_frames"] = seen;
-  }
-  // Object: decoded objects are small and their colours drift between the world's object colours,
-  // so the class is read from all object colours together: the class (short / tall) whose colours
-  // cover the most pixels over the predicted frames, at least twice the other's. Its motion: the
-  // centroid of that class's pixels in the last frame that shows at least kMinPixels of them (a
-  // pulled object may end hidden under the rake's head), against the given state (frame 0).
-  std::map<std::string, long> class_pixels, object_pixels;
-  for (int t = 1; t < T; ++t)
-    for (int k = 0; k < P; ++k) {
-      if (object_of[k].empty()) continue;
-      class_pixels[class_of[k]] += cen[t][k].pixels;
-      object_pixels[object_of[k]] += cen[t][k].pixels;
-    }
-  Reading cls, eff;
   std::vector<std::pair<long, std::string>> order;
-  for (auto& [k, n] : class_pixels) order.push_back({n, k});
+  for (auto& [t, n] : pixels) order.push_back({n, t});
   std::sort(order.rbegin(), order.rend());
+  Reading r;
+  r.label = order.empty() || order[0].first == 0 ? "" : order[0].second;
   const long second = order.size() > 1 ? order[1].first : 0;
+  r.decided = !r.label.empty() && seen[r.label] * 10 >= (T - 1) && order[0].first >= kToolPixelRatio * second;
   std::string counts;
-  for (auto& [n, k] : order) counts += (counts.empty() ? "" : ", ") + k + " colours " + std::to_string(n) + " px";
-  e.detail["object_class_pixels"] = class_pixels;
-  if (order.empty() || order[0].first < kMinPixels || order[0].first < kToolPixelRatio * second) {
-    cls.why = eff.why = "no object class dominates the predicted frames (" + counts + ")";
-    e.factors["object_class"] = cls;
-    e.factors["effect"] = eff;
-    return e;
-  }
-  cls.label = order[0].second;
-  cls.decided = true;
-  std::string ident;  // the object of that class seen most, for its height and shape
-  long most = -1;
-  for (auto& [name, n] : object_pixels)
-    if (object_class(c, name) == cls.label && n > most) most = n, ident = name;
-  cls.why = counts + " (most: " + ident + ")";
-  e.factors["object_class"] = cls;
+  for (auto& [t, n] : pixels) counts += (counts.empty() ? "" : ", ") + t + " " + std::to_string(n) + " px in " +
+                                        std::to_string(seen[t]) + " frames";
+  r.why = counts;
+  e.factors["tool"] = r;
+  e.detail["tool_pixels"] = pixels;
+  e.detail["tool_frames"] = seen;
+}
+
+// The effect on object `ident` of class `cls`: the centroid of that class's pixels in the last
+// frame that shows at least kMinPixels of them (a pulled object may end hidden under the rake's
+// head), against the given state (frame 0), on the table.
+void read_effect(const world::WorldConfig& c, const WorldColours& w, const Centroids& cen, const std::string& cls,
+                 const std::string& ident, int H, int W, Evidence& e) {
+  const int T = int(cen.size());
   const auto union_at = [&](int t) {  // centroid of the class's pixels in frame t
     nn::Centroid u;
-    for (int k = 0; k < P; ++k) {
-      if (class_of[k] != cls.label || cen[t][k].pixels == 0) continue;
+    for (size_t k = 0; k < w.palette.size(); ++k) {
+      if (w.class_of[k] != cls || cen[t][k].pixels == 0) continue;
       u.x = (u.x * u.pixels + cen[t][k].x * cen[t][k].pixels) / double(u.pixels + cen[t][k].pixels);
       u.y = (u.y * u.pixels + cen[t][k].y * cen[t][k].pixels) / double(u.pixels + cen[t][k].pixels);
       u.pixels += cen[t][k].pixels;
@@ -237,18 +219,65 @@ Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int 
       (table_point(cam, W, H, uv0 + Eigen::Vector2d(kPixelFloor, 0), home.z(), home.head<2>()) -
        table_point(cam, W, H, uv0, home.z(), home.head<2>())).norm();
   const bool still = dxy.norm() < std::max(world::kMovedThreshold, floor_m);
+  Reading eff;
   eff.label = still ? "does not move" : effect_from_displacement(dxy.x(), dxy.y(), obj.shape == world::ObjectShape::Sphere);
   eff.decided = true;
   char buf[240];
   std::snprintf(buf, sizeof buf,
                 "the %s moved %.1f cm toward, %.1f cm sideways from the given state to frame %d (still below %.1f cm)",
-                cls.label.c_str(), -dxy.x() * 100, dxy.y() * 100, t1, 100 * std::max(world::kMovedThreshold, floor_m));
+                cls.c_str(), -dxy.x() * 100, dxy.y() * 100, t1, 100 * std::max(world::kMovedThreshold, floor_m));
   eff.why = buf;
   e.factors["effect"] = eff;
   e.detail["object"] = ident;
   e.detail["object_dx_m"] = dxy.x();
   e.detail["object_dy_m"] = dxy.y();
   e.detail["object_last_frame"] = t1;
+}
+
+}  // namespace
+
+Evidence image_evidence(const world::WorldConfig& c, const uint8_t* frames, int T, int H, int W) {
+  Evidence e;
+  e.kind = "images";
+  const WorldColours w = world_colours(c);
+  const size_t fs = size_t(H) * W * 3;
+  Centroids cen(T);  // every entry's pixels, one pass per frame
+  for (int t = 0; t < T; ++t) cen[t] = nn::palette_centroids(frames + t * fs, H, W, w.palette);
+  read_tool(c, w, cen, e);
+  // Object: decoded objects are small and their colours drift between the world's object colours,
+  // so the class is read from all object colours together: the class (short / tall) whose colours
+  // cover the most pixels over the predicted frames, at least twice the other's.
+  std::map<std::string, long> class_pixels, object_pixels;
+  for (int t = 1; t < T; ++t)
+    for (size_t k = 0; k < w.palette.size(); ++k) {
+      if (w.object_of[k].empty()) continue;
+      class_pixels[w.class_of[k]] += cen[t][k].pixels;
+      object_pixels[w.object_of[k]] += cen[t][k].pixels;
+    }
+  Reading cls;
+  std::vector<std::pair<long, std::string>> order;
+  for (auto& [k, n] : class_pixels) order.push_back({n, k});
+  std::sort(order.rbegin(), order.rend());
+  const long second = order.size() > 1 ? order[1].first : 0;
+  std::string counts;
+  for (auto& [n, k] : order) counts += (counts.empty() ? "" : ", ") + k + " colours " + std::to_string(n) + " px";
+  e.detail["object_class_pixels"] = class_pixels;
+  if (order.empty() || order[0].first < kMinPixels || order[0].first < kToolPixelRatio * second) {
+    Reading eff;
+    cls.why = eff.why = "no object class dominates the predicted frames (" + counts + ")";
+    e.factors["object_class"] = cls;
+    e.factors["effect"] = eff;
+    return e;
+  }
+  cls.label = order[0].second;
+  cls.decided = true;
+  std::string ident;  // the object of that class seen most, for its height and shape
+  long most = -1;
+  for (auto& [name, n] : object_pixels)
+    if (object_class(c, name) == cls.label && n > most) most = n, ident = name;
+  cls.why = counts + " (most: " + ident + ")";
+  e.factors["object_class"] = cls;
+  read_effect(c, w, cen, cls.label, ident, H, W, e);
   return e;
 }
 
