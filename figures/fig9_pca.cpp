@@ -1,6 +1,7 @@
 // Fig. 9: PCA of the learned Cs(0) of the training tasks (the paper: the 16 pull tasks, PC1, PC4,
 // PC6), colour by action, marker by tool, the recognised Cs(0) of the experiments projected on
 // the same axes. Also the three 2-D projections and a scree plot. PCA: analysis/pca.hpp.
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <stdexcept>
@@ -43,115 +44,90 @@ void check(const LatentData& d) {
 
 }  // namespace
 
-std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o, const Output& out) {
-  check(d);
-  const std::vector<int> idx = selected(d, o.pull_only);
-  analysis::Points X(idx.size(), d.trained.cols());
-  for (size_t i = 0; i < idx.size(); ++i) X.row(i) = d.trained.row(idx[i]);
-  const analysis::Pca pca = analysis::fit_pca(X);
-  const std::vector<int> comp = analysis::parse_components(o.components, pca.n_components());
-  if (comp.size() != 2 && comp.size() != 3)
-    throw std::invalid_argument("fig9: give 2 or 3 components (e.g. 1,4,6), not " + std::to_string(comp.size()));
-  const analysis::Points S = pca.transform(X);
-  const analysis::Points R = d.recognized.rows() ? pca.transform(d.recognized) : analysis::Points(0, pca.n_components());
+namespace {
 
-  // Groups (action, tool) of the trained points, in a stable order; one series each.
-  std::map<std::pair<std::string, std::string>, std::vector<int>> groups;
-  for (size_t i = 0; i < idx.size(); ++i) groups[{d.action[idx[i]], d.tool[idx[i]]}].push_back(int(i));
-  auto make_series = [&](int a, int b, int c) {
-    std::vector<render::Series> ss;
-    for (auto& [key, members] : groups) {
-      render::Series s;
-      s.label = key.first + ", " + key.second;
-      s.colour = figures::colour("action", key.first);
-      s.marker = figures::marker("tool", key.second);
-      s.line = render::LineStyle::None;
-      s.marker_scale = 1.3;
-      s.drop_lines = c >= 0;
-      for (int i : members) {
-        s.x.push_back(S(i, a)), s.y.push_back(S(i, b));
-        if (c >= 0) s.z.push_back(S(i, c));
-      }
-      ss.push_back(s);
+// The PCA of the selected trained points, with them and the recognised points in its components.
+struct Projected {
+  std::vector<int> idx;  // the trained points fitted, rows of d.trained
+  analysis::Pca pca;
+  analysis::Points S, R;  // scores of the trained (idx order) and of the recognised points
+  std::map<std::pair<std::string, std::string>, std::vector<int>> groups;  // (action, tool) -> rows of S
+};
+
+Projected project(const LatentData& d, bool pull_only) {
+  Projected p;
+  p.idx = selected(d, pull_only);
+  analysis::Points X(p.idx.size(), d.trained.cols());
+  for (size_t i = 0; i < p.idx.size(); ++i) X.row(i) = d.trained.row(p.idx[i]);
+  p.pca = analysis::fit_pca(X);
+  p.S = p.pca.transform(X);
+  p.R = d.recognized.rows() ? p.pca.transform(d.recognized) : analysis::Points(0, p.pca.n_components());
+  for (size_t i = 0; i < p.idx.size(); ++i) p.groups[{d.action[p.idx[i]], d.tool[p.idx[i]]}].push_back(int(i));
+  return p;
+}
+
+// One series per (action, tool) group, in a stable order, then one per recognised point, on
+// components a, b (and c unless it is -1).
+std::vector<render::Series> pca_series(const LatentData& d, const Projected& p, int a, int b, int c) {
+  std::vector<render::Series> ss;
+  for (const auto& [key, members] : p.groups) {
+    render::Series s;
+    s.label = key.first + ", " + key.second;
+    s.colour = figures::colour("action", key.first);
+    s.marker = figures::marker("tool", key.second);
+    s.line = render::LineStyle::None;
+    s.marker_scale = 1.3;
+    s.drop_lines = c >= 0;
+    for (int i : members) {
+      s.x.push_back(p.S(i, a)), s.y.push_back(p.S(i, b));
+      if (c >= 0) s.z.push_back(p.S(i, c));
     }
-    for (int m = 0; m < int(R.rows()); ++m) {
-      render::Series s;
-      s.label = d.recognized_names[m] + " (recognised)";
-      s.colour = figures::colour("experiment", d.recognized_names[m]);
-      s.marker = figures::marker("experiment", d.recognized_names[m]);
-      s.line = render::LineStyle::None;
-      s.marker_scale = 1.6;
-      s.drop_lines = c >= 0;
-      s.x = {R(m, a)}, s.y = {R(m, b)};
-      if (c >= 0) s.z = {R(m, c)};
-      ss.push_back(s);
-    }
-    return ss;
-  };
-  const std::string what = o.pull_only ? "the " + std::to_string(idx.size()) + " pull tasks" : "all " + std::to_string(idx.size()) + " training tasks";
-  std::vector<std::string> files;
-  auto save = [&](const render::Figure& f, const std::string& stem) {
-    files.push_back(out.path(stem, ".png"));
-    render::draw(f, files.back());
-    if (out.svg) files.push_back(out.path(stem, ".svg")), render::draw(f, files.back());
-  };
-  // Points CSV (shared by the 3-D and 2-D figures).
+    ss.push_back(s);
+  }
+  for (int m = 0; m < int(p.R.rows()); ++m) {
+    render::Series s;
+    s.label = d.recognized_names[m] + " (recognised)";
+    s.colour = figures::colour("experiment", d.recognized_names[m]);
+    s.marker = figures::marker("experiment", d.recognized_names[m]);
+    s.line = render::LineStyle::None;
+    s.marker_scale = 1.6;
+    s.drop_lines = c >= 0;
+    s.x = {p.R(m, a)}, s.y = {p.R(m, b)};
+    if (c >= 0) s.z = {p.R(m, c)};
+    ss.push_back(s);
+  }
+  return ss;
+}
+
+// The points on the chosen components (shared by the 3-D and 2-D figures).
+Csv points_csv(const LatentData& d, const Projected& p, const std::vector<int>& comp) {
   std::vector<std::string> header{"set", "name", "tool", "action"};
   for (int c : comp) header.push_back("PC" + std::to_string(c + 1));
   Csv pts(header);
-  for (size_t i = 0; i < idx.size(); ++i) {
-    std::vector<std::string> r{"trained", d.name[idx[i]], d.tool[idx[i]], d.action[idx[i]]};
-    for (int c : comp) r.push_back(num(S(i, c)));
+  for (size_t i = 0; i < p.idx.size(); ++i) {
+    std::vector<std::string> r{"trained", d.name[p.idx[i]], d.tool[p.idx[i]], d.action[p.idx[i]]};
+    for (int c : comp) r.push_back(num(p.S(i, c)));
     pts.row(r);
   }
-  for (int m = 0; m < int(R.rows()); ++m) {
+  for (int m = 0; m < int(p.R.rows()); ++m) {
     std::vector<std::string> r{"recognised", d.recognized_names[m], "", ""};
-    for (int c : comp) r.push_back(num(R(m, c)));
+    for (int c : comp) r.push_back(num(p.R(m, c)));
     pts.row(r);
   }
+  return pts;
+}
 
-  if (comp.size() == 3) {
-    render::Panel p3;
-    p3.kind = render::PanelKind::XYZ;
-    p3.xlabel = axis_title(pca, comp[0]), p3.ylabel = axis_title(pca, comp[1]), p3.zlabel = axis_title(pca, comp[2]);
-    p3.altitude = o.altitude, p3.azimuth = o.azimuth;
-    p3.series = make_series(comp[0], comp[1], comp[2]);
-    render::Figure f;
-    f.width = 1150, f.height = 850;
-    f.title = "PCA of Cs(0): " + what + " (colour: action, marker: tool)";
-    f.legend_title = "action, tool";
-    f.panels = {p3};
-    save(f, "fig9_pca");
-    files.push_back(out.path("fig9_pca", ".csv")), pts.write(files.back());
-  }
-  // 2-D projections: every pair of the chosen components.
-  render::Figure f2;
-  for (size_t i = 0; i < comp.size(); ++i)
-    for (size_t j = i + 1; j < comp.size(); ++j) {
-      render::Panel p;
-      p.xlabel = axis_title(pca, comp[i]), p.ylabel = axis_title(pca, comp[j]);
-      p.series = make_series(comp[i], comp[j], -1);
-      f2.panels.push_back(p);
-    }
-  f2.cols = int(f2.panels.size());
-  f2.width = 560 * f2.cols + 300, f2.height = 560;
-  f2.title = "PCA of Cs(0), 2-D projections: " + what;
-  f2.legend_title = "action, tool";
-  save(f2, "fig9_pca_2d");
-  files.push_back(out.path("fig9_pca_2d", ".csv")), pts.write(files.back());
-
-  // Scree plot: explained variance ratio per component and its running sum.
+// Scree plot: explained variance ratio per component and its running sum; its table into scree.
+render::Figure scree_figure(const analysis::Pca& pca, const std::vector<int>& comp, const std::string& what, Csv& scree) {
   render::Panel ps;
   ps.xlabel = "principal component", ps.ylabel = "explained variance ratio";
   render::Series ratio, cum, chosen;
   double run = 0;
-  Csv scree({"component", "explained_variance", "ratio", "cumulative", "shown"});
   for (int c = 0; c < pca.n_components(); ++c) {
     run += pca.explained_variance_ratio[c];
     ratio.x.push_back(c + 1), ratio.y.push_back(pca.explained_variance_ratio[c]);
     cum.x.push_back(c + 1), cum.y.push_back(run);
-    bool shown = false;
-    for (int k : comp) shown |= (k == c);
+    const bool shown = std::find(comp.begin(), comp.end(), c) != comp.end();
     if (shown) chosen.x.push_back(c + 1), chosen.y.push_back(pca.explained_variance_ratio[c]);
     scree.row({num(c + 1), num(pca.explained_variance[c]), num(pca.explained_variance_ratio[c]), num(run), shown ? "1" : "0"});
   }
@@ -165,7 +141,58 @@ std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o
   fs.width = 1000, fs.height = 520;
   fs.title = "Scree plot: PCA of Cs(0) of " + what;
   fs.panels = {ps};
-  save(fs, "fig9_scree");
+  return fs;
+}
+
+}  // namespace
+
+std::vector<std::string> fig9_pca(const LatentData& d, const PcaFigureOptions& o, const Output& out) {
+  check(d);
+  const Projected p = project(d, o.pull_only);
+  const analysis::Pca& pca = p.pca;
+  const std::vector<int> comp = analysis::parse_components(o.components, pca.n_components());
+  if (comp.size() != 2 && comp.size() != 3)
+    throw std::invalid_argument("fig9: give 2 or 3 components (e.g. 1,4,6), not " + std::to_string(comp.size()));
+  const size_t n = p.idx.size();
+  const std::string what = o.pull_only ? "the " + std::to_string(n) + " pull tasks" : "all " + std::to_string(n) + " training tasks";
+  std::vector<std::string> files;
+  auto save = [&](const render::Figure& f, const std::string& stem) {
+    files.push_back(out.path(stem, ".png"));
+    render::draw(f, files.back());
+    if (out.svg) files.push_back(out.path(stem, ".svg")), render::draw(f, files.back());
+  };
+  const Csv pts = points_csv(d, p, comp);
+  if (comp.size() == 3) {
+    render::Panel p3;
+    p3.kind = render::PanelKind::XYZ;
+    p3.xlabel = axis_title(pca, comp[0]), p3.ylabel = axis_title(pca, comp[1]), p3.zlabel = axis_title(pca, comp[2]);
+    p3.altitude = o.altitude, p3.azimuth = o.azimuth;
+    p3.series = pca_series(d, p, comp[0], comp[1], comp[2]);
+    render::Figure f;
+    f.width = 1150, f.height = 850;
+    f.title = "PCA of Cs(0): " + what + " (colour: action, marker: tool)";
+    f.legend_title = "action, tool";
+    f.panels = {p3};
+    save(f, "fig9_pca");
+    files.push_back(out.path("fig9_pca", ".csv")), pts.write(files.back());
+  }
+  // 2-D projections: every pair of the chosen components.
+  render::Figure f2;
+  for (size_t i = 0; i < comp.size(); ++i)
+    for (size_t j = i + 1; j < comp.size(); ++j) {
+      render::Panel panel;
+      panel.xlabel = axis_title(pca, comp[i]), panel.ylabel = axis_title(pca, comp[j]);
+      panel.series = pca_series(d, p, comp[i], comp[j], -1);
+      f2.panels.push_back(panel);
+    }
+  f2.cols = int(f2.panels.size());
+  f2.width = 560 * f2.cols + 300, f2.height = 560;
+  f2.title = "PCA of Cs(0), 2-D projections: " + what;
+  f2.legend_title = "action, tool";
+  save(f2, "fig9_pca_2d");
+  files.push_back(out.path("fig9_pca_2d", ".csv")), pts.write(files.back());
+  Csv scree({"component", "explained_variance", "ratio", "cumulative", "shown"});
+  save(scree_figure(pca, comp, what, scree), "fig9_scree");
   files.push_back(out.path("fig9_scree", ".csv")), scree.write(files.back());
   return files;
 }
