@@ -33,79 +33,88 @@ nlohmann::json stats(const std::vector<double>& v) {
 
 }  // namespace
 
-nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
-  nlohmann::json out = {{"format", "cslens-sweep"}, {"format_version", 1}, {"seeds", nlohmann::json::array()}};
-  struct Tally {
+namespace {
+
+// Everything summarise counts over the seeds' verdicts and reports.
+struct SweepTally {
+  struct Seq {
     std::string set;
     int n = 0, satisfied = 0, effect = 0, tool_action = 0;
     std::vector<double> dist;
     std::vector<int> per_seed;
   };
-  std::map<std::string, Tally> by_seq;
-  std::vector<std::string> order;
+  std::map<std::string, Seq> by_seq;
+  std::vector<std::string> order;  // sequence names in first-seen order
   std::map<std::string, std::map<std::string, std::map<std::string, int>>> confusion;  // factor -> truth -> detected
-  std::map<std::string, std::vector<double>> latent;
-  std::map<std::string, std::vector<double>> metrics;
+  std::map<std::string, std::vector<double>> latent, metrics;
   std::map<std::string, std::vector<double>> agreement;  // evidence kind -> per sequence-seed share
   std::map<std::string, int> spoke;                      // evidence kind -> sequence-seeds where it decided something
   // evidence kind -> factor -> [sequences, decided, correct] on the grid and validation (truth known)
   std::map<std::string, std::map<std::string, std::array<int, 3>>> accuracy;
-  for (const auto& s : seeds) {
-    out["seeds"].push_back(s.seed);
-    for (const auto& q : s.verdict.at("sequences")) {
-      const std::string name = q.at("name");
-      if (!by_seq.count(name)) order.push_back(name);
-      Tally& t = by_seq[name];
-      t.set = q.at("set");
-      t.n++;
-      const bool ok = q.at("satisfied").get<bool>();
-      t.satisfied += ok;
-      t.per_seed.push_back(ok);
-      t.effect += q.at("effect_reproduced").get<bool>();
-      t.dist.push_back(q.at("distance_relative").get<double>());
-      for (const auto& [kind, a] : q.at("agreement").items()) {
-        spoke[kind] += 0;
-        if (a.is_number()) agreement[kind].push_back(a), spoke[kind]++;
-      }
-      const auto& d = q.at("detected");
-      auto label = [&](const char* f) { return d.at(f).at("label").is_null() ? d.at(f).at("status").get<std::string>() : d.at(f).at("label").get<std::string>(); };
-      t.tool_action += label("tool") == q.at("tool_in_hand").get<std::string>() && label("action") == q.at("performed_action").get<std::string>();
-      if (t.set != "experiment") {
-        const std::map<std::string, std::string> truth = {{"tool", q.at("tool_in_hand")}, {"action", q.at("performed_action")},
-                                                          {"object_class", q.at("object_class")}, {"effect", q.at("observed_effect")}};
-        for (const auto& [kind, ev] : q.at("evidence").items())
-          for (const auto& [f, r] : ev.at("factors").items()) {
-            auto& a = accuracy[t.set + "/" + kind][f];
-            a[0]++;
-            if (!r.at("decided").get<bool>()) continue;
-            a[1]++;
-            a[2] += r.at("label").get<std::string>() == truth.at(f);
-          }
-      }
-    }
-    const nlohmann::json grid = s.verdict.value("grid_confusion", nlohmann::json::object());
-    for (const auto& [f, rows] : grid.items())
-      for (const auto& [truth, row] : rows.items())
-        for (const auto& [det, n] : row.items()) confusion[f][truth][det] += n.get<int>();
-    const auto& l = s.verdict.at("latent");
-    latent["pull_purity"].push_back(l.at("pull_purity"));
-    latent["pull_height_loo"].push_back(l.at("pull_height_loo"));
-    for (const auto& [f, j] : l.at("separation").items()) latent["loo_accuracy/" + f].push_back(j.at("loo_accuracy"));
-    if (s.report.is_object() && s.report.contains("factors"))
-      for (const auto& f : s.report["factors"]) {
-        const std::string name = f.at("factor");
-        for (const char* k : {"silhouette", "loo_accuracy", "majority"})
-          if (f.contains(k) && f[k].is_number()) metrics[name + "/" + k].push_back(f[k]);
-        for (const char* group : {"purity", "ari"})
-          if (f.contains(group))
-            for (const auto& [m, v] : f[group].items())
-              if (v.is_number()) metrics[name + "/" + group + "_" + m].push_back(v);
-      }
+
+  void add_sequence(const nlohmann::json& q);
+  void add_seed(const SeedResult& s);
+  void write(nlohmann::json& out);
+};
+
+void SweepTally::add_sequence(const nlohmann::json& q) {
+  const std::string name = q.at("name");
+  if (!by_seq.count(name)) order.push_back(name);
+  Seq& t = by_seq[name];
+  t.set = q.at("set");
+  t.n++;
+  const bool ok = q.at("satisfied").get<bool>();
+  t.satisfied += ok;
+  t.per_seed.push_back(ok);
+  t.effect += q.at("effect_reproduced").get<bool>();
+  t.dist.push_back(q.at("distance_relative").get<double>());
+  for (const auto& [kind, a] : q.at("agreement").items()) {
+    spoke[kind] += 0;
+    if (a.is_number()) agreement[kind].push_back(a), spoke[kind]++;
   }
+  const auto& d = q.at("detected");
+  auto label = [&](const char* f) { return d.at(f).at("label").is_null() ? d.at(f).at("status").get<std::string>() : d.at(f).at("label").get<std::string>(); };
+  t.tool_action += label("tool") == q.at("tool_in_hand").get<std::string>() && label("action") == q.at("performed_action").get<std::string>();
+  if (t.set == "experiment") return;
+  const std::map<std::string, std::string> truth = {{"tool", q.at("tool_in_hand")}, {"action", q.at("performed_action")},
+                                                    {"object_class", q.at("object_class")}, {"effect", q.at("observed_effect")}};
+  for (const auto& [kind, ev] : q.at("evidence").items())
+    for (const auto& [f, r] : ev.at("factors").items()) {
+      auto& a = accuracy[t.set + "/" + kind][f];
+      a[0]++;
+      if (!r.at("decided").get<bool>()) continue;
+      a[1]++;
+      a[2] += r.at("label").get<std::string>() == truth.at(f);
+    }
+}
+
+void SweepTally::add_seed(const SeedResult& s) {
+  for (const auto& q : s.verdict.at("sequences")) add_sequence(q);
+  const nlohmann::json grid = s.verdict.value("grid_confusion", nlohmann::json::object());
+  for (const auto& [f, rows] : grid.items())
+    for (const auto& [truth, row] : rows.items())
+      for (const auto& [det, n] : row.items()) confusion[f][truth][det] += n.get<int>();
+  const auto& l = s.verdict.at("latent");
+  latent["pull_purity"].push_back(l.at("pull_purity"));
+  latent["pull_height_loo"].push_back(l.at("pull_height_loo"));
+  for (const auto& [f, j] : l.at("separation").items()) latent["loo_accuracy/" + f].push_back(j.at("loo_accuracy"));
+  if (!s.report.is_object() || !s.report.contains("factors")) return;
+  for (const auto& f : s.report["factors"]) {
+    const std::string name = f.at("factor");
+    for (const char* k : {"silhouette", "loo_accuracy", "majority"})
+      if (f.contains(k) && f[k].is_number()) metrics[name + "/" + k].push_back(f[k]);
+    for (const char* group : {"purity", "ari"})
+      if (f.contains(group))
+        for (const auto& [m, v] : f[group].items())
+          if (v.is_number()) metrics[name + "/" + group + "_" + m].push_back(v);
+  }
+}
+
+void SweepTally::write(nlohmann::json& out) {
   nlohmann::json seqs = nlohmann::json::array();
   int exp_n = 0, exp_ok = 0, grid_n = 0, grid_ta = 0, grid_ok = 0, val_n = 0, val_ok = 0, val_ta = 0;
   for (const auto& name : order) {
-    const Tally& t = by_seq[name];
+    const Seq& t = by_seq[name];
     const Interval w = wilson(t.satisfied, t.n);
     seqs.push_back({{"name", name}, {"set", t.set}, {"seeds", t.n}, {"satisfied", t.satisfied},
                     {"wilson95", {w.lo, w.hi}}, {"effect_reproduced", t.effect}, {"tool_action_correct", t.tool_action},
@@ -139,6 +148,18 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
   out["latent"] = lj;
   out["latent_per_seed"] = {{"pull_purity", latent["pull_purity"]}, {"pull_height_loo", latent["pull_height_loo"]}};
   out["report_metrics"] = mj;
+}
+
+}  // namespace
+
+nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
+  nlohmann::json out = {{"format", "cslens-sweep"}, {"format_version", 1}, {"seeds", nlohmann::json::array()}};
+  SweepTally tally;
+  for (const auto& s : seeds) {
+    out["seeds"].push_back(s.seed);
+    tally.add_seed(s);
+  }
+  tally.write(out);
   return out;
 }
 

@@ -97,108 +97,138 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck) {
   af.commit();
 }
 
+namespace {
+
+Architecture read_architecture(H5::H5File& f) {
+  h5::Shape s;
+  auto groups = h5::read<int32_t>(f, "groups", &s);
+  if (s != h5::Shape{3}) throw std::runtime_error("/groups has shape " + h5::shape_str(s) + ", expected [3]");
+  Architecture a;
+  a.n_io = groups[0];
+  a.n_cf = groups[1];
+  a.n_cs = groups[2];
+  a.n_image = int(h5::attr_int(f, "n_image"));
+  const hsize_t N = hsize_t(a.N());
+  a.tau = h5::read<double>(f, "tau", &s);
+  if (s != h5::Shape{N}) throw std::runtime_error("/tau has shape " + h5::shape_str(s) + ", expected [N]");
+  auto mask = h5::read<uint8_t>(f, "mask", &s);
+  if (s != h5::Shape{N, N}) throw std::runtime_error("/mask has shape " + h5::shape_str(s) + ", expected [N, N]");
+  bool full = true;
+  for (uint8_t m : mask) full = full && m;
+  if (!full) a.mask = mask;
+  a.validate();
+  return a;
+}
+
+// W, b and Cs(0) into ck.theta, every value finite; IO(0); the labels, one per Cs(0) row.
+void read_sequences_and_weights(H5::H5File& f, Checkpoint& ck) {
+  const Architecture& a = ck.arch;
+  const hsize_t N = hsize_t(a.N()), Cs = hsize_t(a.n_cs), IO = hsize_t(a.n_io);
+  ck.S = int(h5::shape_of(f, "cs0").at(0));
+  ck.T = int(h5::attr_int(f, "steps"));
+  if (ck.T < 2) throw std::runtime_error("attribute steps is " + std::to_string(ck.T) + "; a model needs at least 2 steps");
+  if (ck.S < 1) throw std::runtime_error("/cs0 holds no sequence");
+  const hsize_t S = hsize_t(ck.S), P = hsize_t(param_count(a));
+  ck.theta.resize(long(P + S * Cs));
+  auto W = read_as_float(f, "W", {N, N});
+  auto b = read_as_float(f, "b", {N});
+  auto cs0 = read_as_float(f, "cs0", {S, Cs});
+  std::copy(W.begin(), W.end(), ck.theta.data());
+  std::copy(b.begin(), b.end(), ck.theta.data() + N * N);
+  std::copy(cs0.begin(), cs0.end(), ck.theta.data() + P);
+  for (auto [name, v] : {std::pair<const char*, const std::vector<float>*>{"W", &W}, {"b", &b}, {"cs0", &cs0}})
+    for (size_t i = 0; i < v->size(); ++i)
+      if (!std::isfinite((*v)[i]))
+        throw std::runtime_error("/" + std::string(name) + " holds a NaN or infinite value (entry " + std::to_string(i) +
+                                 "); the model is unusable");
+  h5::Shape s;
+  auto io0 = h5::read<double>(f, "io0", &s);
+  if (s != h5::Shape{S, IO}) throw std::runtime_error("/io0 has shape " + h5::shape_str(s) + ", expected [S, IO]");
+  ck.io0 = Eigen::Map<MatR<double>>(io0.data(), long(S), long(IO));
+  if (!h5::exists(f, "labels/name")) return;
+  ck.labels = read_labels(f);
+  for (auto [name, col] : {std::pair<const char*, const std::vector<std::string>*>{"tool", &ck.labels.tool},
+                           {"object", &ck.labels.object}, {"action", &ck.labels.action},
+                           {"effect", &ck.labels.effect}, {"name", &ck.labels.name}})
+    if (long(col->size()) != ck.S)
+      throw std::runtime_error("/labels/" + std::string(name) + " has " + std::to_string(col->size()) +
+                               " entries, but /cs0 has " + std::to_string(ck.S) + " rows");
+}
+
+Normalisation read_normalisation(H5::H5File& f, const Architecture& a) {
+  Normalisation n;
+  n.features_min = h5::read<float>(f, "bounds/features_min");
+  n.features_max = h5::read<float>(f, "bounds/features_max");
+  n.joints_min = h5::read<float>(f, "bounds/joints_min");
+  n.joints_max = h5::read<float>(f, "bounds/joints_max");
+  n.feature_lo = h5::attr_double(f, "feature_range_lo");
+  n.feature_hi = h5::attr_double(f, "feature_range_hi");
+  n.joint_lo = h5::attr_double(f, "joint_range_lo");
+  n.joint_hi = h5::attr_double(f, "joint_range_hi");
+  n.validate();
+  if (n.F() + n.D() != a.n_io || n.F() != a.n_image)
+    throw std::runtime_error("bounds cover " + std::to_string(n.F()) + " features + " + std::to_string(n.D()) +
+                             " joints, but the network has " + std::to_string(a.n_io) + " IO nodes of which " +
+                             std::to_string(a.n_image) + " image nodes");
+  return n;
+}
+
+TrainConfig read_train_config(H5::H5File& f) {
+  TrainConfig t;
+  t.optimizer = optimizer_from_string(h5::attr_string(f, "optimizer"));
+  t.lr = h5::attr_double(f, "lr");
+  t.beta1 = h5::attr_double(f, "beta1");
+  t.beta2 = h5::attr_double(f, "beta2");
+  t.eps = h5::attr_double(f, "eps");
+  t.mixing = h5::attr_double(f, "mixing");
+  t.clip_norm = h5::attr_double(f, "clip_norm");
+  t.init_scale = h5::attr_double(f, "init_scale");
+  t.seed = uint64_t(h5::attr_int(f, "seed"));
+  // Settings added after the first models: absent means the constant schedule and plain eq. (4).
+  auto opt_int = [&](const char* k, long dflt) { return h5::has_attr(f, k) ? long(h5::attr_int(f, k)) : dflt; };
+  auto opt_dbl = [&](const char* k, double dflt) { return h5::has_attr(f, k) ? h5::attr_double(f, k) : dflt; };
+  t.decay_begin = opt_int("decay_begin", 0);
+  t.decay_end = opt_int("decay_end", 0);
+  t.lr_end = opt_dbl("lr_end", 1.0);
+  t.mixing_end = opt_dbl("mixing_end", -1.0);
+  t.final_weight = opt_dbl("final_weight", 1.0);
+  t.cs0_l2 = opt_dbl("cs0_l2", 0.0);
+  t.io0_noise = opt_dbl("io0_noise", 0.0);
+  t.parts = int(opt_int("parts", 1));
+  return t;
+}
+
+// The optimiser's state and the loss log (/train).
+void read_optimiser(H5::H5File& f, Checkpoint& ck) {
+  H5::Group tg = f.openGroup("train");
+  const hsize_t Pt = hsize_t(ck.theta.size());
+  auto m = read_as_float(tg, "adam_m", {Pt});
+  auto v = read_as_float(tg, "adam_v", {Pt});
+  ck.adam.t = long(h5::attr_int(tg, "adam_t"));
+  if (ck.adam.t > 0) {
+    ck.adam.m = Eigen::Map<Vec<float>>(m.data(), long(Pt));
+    ck.adam.v = Eigen::Map<Vec<float>>(v.data(), long(Pt));
+  }
+  ck.loss_log = h5::read<double>(tg, "loss");
+}
+
+}  // namespace
+
 Checkpoint load_checkpoint(const std::string& path) {
   H5::H5File f = h5::open_read(path);
   h5::check_format(f, path, kModelFormat, kModelVersion);
   Checkpoint ck;
   try {
-    h5::Shape s;
-    auto groups = h5::read<int32_t>(f, "groups", &s);
-    if (s != h5::Shape{3}) throw std::runtime_error("/groups has shape " + h5::shape_str(s) + ", expected [3]");
-    Architecture& a = ck.arch;
-    a.n_io = groups[0];
-    a.n_cf = groups[1];
-    a.n_cs = groups[2];
-    a.n_image = int(h5::attr_int(f, "n_image"));
-    const hsize_t N = hsize_t(a.N());
-    a.tau = h5::read<double>(f, "tau", &s);
-    if (s != h5::Shape{N}) throw std::runtime_error("/tau has shape " + h5::shape_str(s) + ", expected [N]");
-    auto mask = h5::read<uint8_t>(f, "mask", &s);
-    if (s != h5::Shape{N, N}) throw std::runtime_error("/mask has shape " + h5::shape_str(s) + ", expected [N, N]");
-    bool full = true;
-    for (uint8_t m : mask) full = full && m;
-    if (!full) a.mask = mask;
-    a.validate();
-    const hsize_t Cs = hsize_t(a.n_cs), IO = hsize_t(a.n_io);
-    ck.S = int(h5::shape_of(f, "cs0").at(0));
-    ck.T = int(h5::attr_int(f, "steps"));
-    if (ck.T < 2) throw std::runtime_error("attribute steps is " + std::to_string(ck.T) + "; a model needs at least 2 steps");
-    if (ck.S < 1) throw std::runtime_error("/cs0 holds no sequence");
-    const hsize_t S = hsize_t(ck.S), P = hsize_t(param_count(a));
-    ck.theta.resize(long(P + S * Cs));
-    auto W = read_as_float(f, "W", {N, N});
-    auto b = read_as_float(f, "b", {N});
-    auto cs0 = read_as_float(f, "cs0", {S, Cs});
-    std::copy(W.begin(), W.end(), ck.theta.data());
-    std::copy(b.begin(), b.end(), ck.theta.data() + N * N);
-    std::copy(cs0.begin(), cs0.end(), ck.theta.data() + P);
-    for (auto [name, v] : {std::pair<const char*, const std::vector<float>*>{"W", &W}, {"b", &b}, {"cs0", &cs0}})
-      for (size_t i = 0; i < v->size(); ++i)
-        if (!std::isfinite((*v)[i]))
-          throw std::runtime_error("/" + std::string(name) + " holds a NaN or infinite value (entry " + std::to_string(i) +
-                                   "); the model is unusable");
-    auto io0 = h5::read<double>(f, "io0", &s);
-    if (s != h5::Shape{S, IO}) throw std::runtime_error("/io0 has shape " + h5::shape_str(s) + ", expected [S, IO]");
-    ck.io0 = Eigen::Map<MatR<double>>(io0.data(), long(S), long(IO));
-    if (h5::exists(f, "labels/name")) {
-      ck.labels = read_labels(f);
-      for (auto [name, col] : {std::pair<const char*, const std::vector<std::string>*>{"tool", &ck.labels.tool},
-                               {"object", &ck.labels.object}, {"action", &ck.labels.action},
-                               {"effect", &ck.labels.effect}, {"name", &ck.labels.name}})
-        if (long(col->size()) != ck.S)
-          throw std::runtime_error("/labels/" + std::string(name) + " has " + std::to_string(col->size()) +
-                                   " entries, but /cs0 has " + std::to_string(ck.S) + " rows");
-    }
-    Normalisation& n = ck.norm;
-    n.features_min = h5::read<float>(f, "bounds/features_min");
-    n.features_max = h5::read<float>(f, "bounds/features_max");
-    n.joints_min = h5::read<float>(f, "bounds/joints_min");
-    n.joints_max = h5::read<float>(f, "bounds/joints_max");
-    n.feature_lo = h5::attr_double(f, "feature_range_lo");
-    n.feature_hi = h5::attr_double(f, "feature_range_hi");
-    n.joint_lo = h5::attr_double(f, "joint_range_lo");
-    n.joint_hi = h5::attr_double(f, "joint_range_hi");
-    n.validate();
-    if (n.F() + n.D() != a.n_io || n.F() != a.n_image)
-      throw std::runtime_error("bounds cover " + std::to_string(n.F()) + " features + " + std::to_string(n.D()) +
-                               " joints, but the network has " + std::to_string(a.n_io) + " IO nodes of which " +
-                               std::to_string(a.n_image) + " image nodes");
+    ck.arch = read_architecture(f);
+    read_sequences_and_weights(f, ck);
+    ck.norm = read_normalisation(f, ck.arch);
     ck.iteration = long(h5::attr_int(f, "iteration"));
     ck.loss = h5::attr_double(f, "loss");
     ck.features = resolve_recorded_path(h5::attr_string(f, "features"), path);
     ck.cae = resolve_recorded_path(h5::attr_string(f, "cae"), path);
     ck.dataset = resolve_recorded_path(h5::attr_string(f, "dataset"), path);
-    TrainConfig& t = ck.train;
-    t.optimizer = optimizer_from_string(h5::attr_string(f, "optimizer"));
-    t.lr = h5::attr_double(f, "lr");
-    t.beta1 = h5::attr_double(f, "beta1");
-    t.beta2 = h5::attr_double(f, "beta2");
-    t.eps = h5::attr_double(f, "eps");
-    t.mixing = h5::attr_double(f, "mixing");
-    t.clip_norm = h5::attr_double(f, "clip_norm");
-    t.init_scale = h5::attr_double(f, "init_scale");
-    t.seed = uint64_t(h5::attr_int(f, "seed"));
-    // Settings added after the first models: absent means the constant schedule and plain eq. (4).
-    auto opt_int = [&](const char* k, long dflt) { return h5::has_attr(f, k) ? long(h5::attr_int(f, k)) : dflt; };
-    auto opt_dbl = [&](const char* k, double dflt) { return h5::has_attr(f, k) ? h5::attr_double(f, k) : dflt; };
-    t.decay_begin = opt_int("decay_begin", 0);
-    t.decay_end = opt_int("decay_end", 0);
-    t.lr_end = opt_dbl("lr_end", 1.0);
-    t.mixing_end = opt_dbl("mixing_end", -1.0);
-    t.final_weight = opt_dbl("final_weight", 1.0);
-    t.cs0_l2 = opt_dbl("cs0_l2", 0.0);
-    t.io0_noise = opt_dbl("io0_noise", 0.0);
-    t.parts = int(opt_int("parts", 1));
-    H5::Group tg = f.openGroup("train");
-    const hsize_t Pt = hsize_t(ck.theta.size());
-    auto m = read_as_float(tg, "adam_m", {Pt});
-    auto v = read_as_float(tg, "adam_v", {Pt});
-    ck.adam.t = long(h5::attr_int(tg, "adam_t"));
-    if (ck.adam.t > 0) {
-      ck.adam.m = Eigen::Map<Vec<float>>(m.data(), long(Pt));
-      ck.adam.v = Eigen::Map<Vec<float>>(v.data(), long(Pt));
-    }
-    ck.loss_log = h5::read<double>(tg, "loss");
+    ck.train = read_train_config(f);
+    read_optimiser(f, ck);
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": " + e.what());
   }
