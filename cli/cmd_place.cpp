@@ -20,54 +20,38 @@ struct PlaceArgs {
   bool json = false;
 };
 
-void run_place(PlaceArgs a) {
-  LoadedPoints lp = load_input(a.in);
-  analysis::RecognizedPoints rec;
+analysis::RecognizedPoints recognised_points(const PlaceArgs& a) {
   if (a.recognized.empty() == a.new_points.empty())
     throw std::invalid_argument("give exactly one of --recognized recognized.h5 or --new-points FILE");
-  if (!a.recognized.empty()) {
-    rec = analysis::load_recognized(a.recognized);
-  } else {
-    rec.points = analysis::load_points(a.new_points);
-    for (Eigen::Index i = 0; i < rec.points.rows(); ++i) rec.names.push_back(std::to_string(i));
-  }
-  if (rec.points.cols() != lp.x.cols())
-    throw std::invalid_argument("recognised points have " + std::to_string(rec.points.cols()) +
-                                " dimensions but the trained points " + std::to_string(lp.x.cols()));
-  // The space: the trained PCA (all components unless --components).
-  analysis::Pca pca = analysis::fit_pca(lp.x, analysis::parse_sign_rule(a.sign));
-  std::vector<int> sel;
-  if (a.components.empty())
-    for (int c = 0; c < pca.n_components(); ++c) sel.push_back(c);
-  else
-    sel = analysis::parse_components(a.components, pca.n_components());
-  analysis::Points tr = analysis::select_columns(pca.transform(lp.x), sel);
-  analysis::Points q = analysis::select_columns(pca.transform(rec.points), sel);
-  // Clusters: a label column, or k-means in the space.
-  analysis::Labeling clusters;
-  std::string clusters_by;
-  if (!a.clusters.empty()) {
-    if (a.clusters.rfind("kmeans:", 0) != 0)
-      throw std::invalid_argument("--clusters '" + a.clusters + "': expected kmeans:K");
-    analysis::KMeansOptions ko;
-    try {
-      ko.k = std::stoi(a.clusters.substr(7));
-    } catch (const std::exception&) {
-      throw std::invalid_argument("--clusters '" + a.clusters + "': K is not a number");
-    }
-    clusters = analysis::encode_ids(analysis::kmeans(tr, ko).labels);
-    clusters_by = a.clusters;
-  } else {
-    clusters_by = !a.by.empty() ? a.by : (lp.labels.columns.count("tool") ? "tool" : "");
-    if (clusters_by.empty()) throw std::invalid_argument("give --by COLUMN or --clusters kmeans:K");
-    clusters = lp.factor(clusters_by);
-  }
-  std::vector<analysis::NamedLabeling> factors;
-  if (lp.has_labels())
-    for (const auto& f : a.factors.empty() ? default_factors(lp.labels) : split_list(a.factors))
-      factors.push_back({f, lp.factor(f)});
-  analysis::PlacementResult r = analysis::place(tr, q, clusters, factors, a.opt);
+  if (!a.recognized.empty()) return analysis::load_recognized(a.recognized);
+  analysis::RecognizedPoints rec;
+  rec.points = analysis::load_points(a.new_points);
+  for (Eigen::Index i = 0; i < rec.points.rows(); ++i) rec.names.push_back(std::to_string(i));
+  return rec;
+}
 
+// Clusters of the trained points tr: k-means in the space (--clusters kmeans:K) or a label column;
+// `by` names the choice.
+analysis::Labeling trained_clusters(const PlaceArgs& a, const LoadedPoints& lp, const analysis::Points& tr, std::string& by) {
+  if (a.clusters.empty()) {
+    by = !a.by.empty() ? a.by : (lp.labels.columns.count("tool") ? "tool" : "");
+    if (by.empty()) throw std::invalid_argument("give --by COLUMN or --clusters kmeans:K");
+    return lp.factor(by);
+  }
+  if (a.clusters.rfind("kmeans:", 0) != 0) throw std::invalid_argument("--clusters '" + a.clusters + "': expected kmeans:K");
+  analysis::KMeansOptions ko;
+  try {
+    ko.k = std::stoi(a.clusters.substr(7));
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--clusters '" + a.clusters + "': K is not a number");
+  }
+  by = a.clusters;
+  return analysis::encode_ids(analysis::kmeans(tr, ko).labels);
+}
+
+nlohmann::json placement_json(const PlaceArgs& a, const LoadedPoints& lp, const analysis::RecognizedPoints& rec,
+                              const std::vector<int>& sel, const analysis::Points& q, const std::string& clusters_by,
+                              const analysis::PlacementResult& r) {
   nlohmann::json j;
   std::vector<int> numbers;
   for (int c : sel) numbers.push_back(c + 1);
@@ -95,12 +79,13 @@ void run_place(PlaceArgs a) {
       pj["factors"][f.factor] = {{"labels", f.labels}, {"p", f.p}, {"most_likely", f.most_likely}, {"reached", f.reached}};
     j["points"].push_back(pj);
   }
-  if (a.json) {
-    std::printf("%s\n", j.dump().c_str());
-    return;
-  }
+  return j;
+}
+
+void print_placement(const nlohmann::json& j, const LoadedPoints& lp) {
   std::printf("placement of %zu recognised points in the PCA space of %s (clusters by %s, %.0f%% spread)\n",
-              r.points.size(), lp.source.c_str(), clusters_by.c_str(), 100 * r.spread.level);
+              j["points"].size(), lp.source.c_str(), j["clusters_by"].get<std::string>().c_str(),
+              100 * j["level"].get<double>());
   for (const auto& pj : j["points"]) {
     std::printf("%s: nearest", pj["name"].get<std::string>().c_str());
     for (const auto& nj : pj["nearest"])
@@ -113,6 +98,35 @@ void run_place(PlaceArgs a) {
       std::printf("  %-8s %s%s\n", f.c_str(), fj["most_likely"].get<std::string>().c_str(),
                   fj["reached"].get<bool>() ? "" : " (not reached: uniform)");
   }
+}
+
+void run_place(PlaceArgs a) {
+  LoadedPoints lp = load_input(a.in);
+  const analysis::RecognizedPoints rec = recognised_points(a);
+  if (rec.points.cols() != lp.x.cols())
+    throw std::invalid_argument("recognised points have " + std::to_string(rec.points.cols()) +
+                                " dimensions but the trained points " + std::to_string(lp.x.cols()));
+  // The space: the trained PCA (all components unless --components).
+  analysis::Pca pca = analysis::fit_pca(lp.x, analysis::parse_sign_rule(a.sign));
+  std::vector<int> sel;
+  if (a.components.empty())
+    for (int c = 0; c < pca.n_components(); ++c) sel.push_back(c);
+  else
+    sel = analysis::parse_components(a.components, pca.n_components());
+  analysis::Points tr = analysis::select_columns(pca.transform(lp.x), sel);
+  analysis::Points q = analysis::select_columns(pca.transform(rec.points), sel);
+  std::string clusters_by;
+  const analysis::Labeling clusters = trained_clusters(a, lp, tr, clusters_by);
+  std::vector<analysis::NamedLabeling> factors;
+  if (lp.has_labels())
+    for (const auto& f : a.factors.empty() ? default_factors(lp.labels) : split_list(a.factors))
+      factors.push_back({f, lp.factor(f)});
+  const analysis::PlacementResult r = analysis::place(tr, q, clusters, factors, a.opt);
+  const nlohmann::json j = placement_json(a, lp, rec, sel, q, clusters_by, r);
+  if (a.json)
+    std::printf("%s\n", j.dump().c_str());
+  else
+    print_placement(j, lp);
 }
 
 }  // namespace

@@ -70,64 +70,59 @@ std::vector<std::string> common_args(const SweepOptions& o) {
   return a;
 }
 
-void run(const SweepOptions& o) {
-  std::vector<long> seeds = o.seed_list;
-  if (seeds.empty())
-    for (long s = 0; s < o.seeds; ++s) seeds.push_back(s);
-  if (seeds.empty()) throw std::invalid_argument("give --seeds K (K >= 1) or --seed-list 0,3,7");
-  if (o.share_cae && !o.models_from.empty())
-    throw std::invalid_argument("--share-cae and --models-from exclude each other (--models-from already shares the models)");
-  if (!o.models_from.empty() && !fs::is_directory(o.models_from))
-    throw std::invalid_argument("--models-from " + o.models_from + " is not a directory (a sweep's --out)");
-  fs::create_directories(o.out);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<std::string> common = common_args(o);
-  const fs::path shared = fs::path(o.out) / "shared-cae";
-  if (o.share_cae && ranks::root()) {
-    // The world, the CAE and the features once; every later stage is the seeds' own.
-    std::vector<std::string> a = {"reproduce", "--out", shared.string(), "--seed", std::to_string(o.cae_seed),
-                                  "--threads", std::to_string(o.threads)};
-    a.insert(a.end(), common.begin(), common.end());
-    for (const char* s : {"train-mtrnn", "recognize", "recognize-grid", "recognize-validation", "generate",
-                          "generate-training", "execute", "execute-grid", "execute-validation", "report", "place",
-                          "verdict", "figures", "export-notebook", "export-projector", "export-html"})
-      a.insert(a.end(), {"--skip", s});
-    std::printf("[shared-cae] $ %s\n", command_line(a).c_str());
-    if (run_child(a, "") != 0) throw std::runtime_error("the shared CAE stages failed; rerun the same cslens sweep to resume");
+// The world, the CAE and the features once, into DIR/shared-cae; every later stage is the seeds' own.
+void make_shared_cae(const SweepOptions& o, const std::vector<std::string>& common, const fs::path& shared) {
+  std::vector<std::string> a = {"reproduce", "--out", shared.string(), "--seed", std::to_string(o.cae_seed),
+                                "--threads", std::to_string(o.threads)};
+  a.insert(a.end(), common.begin(), common.end());
+  for (const char* s : {"train-mtrnn", "recognize", "recognize-grid", "recognize-validation", "generate",
+                        "generate-training", "execute", "execute-grid", "execute-validation", "report", "place",
+                        "verdict", "figures", "export-notebook", "export-projector", "export-html"})
+    a.insert(a.end(), {"--skip", s});
+  std::printf("[shared-cae] $ %s\n", command_line(a).c_str());
+  if (run_child(a, "") != 0) throw std::runtime_error("the shared CAE stages failed; rerun the same cslens sweep to resume");
+}
+
+// Starts seed's reproduce in DIR/seed-N (its log beside it), linking the shared or reused models.
+pid_t start_seed(const SweepOptions& o, const std::vector<std::string>& common, const fs::path& shared, long seed,
+                 int threads) {
+  const fs::path dir = fs::path(o.out) / ("seed-" + std::to_string(seed));
+  fs::create_directories(dir);
+  const std::vector<std::string> shared_files = {"world.h5", "eval.h5", "play.h5", "cae.h5", "features.h5",
+                                                 "eval_features.h5", "preview"};
+  if (o.share_cae)
+    for (const auto& f : shared_files) link_input(shared, dir, f);
+  if (!o.models_from.empty()) {
+    const fs::path src = fs::path(o.models_from) / dir.filename();
+    if (!fs::exists(src / "model.h5"))
+      throw std::runtime_error((src / "model.h5").string() + " is missing: --models-from needs a finished sweep with this seed");
+    for (const auto& f : shared_files) link_input(src, dir, f);
+    link_input(src, dir, "model.h5");
   }
-  ranks::barrier();  // the shared CAE is made before any rank starts its seeds
+  std::vector<std::string> a = {"reproduce", "--out", dir.string(), "--seed", std::to_string(seed), "--threads",
+                                std::to_string(threads)};
+  a.insert(a.end(), common.begin(), common.end());
+  // The linked models are another folder's: their training stages are not this seed's to resume.
+  if (o.share_cae || !o.models_from.empty()) a.insert(a.end(), {"--skip", "train-cae"});
+  if (!o.models_from.empty()) a.insert(a.end(), {"--skip", "train-mtrnn"});
+  const std::string log = dir.string() + ".log";
+  std::printf("[seed %ld] $ %s > %s\n", seed, command_line(a).c_str(), log.c_str());
+  return start_child(a, log, true);
+}
+
+// Runs this rank's seeds, --jobs at a time; each seed's exit status (every seed's, over the ranks).
+std::map<long, int> run_seeds(const SweepOptions& o, const std::vector<long>& seeds, const std::vector<std::string>& common,
+                              const fs::path& shared) {
   const int threads_each = std::max(1, o.threads / std::max(1, o.jobs));
   std::map<pid_t, long> running;
   std::map<long, int> status;
-  size_t next = 0;
-  auto start = [&](long seed) {
-    const fs::path dir = fs::path(o.out) / ("seed-" + std::to_string(seed));
-    fs::create_directories(dir);
-    const std::vector<std::string> shared_files = {"world.h5", "eval.h5", "play.h5", "cae.h5", "features.h5",
-                                                   "eval_features.h5", "preview"};
-    if (o.share_cae)
-      for (const auto& f : shared_files) link_input(shared, dir, f);
-    if (!o.models_from.empty()) {
-      const fs::path src = fs::path(o.models_from) / dir.filename();
-      if (!fs::exists(src / "model.h5"))
-        throw std::runtime_error((src / "model.h5").string() + " is missing: --models-from needs a finished sweep with this seed");
-      for (const auto& f : shared_files) link_input(src, dir, f);
-      link_input(src, dir, "model.h5");
-    }
-    std::vector<std::string> a = {"reproduce", "--out", dir.string(), "--seed", std::to_string(seed), "--threads",
-                                  std::to_string(threads_each)};
-    a.insert(a.end(), common.begin(), common.end());
-    // The linked models are another folder's: their training stages are not this seed's to resume.
-    if (o.share_cae || !o.models_from.empty()) a.insert(a.end(), {"--skip", "train-cae"});
-    if (!o.models_from.empty()) a.insert(a.end(), {"--skip", "train-mtrnn"});
-    const std::string log = dir.string() + ".log";
-    std::printf("[seed %ld] $ %s > %s\n", seed, command_line(a).c_str(), log.c_str());
-    running[start_child(a, log, true)] = seed;
-  };
   const ranks::Span mine = ranks::my_share(long(seeds.size()));  // this rank's seeds (all of them in one process)
-  next = size_t(mine.begin);
+  size_t next = size_t(mine.begin);
   while (next < size_t(mine.end) || !running.empty()) {
-    while (next < size_t(mine.end) && int(running.size()) < std::max(1, o.jobs)) start(seeds[next++]);
+    while (next < size_t(mine.end) && int(running.size()) < std::max(1, o.jobs)) {
+      const long seed = seeds[next++];
+      running[start_seed(o, common, shared, seed, threads_each)] = seed;
+    }
     int st = 0;
     const pid_t pid = waitpid(-1, &st, 0);
     if (pid < 0) break;
@@ -144,8 +139,13 @@ void run(const SweepOptions& o) {
     for (size_t i = 0; i < seeds.size(); ++i) codes[i] = status.count(seeds[i]) ? status[seeds[i]] : 0;
     ranks::gather(codes.data(), long(seeds.size()));
     for (size_t i = 0; i < seeds.size(); ++i) status[seeds[i]] = codes[i];
-    if (!ranks::root()) return;  // rank 0 writes the summary
   }
+  return status;
+}
+
+// sweep.json, sweep.md and sweep.png from the finished seeds' verdicts and reports.
+void write_summary(const SweepOptions& o, const std::vector<long>& seeds, std::map<long, int>& status,
+                   const std::vector<std::string>& common, std::chrono::steady_clock::time_point t0) {
   std::vector<verdict::SeedResult> results;
   std::vector<std::string> failed;
   for (long seed : seeds) {
@@ -173,6 +173,25 @@ void run(const SweepOptions& o) {
   std::printf("%s\nsweep: %zu of %zu seeds in %.0f s; wrote %s/sweep.md, sweep.json, sweep.png\n", md.c_str(), results.size(),
               seeds.size(), secs, o.out.c_str());
   if (!failed.empty()) throw std::runtime_error(std::to_string(failed.size()) + " seeds failed (the summary holds the others)");
+}
+
+void run(const SweepOptions& o) {
+  std::vector<long> seeds = o.seed_list;
+  if (seeds.empty())
+    for (long s = 0; s < o.seeds; ++s) seeds.push_back(s);
+  if (seeds.empty()) throw std::invalid_argument("give --seeds K (K >= 1) or --seed-list 0,3,7");
+  if (o.share_cae && !o.models_from.empty())
+    throw std::invalid_argument("--share-cae and --models-from exclude each other (--models-from already shares the models)");
+  if (!o.models_from.empty() && !fs::is_directory(o.models_from))
+    throw std::invalid_argument("--models-from " + o.models_from + " is not a directory (a sweep's --out)");
+  fs::create_directories(o.out);
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<std::string> common = common_args(o);
+  const fs::path shared = fs::path(o.out) / "shared-cae";
+  if (o.share_cae && ranks::root()) make_shared_cae(o, common, shared);
+  ranks::barrier();  // the shared CAE is made before any rank starts its seeds
+  std::map<long, int> status = run_seeds(o, seeds, common, shared);
+  if (ranks::root()) write_summary(o, seeds, status, common, t0);  // rank 0 writes the summary
 }
 
 }  // namespace
