@@ -335,6 +335,68 @@ std::pair<double, double> measure_legend(const Figure& fig, const std::vector<Le
   return draw_legend(p, painter, es, fig.legend_title, strip, 1, 2.6 * ch / (0.5 * Wmm), 1.0, Wmm, Hmm);
 }
 
+// Where the legend goes and what remains for the panels, in normalised page coordinates.
+struct PageLayout {
+  Box area{0.0, 1.0, 0.0, 1.0};  // the panels (and title)
+  Box strip{0, 0, 0, 0};         // the legend
+  int ncol = 1;                  // legend columns
+  double legend_scale = 1.0;     // shrinks the legend's text when its strip would take too much
+  bool legend = false;
+};
+
+PageLayout layout_page(const Figure& fig, const std::vector<LegendEntry>& entries, double ch, double Wmm, double Hmm) {
+  const double cw = ch / Wmm, chh = ch / Hmm;  // one text height in normalised x and y
+  PageLayout l;
+  size_t longest = glyphs(fig.legend_title);
+  for (auto& e : entries) longest = std::max(longest, glyphs(e.label));
+  const double entry_w = ch * (0.64 * double(longest) + 8.0);  // mm: sample, gaps and text
+  l.legend = fig.legend != LegendPlace::None && !entries.empty();
+  const int nent = int(entries.size()) + (fig.legend_title.empty() ? 0 : 1);
+  if (l.legend && fig.legend == LegendPlace::Right) {
+    const double want = (measure_legend(fig, entries, ch, Wmm, Hmm).first + 1.2 * ch) / Wmm;
+    if (want > 0.42) l.legend_scale = std::max(0.55, 0.42 / want);
+    const double w = std::min(0.42, want * l.legend_scale) + 0.4 * cw;
+    l.strip = {1.0 - w + 0.3 * cw, 1.0 - 0.4 * cw, 0.05, 1.0 - (fig.title.empty() ? 0.6 : 2.6) * chh};
+    l.area.x1 = 1.0 - w;
+  } else if (l.legend) {
+    l.ncol = std::max(1, std::min(nent, int((Wmm - 2 * ch) / entry_w)));
+    const int nrow = (nent + l.ncol - 1) / l.ncol;
+    const double h = (nrow * 1.9 + 1.2) * chh;
+    l.strip = {0.5 * cw, 1.0 - 0.5 * cw, 0.2 * chh, 0.2 * chh + h};
+    l.area.y0 = 0.3 * chh + h;
+  }
+  if (!fig.title.empty()) l.area.y1 = 1.0 - 2.2 * chh;
+  return l;
+}
+
+// Panel pn in its cell of the page: its plot, axis labels and title.
+void draw_panel(plstream& p, Painter& painter, const Panel& pn, const Box& cell, double ch, double Wmm, double Hmm) {
+  const double cw = ch / Wmm, chh = ch / Hmm;
+  const double top = (pn.title.empty() ? 0.8 : 2.2) * chh;
+  p.col0(1);
+  if (pn.kind == PanelKind::XYZ) {
+    p.vpor(cell.x0 + 4.5 * cw, cell.x1 - 0.3 * cw, cell.y0 + 0.3 * chh, cell.y1 - top);
+    draw_xyz(p, painter, pn, 1.0);
+  } else {
+    p.vpor(cell.x0 + 6.0 * cw, cell.x1 - 1.2 * cw, cell.y0 + 4.2 * chh, cell.y1 - top);
+    if (pn.kind == PanelKind::XY) draw_xy(p, painter, pn, 1.0);
+    else {
+      PLFLT a, bb, cc2, dd;
+      p.gvpd(a, bb, cc2, dd);
+      draw_bars(p, painter, pn, ch, (bb - a) * Wmm, (dd - cc2) * Hmm);
+    }
+    if (!pn.xlabel.empty()) p.mtex("b", pn.kind == PanelKind::Bars ? 3.0 : 3.2, 0.5, 0.5, esc(pn.xlabel).c_str());
+    if (!pn.ylabel.empty()) p.mtex("l", 4.4, 0.5, 0.5, esc(pn.ylabel).c_str());
+  }
+  if (pn.title.empty()) return;
+  if (pn.kind == PanelKind::XYZ) {
+    p.vpor(cell.x0, cell.x1, cell.y0, cell.y1);
+    p.mtex("t", -1.3, 0.5, 0.5, esc(pn.title).c_str());
+  } else {
+    p.mtex("t", 0.8, 0.5, 0.5, esc(pn.title).c_str());
+  }
+}
+
 }  // namespace
 
 void draw(const Figure& fig, const std::string& path) {
@@ -357,35 +419,11 @@ void draw(const Figure& fig, const std::string& path) {
     const double Wmm = mx1 - mx0, Hmm = my1 - my0;
     const double ch = fig.font_scale * std::clamp(std::min(Wmm, Hmm * 1.4) / 52.0, 2.5, 9.0);  // text height, mm
     p.schr(ch, 1.0);
-    const double cw = ch / Wmm, chh = ch / Hmm;  // one text height in normalised x and y
+    const double chh = ch / Hmm;
     Painter painter(p);
-
-    // Legend strip.
-    auto entries = legend_entries(fig);
-    size_t longest = glyphs(fig.legend_title);
-    for (auto& e : entries) longest = std::max(longest, glyphs(e.label));
-    const double entry_w = ch * (0.64 * double(longest) + 8.0);  // mm: sample, gaps and text
-    Box area{0.0, 1.0, 0.0, 1.0};
-    Box strip{0, 0, 0, 0};
-    int ncol = 1;
-    const bool legend = fig.legend != LegendPlace::None && !entries.empty();
-    const int nent = int(entries.size()) + (fig.legend_title.empty() ? 0 : 1);
-    double legend_scale = 1.0;  // shrinks the legend's text when its strip would take too much
-    if (legend && fig.legend == LegendPlace::Right) {
-      const double want = (measure_legend(fig, entries, ch, Wmm, Hmm).first + 1.2 * ch) / Wmm;
-      if (want > 0.42) legend_scale = std::max(0.55, 0.42 / want);
-      const double w = std::min(0.42, want * legend_scale) + 0.4 * cw;
-      strip = {1.0 - w + 0.3 * cw, 1.0 - 0.4 * cw, 0.05, 1.0 - (fig.title.empty() ? 0.6 : 2.6) * chh};
-      area.x1 = 1.0 - w;
-    } else if (legend) {
-      ncol = std::max(1, std::min(nent, int((Wmm - 2 * ch) / entry_w)));
-      const int nrow = (nent + ncol - 1) / ncol;
-      const double h = (nrow * 1.9 + 1.2) * chh;
-      strip = {0.5 * cw, 1.0 - 0.5 * cw, 0.2 * chh, 0.2 * chh + h};
-      area.y0 = 0.3 * chh + h;
-    }
+    const auto entries = legend_entries(fig);
+    const PageLayout l = layout_page(fig, entries, ch, Wmm, Hmm);
     if (!fig.title.empty()) {
-      area.y1 = 1.0 - 2.2 * chh;
       p.vpor(0, 1, 0, 1);
       p.wind(0, 1, 0, 1);
       p.col0(1);
@@ -393,41 +431,15 @@ void draw(const Figure& fig, const std::string& path) {
       p.ptex(0.5, 1.0 - 1.35 * chh, 1, 0, 0.5, esc(fig.title).c_str());
       p.schr(0, 1.0);
     }
-
-    // Panels.
-    const double cellw = (area.x1 - area.x0) / fig.cols, cellh = (area.y1 - area.y0) / fig.rows;
+    const double cellw = (l.area.x1 - l.area.x0) / fig.cols, cellh = (l.area.y1 - l.area.y0) / fig.rows;
     for (size_t i = 0; i < fig.panels.size(); ++i) {
-      const Panel& pn = fig.panels[i];
-      const int r = int(i) / fig.cols, cc = int(i) % fig.cols;
-      Box cell{area.x0 + cc * cellw, area.x0 + (cc + 1) * cellw, area.y1 - (r + 1) * cellh, area.y1 - r * cellh};
-      const double top = (pn.title.empty() ? 0.8 : 2.2) * chh;
-      p.col0(1);
-      if (pn.kind == PanelKind::XYZ) {
-        p.vpor(cell.x0 + 4.5 * cw, cell.x1 - 0.3 * cw, cell.y0 + 0.3 * chh, cell.y1 - top);
-        draw_xyz(p, painter, pn, 1.0);
-      } else {
-        p.vpor(cell.x0 + 6.0 * cw, cell.x1 - 1.2 * cw, cell.y0 + 4.2 * chh, cell.y1 - top);
-        if (pn.kind == PanelKind::XY) draw_xy(p, painter, pn, 1.0);
-        else {
-          PLFLT a, bb, cc2, dd;
-          p.gvpd(a, bb, cc2, dd);
-          draw_bars(p, painter, pn, ch, (bb - a) * Wmm, (dd - cc2) * Hmm);
-        }
-        if (!pn.xlabel.empty()) p.mtex("b", pn.kind == PanelKind::Bars ? 3.0 : 3.2, 0.5, 0.5, esc(pn.xlabel).c_str());
-        if (!pn.ylabel.empty()) p.mtex("l", 4.4, 0.5, 0.5, esc(pn.ylabel).c_str());
-      }
-      if (!pn.title.empty()) {
-        if (pn.kind == PanelKind::XYZ) {
-          p.vpor(cell.x0, cell.x1, cell.y0, cell.y1);
-          p.mtex("t", -1.3, 0.5, 0.5, esc(pn.title).c_str());
-        } else {
-          p.mtex("t", 0.8, 0.5, 0.5, esc(pn.title).c_str());
-        }
-      }
+      const int r = int(i) / fig.cols, c = int(i) % fig.cols;
+      const Box cell{l.area.x0 + c * cellw, l.area.x0 + (c + 1) * cellw, l.area.y1 - (r + 1) * cellh, l.area.y1 - r * cellh};
+      draw_panel(p, painter, fig.panels[i], cell, ch, Wmm, Hmm);
     }
-    if (legend) {
-      const double sample_frac = 2.6 * ch / ((strip.x1 - strip.x0) * Wmm);
-      draw_legend(p, painter, entries, fig.legend_title, strip, ncol, sample_frac * legend_scale, legend_scale, Wmm, Hmm);
+    if (l.legend) {
+      const double sample_frac = 2.6 * ch / ((l.strip.x1 - l.strip.x0) * Wmm);
+      draw_legend(p, painter, entries, fig.legend_title, l.strip, l.ncol, sample_frac * l.legend_scale, l.legend_scale, Wmm, Hmm);
     }
   }  // ~plstream ends the stream and closes the file
   std::error_code ec;  // PLplot reports no write errors: an empty or missing file is one
