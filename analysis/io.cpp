@@ -1,5 +1,6 @@
 #include "analysis/io.hpp"
 
+#include "mtrnn/checkpoint.hpp"
 #include "mtrnn/results_io.hpp"
 
 #include <fstream>
@@ -181,22 +182,13 @@ LabelTable load_label_table(const std::string& path) {
 }
 
 ModelPoints load_model(const std::string& path) {
-  H5::H5File f = h5::open_read(path);
+  mtrnn::TrainedPoints t = mtrnn::read_trained_points(path);  // format, version, shape, finiteness, label counts
   ModelPoints m;
-  m.points = load_h5_points(path, "/cs0");
-  check_finite(m.points, path + ":/cs0");
+  m.points = t.cs0;
   m.labels.source = path + ":/labels";
-  if (h5::exists(f, "/labels")) {
-    H5::Group g = f.openGroup("/labels");
-    for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
-      std::string name = g.getObjnameByIdx(i);
-      std::vector<std::string> col = h5::read_strings(g, name);
-      if (col.size() != size_t(m.points.rows()))
-        throw std::runtime_error(path + ": /labels/" + name + " holds " + std::to_string(col.size()) +
-                                 " labels but /cs0 has " + std::to_string(m.points.rows()) + " rows");
-      m.labels.names.push_back(name);
-      m.labels.columns[name] = std::move(col);
-    }
+  for (auto& [name, col] : t.labels) {
+    m.labels.names.push_back(name);
+    m.labels.columns[name] = std::move(col);
   }
   return m;
 }

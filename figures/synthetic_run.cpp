@@ -6,6 +6,7 @@
 
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
+#include "mtrnn/checkpoint.hpp"
 #include "mtrnn/results_io.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
@@ -85,16 +86,10 @@ void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
     return v[k % 6];
   };
   if (o.model) {
-    H5::H5File f = h5::create(dir + "/model.h5");
-    h5::write_format(f, "cslens-mtrnn", 1);
-    std::vector<double> cs0(train.N * o.cs);
+    mtrnn::MatR<double> cs0(train.N, o.cs);
     for (int n = 0; n < train.N; ++n)
-      for (int k = 0; k < o.cs; ++k) cs0[n * o.cs + k] = centre(train.labels.tool[n], train.labels.action[n], k) + noise(rng);
-    h5::write(f, "cs0", cs0.data(), {hsize_t(train.N), hsize_t(o.cs)});
-    H5::Group g = h5::require_group(f, "labels");
-    h5::write_strings(g, "tool", train.labels.tool), h5::write_strings(g, "object", train.labels.object);
-    h5::write_strings(g, "action", train.labels.action), h5::write_strings(g, "effect", train.labels.effect);
-    h5::write_strings(g, "name", train.labels.name);
+      for (int k = 0; k < o.cs; ++k) cs0(n, k) = centre(train.labels.tool[n], train.labels.action[n], k) + noise(rng);
+    mtrnn::write_trained_points(dir + "/model.h5", cs0, train.labels);  // Cs(0) and labels: what the figures read
   }
   const int E = int(eval.experiment_name.size());
   std::vector<float> gj(size_t(E) * T * 6);

@@ -235,6 +235,48 @@ Checkpoint load_checkpoint(const std::string& path) {
   return ck;
 }
 
+TrainedPoints read_trained_points(const std::string& path) {
+  H5::H5File f = h5::open_read(path);
+  h5::check_format(f, path, kModelFormat, kModelVersion);
+  TrainedPoints out;
+  try {
+    h5::Shape s;
+    std::vector<double> v = h5::read<double>(f, "cs0", &s);
+    if (s.size() != 2 || s[0] < 1)
+      throw std::runtime_error("/cs0 has shape " + h5::shape_str(s) + "; Cs(0) must be a 2-D array [S, Cs]");
+    for (size_t i = 0; i < v.size(); ++i)
+      if (!std::isfinite(v[i]))
+        throw std::runtime_error("/cs0 holds a NaN or infinite value (entry " + std::to_string(i) + ")");
+    out.cs0 = Eigen::Map<MatR<double>>(v.data(), long(s[0]), long(s[1]));
+    if (!h5::exists(f, "/labels")) return out;
+    H5::Group g = f.openGroup("/labels");
+    for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
+      const std::string name = g.getObjnameByIdx(i);
+      std::vector<std::string> col = h5::read_strings(g, name);
+      if (col.size() != s[0])
+        throw std::runtime_error("/labels/" + name + " holds " + std::to_string(col.size()) + " labels but /cs0 has " +
+                                 std::to_string(s[0]) + " rows");
+      out.labels.emplace_back(name, std::move(col));
+    }
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  return out;
+}
+
+void write_trained_points(const std::string& path, const MatR<double>& cs0, const Labels& labels) {
+  ensure_parent_dir(path);
+  AtomicFile af(path);
+  {
+    H5::H5File f = h5::create(af.temp_path());
+    h5::write_format(f, kModelFormat, kModelVersion);
+    h5::write<double>(f, "cs0", cs0.data(), {hsize_t(cs0.rows()), hsize_t(cs0.cols())});
+    write_labels(f, labels);
+    h5::close(f, af.target_path());  // surfaces write errors before the rename
+  }
+  af.commit();
+}
+
 Checkpoint snapshot(const Trainer& tr, const TrainingData& data, const std::vector<double>& loss_log) {
   Checkpoint ck;
   ck.arch = tr.arch();

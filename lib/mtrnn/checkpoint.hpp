@@ -53,6 +53,16 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck);  // atomic 
 // Throws std::runtime_error naming the file and the field or shape that is wrong.
 Checkpoint load_checkpoint(const std::string& path);
 
+// The trained points alone, for the analysis of the latent space: /cs0 and every /labels column,
+// without the weights (a file written by write_trained_points holds only these). Read with the
+// format and version checked, /cs0 2-D and finite, each label column one string per row.
+struct TrainedPoints {
+  MatR<double> cs0;                                                        // (S, Cs)
+  std::vector<std::pair<std::string, std::vector<std::string>>> labels;  // column name -> (S), in file order
+};
+TrainedPoints read_trained_points(const std::string& path);
+void write_trained_points(const std::string& path, const MatR<double>& cs0, const Labels& labels);  // atomic
+
 // A checkpoint of the trainer's current state.
 Checkpoint snapshot(const Trainer& tr, const TrainingData& data, const std::vector<double>& loss_log);
 
