@@ -23,12 +23,12 @@ measure() {  # label, command...: the command's last line, then its wall time an
 mkdir -p "$out"
 [ -f "$out/sequences.h5" ] || measure simulate "$cslens" simulate --out "$out" --play 0 --sequences "$n" --quiet
 ls -l "$out/sequences.h5"
-measure train-cae "$cslens" train-cae --data "$out/world.h5" --extra "$out/sequences.h5" --out "$out/cae.h5" \
+measure train-cae "$cslens" train-cae --dataset "$out/world.h5" --extra "$out/sequences.h5" --out "$out/cae.h5" \
   --epochs 1 --epoch-fraction "$fraction" --threads 2 --quiet --json
-measure encode "$cslens" encode --cae "$out/cae.h5" --data "$out/sequences.h5" --out "$out/sequences_features.h5" --json
+measure encode "$cslens" encode --cae "$out/cae.h5" --dataset "$out/sequences.h5" --out "$out/sequences_features.h5" --json
 # Two ranks of one thread, a tenth of an epoch: the peak of each rank (time -v under mpirun).
 rm -f "$out/cae_mpi.h5"
-mpirun --oversubscribe -np 2 /usr/bin/time -v "$cslens" train-cae --data "$out/world.h5" --extra "$out/sequences.h5" \
+mpirun --oversubscribe -np 2 /usr/bin/time -v "$cslens" train-cae --dataset "$out/world.h5" --extra "$out/sequences.h5" \
   --out "$out/cae_mpi.h5" --epochs 1 --epoch-fraction 0.1 --threads 1 --quiet --json > "$out/mpi.log" 2> "$out/mpi.time"
 tail -1 "$out/mpi.log"
 printf 'train-cae, 2 ranks: peak RSS per rank %s kB\n' "$(grep 'Maximum resident' "$out/mpi.time" | sed 's/.*: //' | tr '\n' ' ')"

@@ -15,9 +15,9 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1  # as root, Ope
 mpi="mpirun --oversubscribe -np 2"
 "$cslens" simulate --out "$tmp/world" --play 0 --quiet > /dev/null
 # CAE: the default architecture, batch 64 in 2 parts, half the 5,184 frames of the world per epoch.
-cae="train-cae --data $tmp/world/world.h5 --epochs 2 --epoch-fraction 0.5 --quiet --json"
-"$cslens" train-cae --data "$tmp/world/world.h5" --epochs 1 --epoch-fraction 0.2 --quiet --threads 2 --out "$tmp/cae.h5"
-"$cslens" encode --cae "$tmp/cae.h5" --data "$tmp/world/world.h5" --out "$tmp/features.h5" > /dev/null
+cae="train-cae --dataset $tmp/world/world.h5 --epochs 2 --epoch-fraction 0.5 --quiet --json"
+"$cslens" train-cae --dataset "$tmp/world/world.h5" --epochs 1 --epoch-fraction 0.2 --quiet --threads 2 --out "$tmp/cae.h5"
+"$cslens" encode --cae "$tmp/cae.h5" --dataset "$tmp/world/world.h5" --out "$tmp/features.h5" > /dev/null
 # MTRNN: the default network (20 + 14 IO, Cf 50, Cs 6) on the 36 sequences x 144 steps, 4 parts.
 mtrnn="train-mtrnn --features $tmp/features.h5 --iterations 1000 --checkpoint-every 0 --quiet --json"
 for r in $(seq "$reps"); do

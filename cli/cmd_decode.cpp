@@ -1,4 +1,4 @@
-// cslens decode: CAE features -> frames. With --compare (or --data, which encodes a dataset first)
+// cslens decode: CAE features -> frames. With --compare (or --dataset, which encodes a dataset first)
 // it also measures the reconstruction: PSNR, and per object the distance between the object's
 // pixel centroid (found by colour) in the original and in the reconstruction; --grid writes a PNG
 // of originals beside reconstructions.
@@ -103,7 +103,7 @@ void write_grid(const std::string& path, const Dataset* orig, const std::vector<
 }
 
 void run(const DecodeOptions& o) {
-  if (o.features.empty() == o.data.empty()) throw std::invalid_argument("give exactly one of --features and --data");
+  if (o.features.empty() == o.data.empty()) throw std::invalid_argument("give exactly one of --features and --dataset");
   const nn::CaeCodec codec = nn::CaeCodec::load(o.cae, conv_algorithm(o.conv));
   const nn::CaeConfig& c = codec.config();
   int N = 0, T = 0;
@@ -158,8 +158,8 @@ void add_decode(CLI::App& app) {
   CLI::App* c = app.add_subcommand("decode", "Decode CAE features to frames; measure reconstructions");
   c->add_option("--cae", o->cae, "CAE checkpoint from train-cae")->required();
   c->add_option("--features", o->features, "features file (from cslens encode) to decode");
-  c->add_option("--data", o->data, "dataset to encode and decode (a round trip through the CAE)");
-  c->add_option("--compare", o->compare, "dataset holding the original frames (default: --data)");
+  add_input(c, "--dataset", "--data", &o->data, "dataset to encode and decode (a round trip through the CAE)", false);
+  c->add_option("--compare", o->compare, "dataset holding the original frames (default: --dataset)");
   c->add_option("--out", o->out, "frames file to write (cslens-frames: /images uint8 [N, T, H, W, C])");
   c->add_option("--grid", o->grid, "PNG of originals beside reconstructions at five time steps");
   c->add_option("--grid-rows", o->grid_rows, "sequences in the grid")->capture_default_str();

@@ -22,6 +22,7 @@ struct EncodeOptions {
 };
 
 void run(const EncodeOptions& o) {
+  require_input(o.data, "--dataset");
   const nn::CaeCodec codec = nn::CaeCodec::load(o.cae, conv_algorithm(o.conv));
   const Dataset d = read_dataset(o.data, /*with_images=*/false);  // the frames are read a window at a time
   nn::check_frame_shape(codec.config(), d.H, d.W, d.C, o.data);
@@ -69,7 +70,7 @@ void add_encode(CLI::App& app) {
   auto o = std::make_shared<EncodeOptions>();
   CLI::App* c = app.add_subcommand("encode", "Encode a dataset's frames to CAE features (features.h5)");
   c->add_option("--cae", o->cae, "CAE checkpoint from train-cae")->required();
-  c->add_option("--data", o->data, "dataset (cslens-dataset HDF5)")->required();
+  add_input(c, "--dataset", "--data", &o->data, "dataset (cslens-dataset HDF5)", true);
   c->add_option("--out", o->out, "features file to write")->required();
   c->add_option("--bounds", o->bounds, "reuse this features file's bounds (e.g. the training set's, for eval.h5)");
   c->add_option("--threads", o->threads, "threads")->capture_default_str()->check(CLI::Range(1, 256));

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "core/progress.hpp"
 #include "core/ranks.hpp"
 #include "mtrnn/recognition.hpp"
@@ -37,6 +38,7 @@ mtrnn::RecognitionRun run_record(const RecognizeOptions& o) {
 }
 
 void run(RecognizeOptions o) {
+  require_input(o.eval, "--features");
   const bool root = ranks::root();
   if (!root) o.quiet = true, o.json = false;  // rank 0 speaks for the run
   o.cfg.over_ranks = true;
@@ -70,7 +72,7 @@ void run(RecognizeOptions o) {
   if (o.leave_one_out) {
     // Validation on the training tasks: each is recognised without its own trained Cs(0).
     if (!recorded || ev.labels.name != ck.labels.name)
-      throw std::invalid_argument("--leave-one-out needs --targets recorded and --eval the model's own training features "
+      throw std::invalid_argument("--leave-one-out needs --targets recorded and --features the model's own training features "
                                   "(the sequences of " + o.model + ")");
     for (long e = 0; e < E; ++e) task.exclude.push_back(int(e));
   }
@@ -131,7 +133,7 @@ void add_recognize(CLI::App& app) {
   o->cfg.threads = 2;
   CLI::App* c = app.add_subcommand("recognize", "Recognise Cs(0) of unknown tasks from initial state and goal image");
   c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();
-  c->add_option("--eval", o->eval, "evaluation features file with /experiments (cslens encode --bounds)")->required();
+  add_input(c, "--features", "--eval", &o->eval, "features file of the evaluation set, with /experiments (cslens encode --bounds)", true);
   c->add_option("--out", o->out, "recognized.h5 to write")->required();
   c->add_option("--targets", o->targets,
                 "experiments: each experiment's goal image; recorded: every evaluation sequence to its own "

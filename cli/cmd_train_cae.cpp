@@ -141,6 +141,7 @@ nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress
 }
 
 void run(const CLI::App& app, TrainCaeOptions o) {
+  require_input(o.data, "--dataset");
   if (!ranks::root()) o.quiet = true, o.json = false;  // rank 0 speaks for the run
   const bool resuming = o.resume && std::filesystem::exists(o.out);
   nn::CaeCheckpoint ck = resuming ? resumed_checkpoint(app, o) : fresh_checkpoint(o);
@@ -195,7 +196,7 @@ void run(const CLI::App& app, TrainCaeOptions o) {
 void add_train_cae(CLI::App& app) {
   auto o = std::make_shared<TrainCaeOptions>();
   CLI::App* c = app.add_subcommand("train-cae", "Train the convolutional auto-encoder on a dataset's frames");
-  c->add_option("--data", o->data, "dataset (cslens-dataset HDF5), e.g. world.h5")->required();
+  add_input(c, "--dataset", "--data", &o->data, "dataset (cslens-dataset HDF5), e.g. world.h5", true);
   c->add_option("--out", o->out, "checkpoint to write after every epoch, e.g. cae.h5")->required();
   c->add_option("--extra", o->extra, "more datasets whose frames join the training frames, e.g. play.h5 from simulate");
   c->add_option("--epochs", o->epochs, "total epochs (a resumed run continues up to this count)")->capture_default_str();

@@ -18,6 +18,16 @@ void add_pca_options(CLI::App* c, std::string* components, std::string* sign, co
   c->add_option("--sign", *sign, "PCA sign rule: component (scikit-learn >= 1.5) or legacy (< 1.5)")->capture_default_str();
 }
 
+void add_input(CLI::App* c, const std::string& name, const std::string& old, std::string* value, const std::string& help,
+               bool required) {
+  c->add_option(name, *value, help + (required ? " (required)" : ""));
+  c->add_option(old, *value, "the old name of " + name)->group("");
+}
+
+void require_input(const std::string& value, const std::string& name) {
+  if (value.empty()) throw std::invalid_argument(name + " is required");
+}
+
 nn::ConvAlgorithm conv_algorithm(const std::string& value) {
   try {
     return nn::parse_conv_algorithm(value);

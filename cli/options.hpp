@@ -18,4 +18,11 @@ nn::ConvAlgorithm conv_algorithm(const std::string& value);
 // the command does with them ("cluster in", "report", ...).
 void add_pca_options(CLI::App* c, std::string* components, std::string* sign, const std::string& use);
 
+// An input file option `name` whose older spelling `old` stays accepted, hidden from the help, for
+// one version (CHANGELOG.md). A required input says "(required)" in its help and is checked with
+// require_input when the command runs, so that either spelling satisfies it.
+void add_input(CLI::App* c, const std::string& name, const std::string& old, std::string* value, const std::string& help,
+               bool required);
+void require_input(const std::string& value, const std::string& name);  // throws "NAME is required"
+
 }  // namespace cslens::cli

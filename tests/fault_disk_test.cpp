@@ -43,13 +43,13 @@ TEST(FullDisk, EveryCommandThatWritesKeepsThePreviousFile) {
   const std::string cfg = std::string(CSLENS_SOURCE_DIR) + "/tests/data/small_world.json";
   const std::vector<Case> cases{
       {"simulate", "simulate --quiet --play 0 --config " + cfg + " --out " + d, d + "/world.h5"},
-      {"train-cae", "train-cae --data " + d + "/world.h5 --epochs 1 --quiet --out " + d + "/cae.h5", d + "/cae.h5"},
-      {"encode", "encode --cae " + d + "/cae.h5 --data " + d + "/world.h5 --out " + d + "/features.h5", d + "/features.h5"},
+      {"train-cae", "train-cae --dataset " + d + "/world.h5 --epochs 1 --quiet --out " + d + "/cae.h5", d + "/cae.h5"},
+      {"encode", "encode --cae " + d + "/cae.h5 --dataset " + d + "/world.h5 --out " + d + "/features.h5", d + "/features.h5"},
       {"decode", "decode --cae " + d + "/cae.h5 --features " + d + "/features.h5 --out " + d + "/decoded.h5", d + "/decoded.h5"},
-      {"decode --grid", "decode --cae " + d + "/cae.h5 --data " + d + "/world.h5 --grid " + d + "/grid.png", d + "/grid.png"},
+      {"decode --grid", "decode --cae " + d + "/cae.h5 --dataset " + d + "/world.h5 --grid " + d + "/grid.png", d + "/grid.png"},
       {"train-mtrnn", "train-mtrnn --features " + d + "/features.h5 --iterations 5 --quiet --out " + d + "/model.h5",
        d + "/model.h5"},
-      {"recognize", "recognize --model " + d + "/model.h5 --eval " + d + "/eval_features.h5 --iterations 3 --quiet --out " + d +
+      {"recognize", "recognize --model " + d + "/model.h5 --features " + d + "/eval_features.h5 --iterations 3 --quiet --out " + d +
                         "/recognized.h5", d + "/recognized.h5"},
       {"generate", "generate --model " + d + "/model.h5 --recognized " + d + "/recognized.h5 --out " + d + "/generated.h5",
        d + "/generated.h5"},

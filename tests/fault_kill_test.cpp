@@ -77,7 +77,7 @@ TEST(KillAndResume, CaeTrainingIsBitIdenticalToAnUninterruptedRun) {
   const std::string data = tmp("kill_frames.h5"), ref = tmp("kill_cae_ref.h5"), out = tmp("kill_cae.h5");
   cslens::write_dataset(data, cslens::nntest::synthetic_dataset(4, 24, 48, 64));
   fs::remove(out);
-  const std::string train = cli() + " train-cae --data " + data + " --epochs 8 --batch 8 --threads 2 --quiet --out ";
+  const std::string train = cli() + " train-cae --dataset " + data + " --epochs 8 --batch 8 --threads 2 --quiet --out ";
   ASSERT_EQ(run(train + ref).code, 0);
   const int kills = run_with_kills(train + out + " --resume", 0.1, 1.0, 23, 6);
   EXPECT_GE(kills, 2) << "the run ended before it could be killed twice; lengthen it";

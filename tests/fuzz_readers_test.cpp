@@ -56,7 +56,7 @@ TEST(FuzzReaders, CorruptedFilesEndInAMessageNeverACrash) {
   const std::string features = tmp("fz_features.h5"), model = tmp("fz_model.h5"), rec = tmp("fz_rec.h5");
   sf.write(features);
   ASSERT_EQ(run(cli() + " train-mtrnn --features " + features + " --cf 6 --cs 2 --iterations 5 --quiet --out " + model).code, 0);
-  ASSERT_EQ(run(cli() + " recognize --model " + model + " --eval " + features + " --iterations 5 --restarts 2 --quiet --out " + rec).code, 0);
+  ASSERT_EQ(run(cli() + " recognize --model " + model + " --features " + features + " --iterations 5 --restarts 2 --quiet --out " + rec).code, 0);
   const std::string npy = tmp("fz_points.npy"), csv = tmp("fz_points.csv");
   ASSERT_EQ(run(cli() + " pca --points " + model + ":/cs0 --json > /dev/null").code, 0);
   {

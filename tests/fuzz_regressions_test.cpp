@@ -13,8 +13,8 @@ TEST(FuzzRegressions, EveryFoundInputEndsInAMessage) {
   const std::string cli = CSLENS_CLI, out = (fs::temp_directory_path() / "cslens-fuzz-regression.out").string();
   // The command that reads a file of each target's kind.
   auto command = [&](const std::string& target, const std::string& f) -> std::string {
-    if (target == "cae") return cli + " encode --cae " + f + " --data /nonexistent.h5 --out " + out;
-    if (target == "dataset") return cli + " train-cae --data " + f + " --epochs 1 --quiet --out " + out;
+    if (target == "cae") return cli + " encode --cae " + f + " --dataset /nonexistent.h5 --out " + out;
+    if (target == "dataset") return cli + " train-cae --dataset " + f + " --epochs 1 --quiet --out " + out;
     if (target == "features") return cli + " train-mtrnn --features " + f + " --iterations 1 --quiet --out " + out;
     if (target == "mtrnn") return cli + " generate --model " + f + " --cae none --out " + out;
     if (target == "npy") return cli + " pca --points " + f + " --json";

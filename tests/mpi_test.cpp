@@ -84,7 +84,7 @@ TEST(Mpi, MtrnnResumeUnderMpiContinuesBitForBit) {
 TEST(Mpi, CaeTrainingGivesTheSameModelForOneTwoAndFourRanksAndResumes) {
   const std::string data = tmp("mpi_frames.h5");
   cslens::write_dataset(data, cslens::nntest::synthetic_dataset(4, 24, 48, 64));
-  const std::string train = " train-cae --data " + data +
+  const std::string train = " train-cae --dataset " + data +
                             " --epochs 2 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --quiet --out ";
   const std::string ref = tmp("mpi_cae_ref.h5");
   ASSERT_EQ(run(cli() + train + ref + " --threads 2").code, 0);
@@ -98,7 +98,7 @@ TEST(Mpi, CaeTrainingGivesTheSameModelForOneTwoAndFourRanksAndResumes) {
   }
   // Frames read a window at a time (--buffer-frames 30: one sequence of 24 per window): the
   // windows are drawn alike on every rank, so two ranks train the one-process model.
-  const std::string windowed = " train-cae --data " + data + " --buffer-frames 30" +
+  const std::string windowed = " train-cae --dataset " + data + " --buffer-frames 30" +
                                " --epochs 2 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --quiet --out ";
   ASSERT_EQ(run(cli() + windowed + tmp("mpi_cae_win_ref.h5") + " --threads 2").code, 0);
   ASSERT_EQ(run(mpirun(2) + windowed + tmp("mpi_cae_win_2.h5") + " --threads 1").code, 0);
@@ -106,14 +106,14 @@ TEST(Mpi, CaeTrainingGivesTheSameModelForOneTwoAndFourRanksAndResumes) {
   EXPECT_NE(cae_state(tmp("mpi_cae_win_ref.h5")), want) << "the windows change the order of the frames";
   // One epoch, then --resume to two under two ranks: the uninterrupted two epochs.
   const std::string resumed = tmp("mpi_cae_resumed.h5");
-  const std::string one = " train-cae --data " + data +
+  const std::string one = " train-cae --dataset " + data +
                           " --epochs 1 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --quiet --threads 1 --out ";
   ASSERT_EQ(run(mpirun(2) + one + resumed).code, 0);
   const Result r = run(mpirun(2) + train + resumed + " --threads 1 --resume");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(cae_state(resumed), want);
   // Fewer parts than ranks: refused, naming the option.
-  const Result few = run(mpirun(4) + " train-cae --data " + data + " --epochs 1 --parts 2 --quiet --out " + tmp("never.h5"));
+  const Result few = run(mpirun(4) + " train-cae --dataset " + data + " --epochs 1 --parts 2 --quiet --out " + tmp("never.h5"));
   EXPECT_NE(few.code, 0);
   EXPECT_NE(few.out.find("--parts 4"), std::string::npos) << few.out;
   EXPECT_FALSE(fs::exists(tmp("never.h5")));
@@ -123,7 +123,7 @@ TEST(Mpi, ShardedRecognitionWritesTheOneProcessFile) {
   const std::string model = tmp("mpi_rec_model.h5");
   ASSERT_EQ(run(cli() + " train-mtrnn --features " + features() + " --cf 8 --cs 3 --iterations 200 --quiet --out " + model).code, 0);
   for (const std::string targets : {"experiments", "recorded"}) {
-    const std::string rec = " recognize --model " + model + " --eval " + features() + " --targets " + targets +
+    const std::string rec = " recognize --model " + model + " --features " + features() + " --targets " + targets +
                             " --iterations 60 --restarts 5 --quiet --out ";
     const std::string ref = tmp("mpi_rec_ref.h5");
     ASSERT_EQ(run(cli() + rec + ref + " --threads 2").code, 0);

@@ -71,7 +71,7 @@ TEST(MtrnnCli, TrainGenerateRecognize) {
   H5::H5File f = cslens::h5::open_read(tmp("cli_gen.h5"));
   cslens::h5::check_format(f, "gen", "cslens-generation", 1);
   EXPECT_EQ(cslens::h5::shape_of(f, "joints"), (cslens::h5::Shape{4, 24, 2}));
-  CmdResult r = run(cli() + " recognize --model " + model + " --eval " + tmp("cli_features.h5") + " --out " +
+  CmdResult r = run(cli() + " recognize --model " + model + " --features " + tmp("cli_features.h5") + " --out " +
               tmp("cli_rec.h5") + " --iterations 200 --restarts 3 --quiet --json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("\"A_Y\""), std::string::npos) << r.out;

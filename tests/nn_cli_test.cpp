@@ -47,7 +47,7 @@ class CaeCli : public ::testing::Test {
     fs::create_directories(dir_);
     write_dataset(path("world.h5"), nntest::synthetic_dataset(2, 12, 48, 64));
     write_dataset(path("small.h5"), nntest::synthetic_dataset(1, 4, 40, 64));
-    const CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("cae.h5") +
+    const CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("cae.h5") +
                      " --epochs 2 --threads 2 --quiet --json");
     ASSERT_EQ(r.code, 0) << r.out;
     ASSERT_NE(r.out.find("\"epochs\":2"), std::string::npos) << r.out;
@@ -61,11 +61,11 @@ std::string CaeCli::dir_;
 
 TEST_F(CaeCli, ResumeContinuesAndRefusesAnotherSeed) {
   fs::copy_file(path("cae.h5"), path("resume.h5"), fs::copy_options::overwrite_existing);
-  CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume.h5") +
+  CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("resume.h5") +
              " --epochs 3 --resume --quiet --json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("\"epochs\":3"), std::string::npos) << r.out;
-  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume.h5") +
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("resume.h5") +
          " --epochs 4 --resume --seed 99 --quiet");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("--seed 99 differs"), std::string::npos) << r.out;
@@ -73,7 +73,7 @@ TEST_F(CaeCli, ResumeContinuesAndRefusesAnotherSeed) {
 
 TEST_F(CaeCli, FramesBeyondTheBufferAreReadInWindowsAndTheWindowsSurviveTheCheckpoint) {
   // 24 frames in two sequences, a buffer of 12: one sequence in memory at a time.
-  const std::string train = cli() + " train-cae --data " + path("world.h5") + " --out " + path("win.h5") +
+  const std::string train = cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("win.h5") +
                             " --threads 2 --buffer-frames 12";
   fs::remove(path("win.h5"));
   CmdResult r = sh(train + " --epochs 1");
@@ -81,26 +81,26 @@ TEST_F(CaeCli, FramesBeyondTheBufferAreReadInWindowsAndTheWindowsSurviveTheCheck
   EXPECT_NE(r.out.find("read in windows of 12 frames"), std::string::npos) << r.out;
   r = sh(train + " --epochs 2 --resume --quiet");  // the stored window carries on
   ASSERT_EQ(r.code, 0) << r.out;
-  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("win.h5") +
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("win.h5") +
          " --epochs 3 --resume --buffer-frames 100 --quiet");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("--buffer-frames 100 differs from the checkpoint's 12"), std::string::npos) << r.out;
   // A buffer that holds every frame either way changes nothing, so a resume may name another one.
-  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume_big.h5") +
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("resume_big.h5") +
          " --epochs 1 --buffer-frames 1000 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
-  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("resume_big.h5") +
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("resume_big.h5") +
          " --epochs 2 --resume --buffer-frames 24 --quiet");
   EXPECT_EQ(r.code, 0) << r.out;
 }
 
 TEST_F(CaeCli, NanStopsTrainingAndKeepsTheLastGoodCheckpoint) {
   // minibatches of 8: the first step at lr 1e30 blows the weights up, the second sees NaN
-  CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("nan.h5") +
+  CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("nan.h5") +
                    " --epochs 1 --batch 8 --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   const std::string before = bytes_of(path("nan.h5"));
-  r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("nan.h5") +
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("nan.h5") +
          " --epochs 5 --resume --lr 1e30 --quiet");
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("NaN at epoch 2, minibatch 2"), std::string::npos) << r.out;
@@ -109,30 +109,49 @@ TEST_F(CaeCli, NanStopsTrainingAndKeepsTheLastGoodCheckpoint) {
 }
 
 TEST_F(CaeCli, RefusesFramesOfAnotherShape) {
-  CmdResult r = sh(cli() + " train-cae --data " + path("small.h5") + " --out " + path("never.h5") + " --epochs 1 --quiet");
+  CmdResult r = sh(cli() + " train-cae --dataset " + path("small.h5") + " --out " + path("never.h5") + " --epochs 1 --quiet");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("frames are 40x64x3"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("expects 48x64x3"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(path("never.h5")));
-  r = sh(cli() + " encode --cae " + path("cae.h5") + " --data " + path("small.h5") + " --out " + path("never.h5"));
+  r = sh(cli() + " encode --cae " + path("cae.h5") + " --dataset " + path("small.h5") + " --out " + path("never.h5"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("40x64x3"), std::string::npos) << r.out;
+}
+
+// The inputs' older spellings stay accepted for one version, hidden from the help (CHANGELOG.md).
+TEST_F(CaeCli, OldInputFlagsStillWorkAndNewOnesAreRequired) {
+  CmdResult r = sh(cli() + " encode --cae " + path("cae.h5") + " --data " + path("small.h5") + " --out " + path("never.h5"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("40x64x3"), std::string::npos) << r.out;  // --data was read as the dataset
+  r = sh(cli() + " encode --cae " + path("cae.h5") + " --out " + path("never.h5"));
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("--dataset is required"), std::string::npos) << r.out;
+  r = sh(cli() + " train-cae --out " + path("never.h5"));
+  EXPECT_NE(r.out.find("--dataset is required"), std::string::npos) << r.out;
+  r = sh(cli() + " encode --help");
+  EXPECT_NE(r.out.find("--dataset"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("--data "), std::string::npos) << r.out;
+  r = sh(cli() + " recognize --help");
+  EXPECT_NE(r.out.find("--features"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("--eval"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("never.h5")));
 }
 
 TEST_F(CaeCli, RefusesDamagedCheckpoints) {
   const std::string all = bytes_of(path("cae.h5"));
   std::ofstream(path("cut.h5"), std::ios::binary).write(all.data(), long(all.size() / 3));
-  CmdResult r = sh(cli() + " encode --cae " + path("cut.h5") + " --data " + path("world.h5") + " --out " + path("f.h5"));
+  CmdResult r = sh(cli() + " encode --cae " + path("cut.h5") + " --dataset " + path("world.h5") + " --out " + path("f.h5"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("cut.h5"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("error"), std::string::npos) << r.out;
-  r = sh(cli() + " encode --cae " + path("world.h5") + " --data " + path("world.h5") + " --out " + path("f.h5"));
+  r = sh(cli() + " encode --cae " + path("world.h5") + " --dataset " + path("world.h5") + " --out " + path("f.h5"));
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("expected format cslens-cae"), std::string::npos) << r.out;
 }
 
 TEST_F(CaeCli, EncodeDecodeAndNumpyReproducesTheEncoding) {
-  CmdResult r = sh(cli() + " encode --cae " + path("cae.h5") + " --data " + path("world.h5") + " --out " +
+  CmdResult r = sh(cli() + " encode --cae " + path("cae.h5") + " --dataset " + path("world.h5") + " --out " +
              path("features.h5") + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
   {
@@ -148,7 +167,7 @@ TEST_F(CaeCli, EncodeDecodeAndNumpyReproducesTheEncoding) {
     }
     EXPECT_EQ(h5::attr_double(f, "joint_range_lo"), -0.8);
   }
-  r = sh(cli() + " encode --cae " + path("cae.h5") + " --data " + path("world.h5") + " --out " +
+  r = sh(cli() + " encode --cae " + path("cae.h5") + " --dataset " + path("world.h5") + " --out " +
          path("features_b.h5") + " --bounds " + path("features.h5") + " --json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("\"bounds_from\":\"" + path("features.h5")), std::string::npos) << r.out;
@@ -177,11 +196,11 @@ TEST_F(CaeCli, EncodeDecodeAndNumpyReproducesTheEncoding) {
 }
 
 TEST_F(CaeCli, ExtraDatasetsJoinTheTrainingFramesAndAreShapeChecked) {
-  CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --extra " + path("world.h5") + " --out " +
+  CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --extra " + path("world.h5") + " --out " +
                    path("extra.h5") + " --epochs 1 --threads 1");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("on 48 frames of " + path("world.h5") + " + " + path("world.h5")), std::string::npos) << r.out;
-  r = sh(cli() + " train-cae --data " + path("world.h5") + " --extra " + path("small.h5") + " --out " +
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --extra " + path("small.h5") + " --out " +
          path("never.h5") + " --epochs 1 --quiet");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find(path("small.h5")), std::string::npos) << r.out;
@@ -191,7 +210,7 @@ TEST_F(CaeCli, ExtraDatasetsJoinTheTrainingFramesAndAreShapeChecked) {
 
 TEST_F(CaeCli, APipedLogHasOneLinePerEpoch) {
   // Into a pipe (as a reproduce log), the per-epoch bar prints its finishing line only.
-  const CmdResult r = sh(cli() + " train-cae --data " + path("world.h5") + " --out " + path("log.h5") +
+  const CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("log.h5") +
                          " --epochs 3 --batch 4 --threads 2");
   ASSERT_EQ(r.code, 0) << r.out;
   int epoch_lines = 0, done_lines = 0;

@@ -49,7 +49,7 @@ TEST(Reliability, FullDiskKeepsThePreviousModelAndRecognition) {
   EXPECT_EQ(slurp(model), good) << "the previous model was replaced";
   EXPECT_EQ(leftovers(model), 0);
 
-  const std::string recognize = cli() + " recognize --model " + model + " --eval " + features() +
+  const std::string recognize = cli() + " recognize --model " + model + " --features " + features() +
                                 " --iterations 20 --restarts 2 --quiet --out " + rec;
   ASSERT_EQ(run(recognize).code, 0);
   const std::string good_rec = slurp(rec);

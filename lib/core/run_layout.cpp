@@ -9,14 +9,14 @@ std::vector<RunStage> run_stages(const std::string& d, bool play) {
   s.push_back({"simulate", {"simulate", "--out", d, "--preview", p + "preview"}, play ? "play.h5" : "eval.h5",
                play ? std::vector<std::string>{"world.h5", "eval.h5"} : std::vector<std::string>{"world.h5"}, {}, "", false});
   {
-    RunStage cae{"train-cae", {"train-cae", "--data", p + "world.h5", "--out", p + "cae.h5"}, "cae.h5", {}, {"world.h5"}, "", true};
+    RunStage cae{"train-cae", {"train-cae", "--dataset", p + "world.h5", "--out", p + "cae.h5"}, "cae.h5", {}, {"world.h5"}, "", true};
     if (play) cae.args.insert(cae.args.end(), {"--extra", p + "play.h5"}), cae.needs.push_back("play.h5");
     s.push_back(cae);
   }
-  s.push_back({"encode", {"encode", "--cae", p + "cae.h5", "--data", p + "world.h5", "--out", p + "features.h5"},
+  s.push_back({"encode", {"encode", "--cae", p + "cae.h5", "--dataset", p + "world.h5", "--out", p + "features.h5"},
                "features.h5", {}, {"cae.h5", "world.h5"}, "", false});
   s.push_back({"encode-eval",
-               {"encode", "--cae", p + "cae.h5", "--data", p + "eval.h5", "--bounds", p + "features.h5", "--out",
+               {"encode", "--cae", p + "cae.h5", "--dataset", p + "eval.h5", "--bounds", p + "features.h5", "--out",
                 p + "eval_features.h5"},
                "eval_features.h5", {}, {"cae.h5", "eval.h5", "features.h5"}, "", false});
   s.push_back({"train-mtrnn", {"train-mtrnn", "--features", p + "features.h5", "--out", p + "model.h5"}, "model.h5", {},
@@ -29,7 +29,7 @@ std::vector<RunStage> run_stages(const std::string& d, bool play) {
     const std::string out = "recognized" + (which.empty() ? "" : "_" + which) + ".h5";
     const std::string from = which == "validation" ? "features.h5" : "eval_features.h5";
     RunStage r{which.empty() ? "recognize" : "recognize-" + which,
-               {"recognize", "--model", p + "model.h5", "--eval", p + from, "--out", p + out}, out, {}, {"model.h5", from}, "", false};
+               {"recognize", "--model", p + "model.h5", "--features", p + from, "--out", p + out}, out, {}, {"model.h5", from}, "", false};
     if (!which.empty()) r.args.insert(r.args.end(), {"--targets", "recorded"});
     if (which == "validation") r.args.push_back("--leave-one-out");
     s.push_back(r);
