@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -49,4 +50,39 @@ TEST(Reproduce, SmallWorldEndToEnd) {
   // The training stages resume, and a finished checkpoint is left as it is.
   EXPECT_NE(second.find(dir + "/cae.h5 already holds 1 of 1 epochs: nothing to do"), std::string::npos) << second;
   EXPECT_NE(second.find(dir + "/model.h5 already holds 200 of 200 iterations: nothing to do"), std::string::npos) << second;
+}
+
+// A user's own evaluation set (another unknown tool, other objects and actions, experiments C, D
+// and E whose Table II rows name object classes) through every stage: the verdict judges its
+// experiments by its own rows, the grid holds its 8 tasks, every figure and export is made. Kept in
+// the build tree (build/test-runs/user-reproduce) for a person to look at.
+TEST(Reproduce, AUsersOwnEvaluationSetThroughEveryStage) {
+  const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/user-reproduce";
+  fs::remove_all(dir);
+  fs::create_directories(fs::path(dir).parent_path());
+  const std::string cmd = std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
+                          "/tests/data/user_eval_world.json --cae-epochs 1 --mtrnn-iterations 200 --recognition-iterations 30 --play 3";
+  ASSERT_EQ(std::system((cmd + " > " + dir + ".log 2>&1").c_str()), 0) << slurp(dir + ".log");
+  const std::string log = slurp(dir + ".log");
+  EXPECT_EQ(log.find("left out"), std::string::npos) << log;
+  EXPECT_EQ(log.find("failed"), std::string::npos) << log;
+  const auto v = nlohmann::json::parse(slurp(dir + "/verdict.json"));
+  EXPECT_TRUE(v["table_ii_present"].get<bool>());
+  std::map<std::string, nlohmann::json> experiment;
+  int grid = 0;
+  for (const auto& s : v["sequences"]) {
+    if (s["set"] == "experiment") experiment[s["name"]] = s;
+    grid += s["set"] == "grid";
+  }
+  ASSERT_EQ(experiment.size(), 3u);
+  EXPECT_EQ(grid, 8);  // the long stick with the cylinder and the ball, 4 actions each
+  const nlohmann::json& cz = experiment.at("C_Z");
+  EXPECT_EQ(cz["object_class"], "tall object");
+  EXPECT_EQ(cz["acceptable_source"], "Table II (eval.h5 /experiments/expected)");
+  ASSERT_EQ(cz["acceptable"].size(), 1u);
+  EXPECT_EQ(cz["acceptable"][0]["object_class"], "tall object");
+  EXPECT_EQ(experiment.at("D_W")["acceptable"][0]["tool"], "rake");
+  for (const char* f : {"figures/fig6_image_grid.png", "figures/frames_C_Z.png", "figures/frames_E_Z.png",
+                        "figures/fig9_pca.png", "report.ipynb", "report.html", "projector/projector_config.pbtxt"})
+    EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
 }
