@@ -121,16 +121,7 @@ void run(RecognizeOptions o) {
 
 void add_recognize(CLI::App& app) {
   auto o = std::make_shared<RecognizeOptions>();
-  // Beyond the paper's plain eq. (7): a prior towards the trained Cs(0) values and a decaying step,
-  // measured on the world: the eq. (7) error of the paper's recognition with the recognised points
-  // nearer the trained ones, and Experiment A's executed motions pulling the box (bench/RESULTS.md).
-  // With the IO(0) noise of train-mtrnn, a sharp prior (weight 30, width 0.1 against the trained
-  // points' spacing of about 0.35) met Experiment A on every model measured (three MTRNN seeds, two
-  // CAEs), where the width of the spacing did on three of four.
-  o->cfg.prior = 30.0;
-  o->cfg.prior_sigma = 0.1;
-  o->cfg.lr_end = 0.1;
-  o->cfg.threads = 2;
+  o->cfg = mtrnn::tuned_recognition_config();  // the tuned defaults, and why, are the library's
   CLI::App* c = app.add_subcommand("recognize", "Recognise Cs(0) of unknown tasks from initial state and goal image");
   c->add_option("--model", o->model, "model.h5 from train-mtrnn")->required();
   add_input(c, "--features", "--eval", &o->eval, "features file of the evaluation set, with /experiments (cslens encode --bounds)", true);

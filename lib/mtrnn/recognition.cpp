@@ -81,6 +81,15 @@ double candidate_spacing(const Eigen::Ref<const MatR<float>>& c) {
   return med > 0 && std::isfinite(med) ? med : 1.0;
 }
 
+RecognitionConfig tuned_recognition_config() {
+  RecognitionConfig c;
+  c.prior = 30.0;
+  c.prior_sigma = 0.1;
+  c.lr_end = 0.1;
+  c.threads = 2;
+  return c;
+}
+
 void RecognitionConfig::validate() const {
   if (iterations < 0) throw std::invalid_argument("recognition iterations must be >= 0");
   if (!(lr > 0)) throw std::invalid_argument("recognition learning rate must be > 0");

@@ -43,6 +43,15 @@ struct RecognitionConfig {
   void validate() const;  // throws std::invalid_argument
 };
 
+// The settings cslens recognises with by default (`cslens recognize`), beyond the paper's plain
+// eq. (7): a prior towards the trained Cs(0) values and a decaying step, chosen on the world by the
+// eq. (7) error and the recognised points' distance to the trained ones, and by Experiment A's
+// executed motions pulling the box (bench/RESULTS.md). With the IO(0) noise of train-mtrnn, a sharp
+// prior (weight 30, width 0.1 against the trained points' spacing of about 0.35) met Experiment A
+// on every model measured (three MTRNN seeds, two CAEs), where the width of the spacing did on
+// three of four. The struct's own defaults stay the paper's method (prior 0, constant step).
+RecognitionConfig tuned_recognition_config();
+
 struct RecognitionResult {
   MatR<double> cs0;           // (E, Cs) best Cs(0) per task (lowest objective)
   Vec<double> loss;           // (E) its eq. (7) error
