@@ -132,14 +132,7 @@ Played read_played(const figures::RunDir& run, const std::string& file, const st
     p.missing = run.path(file) + " is missing (make it with: " + command + ")";
     return p;
   }
-  Labels l;  // the labels alone: the recording's frames are not needed
-  try {
-    H5::H5File f = h5::open_read(run.path(file));
-    h5::check_format(f, run.path(file), kDatasetFormat, kDatasetVersion);
-    l = read_labels(f);
-  } catch (const H5::Exception& e) {
-    throw std::runtime_error(run.path(file) + ": " + e.getDetailMsg());
-  }
+  const Labels l = read_dataset(run.path(file), /*with_images=*/false).labels;  // the frames are not needed
   for (size_t n = 0; n < l.name.size(); ++n) p.effect[l.name[n]] = l.effect[n];
   p.present = true;
   return p;
