@@ -292,14 +292,17 @@ std::string placement_markdown(const std::string& path) try {
   return "`" + path + "` could not be read: " + e.what() + "\n";
 }
 
-}  // namespace
-
-std::string notebook_json(const figures::RunDir& run, const std::string& notebook_dir, const NotebookOptions& o,
-                          NotebookResult* result) {
-  NotebookResult res;
+// The notebook being written: its cells, what was left out, and the run it reads.
+struct Draft {
+  const figures::RunDir& run;
+  const NotebookOptions& o;
+  int T;  // the model's steps
   Builder nb;
-  const std::string fig = run.path("figures") + "/";
-  auto need = [&](const std::string& part, std::initializer_list<const char*> files) {
+  NotebookResult res;
+  std::string fig;  // RUN/figures/, whose PNGs are the cells' stored outputs
+
+  // Whether every file of `part` is in the run; a note for each one missing when not.
+  bool need(const std::string& part, std::initializer_list<const char*> files) {
     std::string md;
     for (const char* f : files)
       if (!run.has(f)) {
@@ -309,40 +312,20 @@ std::string notebook_json(const figures::RunDir& run, const std::string& noteboo
       }
     if (!md.empty()) nb.markdown("left-out-" + std::to_string(res.left_out.size()), md);
     return md.empty();
-  };
-
-  // The model gives T and the labels; everything else is optional.
-  const mtrnn::Checkpoint ck = mtrnn::load_checkpoint(run.require("model.h5"));
-  const int T = ck.T;
-  auto clamp_steps = [&](std::vector<int> v) {
+  }
+  void left_out(const std::string& id, const std::string& why) {
+    res.left_out.push_back(why);
+    nb.markdown(id, "*" + why + "*\n");
+  }
+  std::vector<int> clamp_steps(std::vector<int> v) const {
     for (int& s : v) s = std::min(std::max(s, 0), T - 1);
     v.erase(std::unique(v.begin(), v.end()), v.end());
     return v;
-  };
-  std::string rel = fs::relative(fs::absolute(run.dir()), fs::absolute(notebook_dir)).generic_string();
-  if (rel.empty()) rel = ".";
-  double dt = 0.1;
-  std::unique_ptr<Dataset> world, eval;
-  if (run.has("world.h5")) world = std::make_unique<Dataset>(read_dataset(run.path("world.h5"))), dt = world->dt;
-  if (run.has("eval.h5")) eval = std::make_unique<Dataset>(read_dataset(run.path("eval.h5")));
-  char dts[32];
-  std::snprintf(dts, sizeof dts, "%.6g", dt);
+  }
 
-  nb.markdown("title", "# cslens run: `" + fs::path(fs::absolute(run.dir())).lexically_normal().filename().string() +
-                           "`\n\nThe results of a `cslens` run of the CAE + MTRNN model (Saito et al.): the verdict on Table II, "
-                           "the cluster metrics of the slow context's initial states Cs(0), where the recognised points land, "
-                           "and every figure. Each code cell opens the run's HDF5 files with h5py and redraws a figure with "
-                           "matplotlib; the output stored below each cell is the figure cslens drew. Run all cells to redraw "
-                           "them from the data (numpy, h5py and matplotlib are needed).\n");
-  nb.code("setup", replace_all(replace_all(kSetup, "@RUN@", py_str(rel)), "@DT@", dts));
-
-  if (need("The verdict", {"verdict.md"})) nb.markdown("verdict", slurp(run.path("verdict.md")));
-  if (need("The cluster metrics", {"report.md"})) nb.markdown("cluster-metrics", "## Cluster metrics of Cs(0)\n\n" + slurp(run.path("report.md")));
-  if (need("The placement", {"placement.json"})) nb.markdown("placement", placement_markdown(run.path("placement.json")));
-
-  // Fig. 5.
-  nb.markdown("fig5-title", "## Fig. 5: joint angles\n");
-  if (need("Fig. 5", {"world.h5", "eval.h5", "recognized.h5"})) {
+  void fig5(const Dataset* world, const Dataset* eval) {
+    nb.markdown("fig5-title", "## Fig. 5: joint angles\n");
+    if (!need("Fig. 5", {"world.h5", "eval.h5", "recognized.h5"})) return;
     try {
       const std::string exp = figures::default_experiment(*eval, "A_X", false);  // as cslens figures chooses
       const Expected e = figures::expected_for(*eval, exp);
@@ -351,13 +334,13 @@ std::string notebook_json(const figures::RunDir& run, const std::string& noteboo
       src = replace_all(src, "@TARGET_NAME@", world->labels.name[target]);
       nb.code("fig5", replace_all(src, "@TARGET@", std::to_string(target)), fig + "fig5_joint_angles.png", "Fig. 5");
     } catch (const std::exception& ex) {
-      res.left_out.push_back(std::string("Fig. 5 left out: ") + ex.what());
-      nb.markdown("fig5-left-out", std::string("*Fig. 5 left out: ") + ex.what() + "*\n");
+      left_out("fig5-left-out", std::string("Fig. 5 left out: ") + ex.what());
     }
   }
-  // Fig. 6.
-  nb.markdown("fig6-title", "## Fig. 6: given and predicted images\n");
-  if (need("Fig. 6", {"eval.h5", "generated.h5"})) {
+
+  void fig6(const Dataset* eval) {
+    nb.markdown("fig6-title", "## Fig. 6: given and predicted images\n");
+    if (!need("Fig. 6", {"eval.h5", "generated.h5"})) return;
     std::vector<std::string> rows{"A_X", "B_X", "B_Y"};
     for (const auto& n : eval->experiment_name)
       if (std::find(rows.begin(), rows.end(), n) == rows.end()) rows.push_back(n);
@@ -366,9 +349,10 @@ std::string notebook_json(const figures::RunDir& run, const std::string& noteboo
     std::string src = replace_all(kFig6, "@ROWS@", r + "]");
     nb.code("fig6", replace_all(src, "@STEPS@", py_list(clamp_steps(o.steps))), fig + "fig6_image_grid.png", "Fig. 6");
   }
-  // Figs. 7 and 8.
-  nb.markdown("transitions-title", "## Figs. 7 and 8: transitions of the robot's movement\n");
-  if (need("Figs. 7 and 8", {"executed.h5"})) {
+
+  void transitions() {
+    nb.markdown("transitions-title", "## Figs. 7 and 8: transitions of the robot's movement\n");
+    if (!need("Figs. 7 and 8", {"executed.h5"})) return;
     const Dataset ex = read_dataset(run.path("executed.h5"));
     for (auto [id, name, title, png] : {std::tuple<const char*, const char*, const char*, const char*>{"fig7", "A_X", "Fig. 7", "fig7_transitions.png"},
                                         {"fig8", "B_Y", "Fig. 8", "fig8_transitions.png"}}) {
@@ -378,9 +362,9 @@ std::string notebook_json(const figures::RunDir& run, const std::string& noteboo
       nb.code(id, replace_all(src, "@STEPS@", py_list(clamp_steps(o.transition_steps))), fig + png, title);
     }
   }
-  // Fig. 9.
-  nb.markdown("fig9-title", "## Fig. 9: PCA of Cs(0)\n");
-  {
+
+  void fig9(const mtrnn::Checkpoint& ck) {
+    nb.markdown("fig9-title", "## Fig. 9: PCA of Cs(0)\n");
     int pull = 0;
     for (const auto& a : ck.labels.action) pull += a.rfind("pull", 0) == 0;
     const int C = std::min(pull, ck.arch.n_cs);
@@ -390,31 +374,60 @@ std::string notebook_json(const figures::RunDir& run, const std::string& noteboo
     } catch (const std::exception&) {
       for (int c = 0; c < std::min(3, C); ++c) axes.push_back(c);
     }
-    if (pull >= 2 && axes.size() >= 2) {
-      std::string title;
-      for (size_t i = 0; i < axes.size(); ++i) title += (i ? ", PC" : "") + std::to_string(axes[i] + 1);
-      std::string src = replace_all(kPca, "@AXES@", py_list(axes));
-      nb.code("fig9", replace_all(src, "@AXES_TITLE@", title), fig + "fig9_pca.png", "Fig. 9");
-    } else {
-      res.left_out.push_back("Fig. 9 left out: model.h5 has fewer than 2 pull tasks");
-      nb.markdown("fig9-left-out", "*Fig. 9 left out: model.h5 has fewer than 2 pull tasks.*\n");
-    }
+    if (pull < 2 || axes.size() < 2) return left_out("fig9-left-out", "Fig. 9 left out: model.h5 has fewer than 2 pull tasks.");
+    std::string title;
+    for (size_t i = 0; i < axes.size(); ++i) title += (i ? ", PC" : "") + std::to_string(axes[i] + 1);
+    std::string src = replace_all(kPca, "@AXES@", py_list(axes));
+    nb.code("fig9", replace_all(src, "@AXES_TITLE@", title), fig + "fig9_pca.png", "Fig. 9");
   }
-  // The metric charts.
-  nb.markdown("metrics-title", "## Cluster metrics and label propagation\n");
-  if (need("The cluster metric chart", {"report.json"}))
-    nb.code("cluster-metrics-chart", kMetrics, fig + "fig_cluster_metrics.png", "cluster metrics");
-  if (need("The label propagation chart", {"placement.json"}))
-    nb.code("label-propagation-chart", kPropagation, fig + "fig_label_propagation.png", "label propagation");
-  if (!fs::is_directory(run.path("figures"))) {
-    const std::string why = "Pre-filled outputs left out: " + run.path("figures") + " is missing; make it with: cslens figures --run " +
-                            run.dir() + " --out " + run.path("figures");
-    res.left_out.push_back(why);
-    nb.markdown("no-figures", "*" + why + "*\n");
+
+  void metric_charts() {
+    nb.markdown("metrics-title", "## Cluster metrics and label propagation\n");
+    if (need("The cluster metric chart", {"report.json"}))
+      nb.code("cluster-metrics-chart", kMetrics, fig + "fig_cluster_metrics.png", "cluster metrics");
+    if (need("The label propagation chart", {"placement.json"}))
+      nb.code("label-propagation-chart", kPropagation, fig + "fig_label_propagation.png", "label propagation");
   }
-  res.cells = int(nb.size());
-  if (result) *result = res;
-  return nb.notebook().dump(1) + "\n";
+};
+
+}  // namespace
+
+std::string notebook_json(const figures::RunDir& run, const std::string& notebook_dir, const NotebookOptions& o,
+                          NotebookResult* result) {
+  // The model gives T and the labels; everything else is optional.
+  const mtrnn::Checkpoint ck = mtrnn::load_checkpoint(run.require("model.h5"));
+  Draft d{run, o, ck.T, Builder(), NotebookResult(), run.path("figures") + "/"};
+  std::string rel = fs::relative(fs::absolute(run.dir()), fs::absolute(notebook_dir)).generic_string();
+  if (rel.empty()) rel = ".";
+  double dt = 0.1;
+  std::unique_ptr<Dataset> world, eval;
+  if (run.has("world.h5")) world = std::make_unique<Dataset>(read_dataset(run.path("world.h5"))), dt = world->dt;
+  if (run.has("eval.h5")) eval = std::make_unique<Dataset>(read_dataset(run.path("eval.h5")));
+  char dts[32];
+  std::snprintf(dts, sizeof dts, "%.6g", dt);
+
+  d.nb.markdown("title", "# cslens run: `" + fs::path(fs::absolute(run.dir())).lexically_normal().filename().string() +
+                             "`\n\nThe results of a `cslens` run of the CAE + MTRNN model (Saito et al.): the verdict on Table II, "
+                             "the cluster metrics of the slow context's initial states Cs(0), where the recognised points land, "
+                             "and every figure. Each code cell opens the run's HDF5 files with h5py and redraws a figure with "
+                             "matplotlib; the output stored below each cell is the figure cslens drew. Run all cells to redraw "
+                             "them from the data (numpy, h5py and matplotlib are needed).\n");
+  d.nb.code("setup", replace_all(replace_all(kSetup, "@RUN@", py_str(rel)), "@DT@", dts));
+  if (d.need("The verdict", {"verdict.md"})) d.nb.markdown("verdict", slurp(run.path("verdict.md")));
+  if (d.need("The cluster metrics", {"report.md"}))
+    d.nb.markdown("cluster-metrics", "## Cluster metrics of Cs(0)\n\n" + slurp(run.path("report.md")));
+  if (d.need("The placement", {"placement.json"})) d.nb.markdown("placement", placement_markdown(run.path("placement.json")));
+  d.fig5(world.get(), eval.get());
+  d.fig6(eval.get());
+  d.transitions();
+  d.fig9(ck);
+  d.metric_charts();
+  if (!fs::is_directory(run.path("figures")))
+    d.left_out("no-figures", "Pre-filled outputs left out: " + run.path("figures") + " is missing; make it with: cslens figures --run " +
+                                 run.dir() + " --out " + run.path("figures"));
+  d.res.cells = int(d.nb.size());
+  if (result) *result = d.res;
+  return d.nb.notebook().dump(1) + "\n";
 }
 
 NotebookResult write_notebook(const figures::RunDir& run, const NotebookOptions& o) {

@@ -99,12 +99,10 @@ void RecognitionConfig::validate() const {
   if (!(prior_sigma >= 0)) throw std::invalid_argument("recognition prior width must be >= 0 (0: automatic)");
 }
 
-RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p, const RecognitionTask& task,
-                            const Eigen::Ref<const MatR<float>>& candidates, const RecognitionConfig& cfg,
-                            const std::function<void(int, double)>& progress) {
-  cfg.validate();
+namespace {
+
+void check_task(const Architecture& arch, const RecognitionTask& task, const Eigen::Ref<const MatR<float>>& candidates) {
   const long E = task.io0.rows(), Cs = arch.n_cs;
-  const int R = cfg.restarts > 0 ? cfg.restarts : int(candidates.rows()) + 1, T = task.T;
   if (E < 1) throw std::invalid_argument("recognition needs at least one task");
   if (task.io0.cols() != arch.n_io || task.first.rows() != E || task.first.cols() != arch.n_io)
     throw std::invalid_argument("recognition: IO(0) and first-frame targets must be (E, " +
@@ -117,17 +115,21 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
     throw std::invalid_argument("recognition: candidate Cs(0) values must have " + std::to_string(Cs) + " columns");
   if (!task.exclude.empty() && long(task.exclude.size()) != E)
     throw std::invalid_argument("recognition: one excluded candidate per task (" + std::to_string(E) + ")");
-  const auto excluded = [&](long e, long k) { return !task.exclude.empty() && task.exclude[e] == k; };
+}
 
-  // Starting points: zero, then the candidates with the lowest eq. (7) error for each task.
-  const long K = candidates.rows();
+// The R starting points of each task (row e*R + r): zero, then the candidates with the lowest
+// eq. (7) error for that task (its excluded one left out), then zero jittered by a fixed pattern.
+MatR<S> starting_points(const Architecture& arch, const ParamsView<float>& p, const RecognitionTask& task,
+                        const Eigen::Ref<const MatR<float>>& candidates, int R) {
+  const long E = task.io0.rows(), Cs = arch.n_cs, K = candidates.rows();
+  const auto excluded = [&](long e, long k) { return !task.exclude.empty() && task.exclude[e] == k; };
   MatR<S> start = MatR<S>::Zero(E * R, Cs);  // (E*R, Cs)
   if (K > 0 && R > 1) {
     LossSpec<S> spec = recognition_spec(arch, task, int(K));
     MatR<S> cs(E * K, Cs);
     for (long e = 0; e < E; ++e) cs.middleRows(e * K, K) = candidates;
     Trajectory<S> tr;
-    forward<S>(arch, p, cs, repeat_rows(task.io0, int(K)), 0.0, T, tr);
+    forward<S>(arch, p, cs, repeat_rows(task.io0, int(K)), 0.0, task.T, tr);
     Vec<double> per;
     loss<S>(tr, spec, arch.n_io, &per);
     for (long e = 0; e < E; ++e) {
@@ -138,22 +140,34 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
       for (int r = 1; r < R && r - 1 < long(order.size()); ++r) start.row(e * R + r) = candidates.row(order[r - 1]);
     }
   }
-  std::mt19937_64 rng(7);  // restarts beyond the candidates: zero jittered by a fixed pattern
+  std::mt19937_64 rng(7);
   std::normal_distribution<double> normal(0.0, 0.5);
   for (long e = 0; e < E; ++e)
     for (long r = std::min<long>(R, K + 1); r < R; ++r)
       for (long c = 0; c < Cs; ++c) start(e * R + r, c) = S(normal(rng));
+  return start;
+}
 
-  const long B = E * R;
-  const double inf = std::numeric_limits<double>::infinity();
-  MatR<S> best_cs = start;                       // (B, Cs)
-  Vec<double> best = Vec<double>::Constant(B, inf), best7 = best, bestP = Vec<double>::Zero(B);
-  const bool with_prior = cfg.prior > 0 && K > 0;
-  const double sigma = cfg.prior_sigma > 0 ? cfg.prior_sigma : candidate_spacing(candidates);
+// The descent of every restart row from its starting point, and the best point each one met.
+struct Descent {
+  const Architecture& arch;
+  const ParamsView<float>& p;
+  const RecognitionTask& task;
+  const Eigen::Ref<const MatR<float>>& candidates;
+  const RecognitionConfig& cfg;
+  const std::function<void(int, double)>& progress;
+  const MatR<S>& start;  // (B, Cs), B = E*R
+  int R;
+  bool with_prior;
+  double sigma;
+  MatR<S> best_cs;                    // (B, Cs)
+  Vec<double> best, best7, bestP;     // (B) objective, its eq. (7) error and prior
 
   // Rows [g0, g1) of the E*R restarts (row e*R + r: task e, restart r); every row's descent is its
   // own (weights frozen, Adam elementwise), so the rows can be split over threads and ranks.
-  auto optimise = [&](long g0, long g1, bool report) {
+  void rows(long g0, long g1, bool report) {
+    const long Cs = arch.n_cs;
+    const int T = task.T;
     const long Bc = g1 - g0;
     if (Bc <= 0) return;
     RecognitionTask sub;  // one task per row, so the spec and IO(0) rows line up with the restarts
@@ -206,7 +220,25 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
       adam.lr = half_cosine_lr(cfg.lr, cfg.lr_end, q);
       adam.step(cs, grad);                               // Cs(0) -= Adam(dE/dCs(0))
     }
-  };
+  }
+};
+
+}  // namespace
+
+RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p, const RecognitionTask& task,
+                            const Eigen::Ref<const MatR<float>>& candidates, const RecognitionConfig& cfg,
+                            const std::function<void(int, double)>& progress) {
+  cfg.validate();
+  check_task(arch, task, candidates);
+  const long E = task.io0.rows(), Cs = arch.n_cs, K = candidates.rows();
+  const int R = cfg.restarts > 0 ? cfg.restarts : int(K) + 1;
+  const MatR<S> start = starting_points(arch, p, task, candidates, R);
+  const long B = E * R;
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool with_prior = cfg.prior > 0 && K > 0;
+  const double sigma = cfg.prior_sigma > 0 ? cfg.prior_sigma : candidate_spacing(candidates);
+  Descent d{arch, p, task, candidates, cfg, progress, start, R, with_prior, sigma,
+            start, Vec<double>::Constant(B, inf), Vec<double>::Constant(B, inf), Vec<double>::Zero(B)};
   // Blocks of kRowBlock rows, so that every row is computed exactly as in one batch of all rows
   // (kernels.hpp): the same result for any thread count or rank count. Rank r takes its share of the
   // blocks, its threads split that share, and the ranks then exchange their rows.
@@ -215,8 +247,8 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
   const int nt = int(std::min<long>(std::max(1, cfg.threads), std::max<long>(1, mine.size())));
   auto bound = [&](int t) { return std::min(B, kernel::kRowBlock * (mine.begin + mine.size() * t / nt)); };
   std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(optimise, bound(t), bound(t + 1), false);
-  optimise(bound(0), bound(1), true);
+  for (int t = 1; t < nt; ++t) pool.emplace_back([&d, &bound, t] { d.rows(bound(t), bound(t + 1), false); });
+  d.rows(bound(0), bound(1), true);
   for (auto& th : pool) th.join();
   if (cfg.over_ranks && ranks::size() > 1) {
     std::vector<long> rows(size_t(blocks) + 1), values(size_t(blocks) + 1);
@@ -224,13 +256,13 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
       rows[size_t(k)] = std::min(B, kernel::kRowBlock * k);
       values[size_t(k)] = rows[size_t(k)] * Cs;
     }
-    ranks::gather(best.data(), rows);
-    ranks::gather(best7.data(), rows);
-    ranks::gather(bestP.data(), rows);
-    ranks::gather(best_cs.data(), values);
+    ranks::gather(d.best.data(), rows);
+    ranks::gather(d.best7.data(), rows);
+    ranks::gather(d.bestP.data(), rows);
+    ranks::gather(d.best_cs.data(), values);
   }
 
-  RecognitionResult res;
+  RecognitionResult res;  // each task's best restart (lowest objective)
   res.sigma = with_prior ? sigma : 0.0;
   res.cs0.resize(E, Cs);
   res.loss.resize(E);
@@ -241,13 +273,13 @@ RecognitionResult recognize(const Architecture& arch, const ParamsView<float>& p
   for (long e = 0; e < E; ++e) {
     int rb = 0;
     for (int r = 0; r < R; ++r) {
-      res.restart_loss(e, r) = best7[e * R + r];
-      if (best[e * R + r] < best[e * R + rb]) rb = r;
+      res.restart_loss(e, r) = d.best7[e * R + r];
+      if (d.best[e * R + r] < d.best[e * R + rb]) rb = r;
     }
     res.best_restart[e] = rb;
-    res.loss[e] = best7[e * R + rb];
-    res.prior[e] = bestP[e * R + rb];
-    res.cs0.row(e) = best_cs.row(e * R + rb).cast<double>();
+    res.loss[e] = d.best7[e * R + rb];
+    res.prior[e] = d.bestP[e * R + rb];
+    res.cs0.row(e) = d.best_cs.row(e * R + rb).cast<double>();
   }
   return res;
 }
