@@ -31,6 +31,23 @@ void apply_mask(mtrnn::Architecture& a, const std::string& kind) {
   a.cut_io_cs();
 }
 
+// The training settings of the command line; the final phase is the last `--decay` of the run.
+mtrnn::TrainConfig train_config(const TrainMtrnnOptions& o, int sequences) {
+  mtrnn::TrainConfig cfg = o.cfg;
+  cfg.optimizer = mtrnn::optimizer_from_string(o.optimizer);
+  if (!(o.decay >= 0 && o.decay <= 1)) throw std::invalid_argument("--decay must lie in [0, 1]");
+  cfg.decay_end = o.decay > 0 ? o.iterations : 0;
+  cfg.decay_begin = o.decay > 0 ? o.iterations - std::lround(o.decay * double(o.iterations)) : 0;
+  cfg.parts = std::min(cfg.parts, sequences);  // no more parts than sequences (stored in model.h5)
+  return cfg;
+}
+
+nlohmann::json settings_json(const mtrnn::TrainConfig& cfg) {
+  return {{"lr", cfg.lr}, {"mixing", cfg.mixing}, {"decay_begin", cfg.decay_begin}, {"decay_end", cfg.decay_end},
+          {"lr_end", cfg.lr_end}, {"mixing_end", cfg.mixing_at(cfg.decay_end)}, {"cs0_l2", cfg.cs0_l2},
+          {"final_weight", cfg.final_weight}, {"io0_noise", cfg.io0_noise}};
+}
+
 void run(TrainMtrnnOptions o) {
   const bool root = ranks::root();
   if (!root) o.quiet = true, o.json = false;  // rank 0 speaks for the run
@@ -38,12 +55,7 @@ void run(TrainMtrnnOptions o) {
   mtrnn::Architecture arch =
       mtrnn::Architecture::grouped(data.F + data.D, o.cf, o.cs, o.tau_io, o.tau_cf, o.tau_cs, data.F);
   apply_mask(arch, o.mask);
-  mtrnn::TrainConfig cfg = o.cfg;
-  cfg.optimizer = mtrnn::optimizer_from_string(o.optimizer);
-  if (!(o.decay >= 0 && o.decay <= 1)) throw std::invalid_argument("--decay must lie in [0, 1]");
-  cfg.decay_end = o.decay > 0 ? o.iterations : 0;  // the final phase: the last `decay` of the run
-  cfg.decay_begin = o.decay > 0 ? o.iterations - std::lround(o.decay * double(o.iterations)) : 0;
-  cfg.parts = std::min(cfg.parts, data.N);  // no more parts than sequences (stored in model.h5)
+  const mtrnn::TrainConfig cfg = train_config(o, data.N);
   mtrnn::Trainer tr(arch, cfg, data.io(), data.N, data.T, o.threads, /*over_ranks=*/true);
   std::vector<double> log;
   if (o.resume && std::filesystem::exists(o.out)) {
@@ -104,10 +116,7 @@ void run(TrainMtrnnOptions o) {
                         {"bytes_sent_per_iteration", double(ranks::bytes_sent() - sent0) / double(std::max(1L, r.iteration - start))},
                         {"closed_loop_joint_rmse_rad", q.joint_rmse}, {"max_joint_rmse_rad", q.max_joint_rmse},
                         {"mean_joint_rmse_rad", q.mean_joint_rmse}, {"closed_loop_feature_rmse", q.feature_rmse},
-                        {"settings", {{"lr", cfg.lr}, {"mixing", cfg.mixing}, {"decay_begin", cfg.decay_begin},
-                                      {"decay_end", cfg.decay_end}, {"lr_end", cfg.lr_end},
-                                      {"mixing_end", cfg.mixing_at(cfg.decay_end)}, {"cs0_l2", cfg.cs0_l2},
-                                      {"final_weight", cfg.final_weight}, {"io0_noise", cfg.io0_noise}}}};
+                        {"settings", settings_json(cfg)}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("trained %ld iterations in %.1f s: loss %.5g (mse %.4g); wrote %s\n", r.iteration, seconds, r.loss,

@@ -50,27 +50,32 @@ Dataset make_set(const std::vector<world::TaskSpec>& tasks, int T, std::mt19937_
   return d;
 }
 
+// The evaluation set of config c with its experiments (each the last task of its object and
+// action), their goal images and the expected rows.
+Dataset make_evaluation_set(const world::WorldConfig& c, int T, std::mt19937_64& rng) {
+  Dataset eval = make_set(c.evaluation_tasks(), T, rng);
+  eval.kind = "evaluation";
+  for (auto& e : c.experiments) {
+    eval.experiment_name.push_back(e.name);
+    int seq = 0;
+    for (int n = 0; n < eval.N; ++n)
+      if (eval.labels.object[n] == e.object && eval.labels.action[n] == e.action) seq = n;
+    eval.experiment_sequence.push_back(seq);
+    eval.goal_images.insert(eval.goal_images.end(), eval.frame(seq, T - 1), eval.frame(seq, T - 1) + eval.frame_size());
+  }
+  for (auto& x : c.expected) eval.expected.push_back({x.experiment, x.tool, x.object, x.action, x.effect});
+  return eval;
+}
+
 }  // namespace
 
 void write_synthetic_run(const std::string& dir, const SyntheticRunOptions& o) {
   std::filesystem::create_directories(dir);
   std::mt19937_64 rng(o.seed);
   const world::WorldConfig& c = world::default_config();
-  const auto train_tasks = c.training_tasks();
-  const auto eval_tasks = c.evaluation_tasks();
   Dataset train, eval;
   if (o.world) {
-    train = make_set(train_tasks, o.T, rng), eval = make_set(eval_tasks, o.T, rng);
-    eval.kind = "evaluation";
-    for (auto& e : c.experiments) {
-      eval.experiment_name.push_back(e.name);
-      int seq = 0;
-      for (int n = 0; n < eval.N; ++n)
-        if (eval.labels.object[n] == e.object && eval.labels.action[n] == e.action) seq = n;
-      eval.experiment_sequence.push_back(seq);
-      eval.goal_images.insert(eval.goal_images.end(), eval.frame(seq, o.T - 1), eval.frame(seq, o.T - 1) + eval.frame_size());
-    }
-    for (auto& x : c.expected) eval.expected.push_back({x.experiment, x.tool, x.object, x.action, x.effect});
+    train = make_set(c.training_tasks(), o.T, rng), eval = make_evaluation_set(c, o.T, rng);
     write_dataset(dir + "/world.h5", train), write_dataset(dir + "/eval.h5", eval);
   } else {  // the model outputs of the datasets already there (e.g. simulated from a user's config)
     train = read_dataset(dir + "/world.h5"), eval = read_dataset(dir + "/eval.h5");

@@ -407,6 +407,37 @@ std::string detected_cell(const Combined& c) {
   return c.label + " (" + std::to_string(c.votes) + "/" + std::to_string(c.voters) + ")";
 }
 
+// One sequence's section: its verdict, the acceptable combinations, and every evidence's readings.
+void sequence_markdown(std::ostringstream& o, const SequenceVerdict& s) {
+  char buf[256];
+  std::string acc;
+  for (const auto& k : s.in.acceptable) acc += (acc.empty() ? "" : "; ") + k.tool + ", " + k.object_class + ", " + k.action;
+  std::string by;
+  for (const auto& e : s.evidence) {
+    const double a = s.agreement.at(e.kind);
+    if (a < 0) continue;
+    std::snprintf(buf, sizeof buf, "%s %.0f %%", e.kind.c_str(), 100 * a);
+    by += (by.empty() ? "" : ", ") + std::string(buf);
+  }
+  o << "### " << s.in.name << ": " << (s.satisfied ? "condition satisfied" : "condition not satisfied")
+    << (s.effect_reproduced ? ", effect reproduced" : ", effect not reproduced") << "\n\n"
+    << "Acceptable (" << s.in.acceptable_source << "): " << acc << ". Agreement with the detection: "
+    << (by.empty() ? "none" : by) << ".\n\n"
+    << "| evidence | tool | object class | action | effect | what it saw |\n|---|---|---|---|---|---|\n";
+  for (const auto& e : s.evidence) {
+    o << "| " << e.kind;
+    std::string why;
+    for (const auto& f : kFactors) {
+      auto it = e.factors.find(f);
+      o << " | " << (it == e.factors.end() ? "" : cell(it->second));
+      if (it != e.factors.end() && !it->second.why.empty()) why += (why.empty() ? "" : "; ") + f + ": " + it->second.why;
+    }
+    if (!e.available) why = e.missing;
+    o << " | " << why << " |\n";
+  }
+  o << "\n";
+}
+
 }  // namespace
 
 std::string to_markdown(const RunVerdict& v) {
@@ -435,35 +466,8 @@ std::string to_markdown(const RunVerdict& v) {
         << (s.satisfied ? "**satisfied**" : "not satisfied") << " | " << buf << " |\n";
     }
     o << "\n" << ok << " of " << n << " satisfied.\n\n";
-    for (const auto& s : v.sequences) {
-      if (s.in.set != set) continue;
-      std::string acc;
-      for (const auto& k : s.in.acceptable) acc += (acc.empty() ? "" : "; ") + k.tool + ", " + k.object_class + ", " + k.action;
-      std::string by;
-      for (const auto& e : s.evidence) {
-        const double a = s.agreement.at(e.kind);
-        if (a < 0) continue;
-        std::snprintf(buf, sizeof buf, "%s %.0f %%", e.kind.c_str(), 100 * a);
-        by += (by.empty() ? "" : ", ") + std::string(buf);
-      }
-      o << "### " << s.in.name << ": " << (s.satisfied ? "condition satisfied" : "condition not satisfied")
-        << (s.effect_reproduced ? ", effect reproduced" : ", effect not reproduced") << "\n\n"
-        << "Acceptable (" << s.in.acceptable_source << "): " << acc << ". Agreement with the detection: "
-        << (by.empty() ? "none" : by) << ".\n\n"
-        << "| evidence | tool | object class | action | effect | what it saw |\n|---|---|---|---|---|---|\n";
-      for (const auto& e : s.evidence) {
-        o << "| " << e.kind;
-        std::string why;
-        for (const auto& f : kFactors) {
-          auto it = e.factors.find(f);
-          o << " | " << (it == e.factors.end() ? "" : cell(it->second));
-          if (it != e.factors.end() && !it->second.why.empty()) why += (why.empty() ? "" : "; ") + f + ": " + it->second.why;
-        }
-        if (!e.available) why = e.missing;
-        o << " | " << why << " |\n";
-      }
-      o << "\n";
-    }
+    for (const auto& s : v.sequences)
+      if (s.in.set == set) sequence_markdown(o, s);
   }
   o << "Cells in parentheses are readings that were not decided (evidence.hpp states the rules).\n\n";
   // The detection grid's confusion per factor: truth (the task recorded) against the detection.

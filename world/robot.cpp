@@ -45,6 +45,41 @@ struct Robot::Impl {
   std::vector<std::pair<std::string, Eigen::Isometry3d>> static_links;
 };
 
+namespace {
+
+// The URDF's visual primitives (boxes, cylinders, spheres; meshes are not drawn), link by link.
+std::vector<LinkVisual> visuals_of(const urdf::ModelInterface& model) {
+  std::vector<LinkVisual> out;
+  std::vector<urdf::LinkSharedPtr> links;
+  model.getLinks(links);
+  for (auto& l : links)
+    for (auto& v : l->visual_array) {
+      if (!v || !v->geometry) continue;
+      render::Primitive p;
+      p.pose = to_eigen(v->origin);
+      if (v->material) p.rgb = Eigen::Vector3f(v->material->color.r, v->material->color.g, v->material->color.b);
+      if (v->geometry->type == urdf::Geometry::BOX) {
+        auto b = std::dynamic_pointer_cast<urdf::Box>(v->geometry);
+        p.shape = render::Shape::Box;
+        p.size = Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z) / 2;
+      } else if (v->geometry->type == urdf::Geometry::CYLINDER) {
+        auto c = std::dynamic_pointer_cast<urdf::Cylinder>(v->geometry);
+        p.shape = render::Shape::Cylinder;
+        p.size = Eigen::Vector3d(c->radius, c->radius, c->length / 2);
+      } else if (v->geometry->type == urdf::Geometry::SPHERE) {
+        auto sp = std::dynamic_pointer_cast<urdf::Sphere>(v->geometry);
+        p.shape = render::Shape::Sphere;
+        p.size = Eigen::Vector3d::Constant(sp->radius);
+      } else {
+        continue;
+      }
+      out.push_back({l->name, p});
+    }
+  return out;
+}
+
+}  // namespace
+
 Robot::Robot(const std::string& urdf_xml) : impl_(std::make_unique<Impl>()) {
   impl_->model = urdf::parseURDF(urdf_xml);
   if (!impl_->model) throw std::invalid_argument("robot URDF: cannot parse the XML");
@@ -102,32 +137,7 @@ Robot::Robot(const std::string& urdf_xml) : impl_(std::make_unique<Impl>()) {
     }
   }
 
-  // Visual primitives.
-  std::vector<urdf::LinkSharedPtr> links;
-  impl_->model->getLinks(links);
-  for (auto& l : links)
-    for (auto& v : l->visual_array) {
-      if (!v || !v->geometry) continue;
-      render::Primitive p;
-      p.pose = to_eigen(v->origin);
-      if (v->material) p.rgb = Eigen::Vector3f(v->material->color.r, v->material->color.g, v->material->color.b);
-      if (v->geometry->type == urdf::Geometry::BOX) {
-        auto b = std::dynamic_pointer_cast<urdf::Box>(v->geometry);
-        p.shape = render::Shape::Box;
-        p.size = Eigen::Vector3d(b->dim.x, b->dim.y, b->dim.z) / 2;
-      } else if (v->geometry->type == urdf::Geometry::CYLINDER) {
-        auto c = std::dynamic_pointer_cast<urdf::Cylinder>(v->geometry);
-        p.shape = render::Shape::Cylinder;
-        p.size = Eigen::Vector3d(c->radius, c->radius, c->length / 2);
-      } else if (v->geometry->type == urdf::Geometry::SPHERE) {
-        auto s = std::dynamic_pointer_cast<urdf::Sphere>(v->geometry);
-        p.shape = render::Shape::Sphere;
-        p.size = Eigen::Vector3d::Constant(s->radius);
-      } else {
-        continue;  // meshes are not drawn
-      }
-      impl_->visuals.push_back({l->name, p});
-    }
+  impl_->visuals = visuals_of(*impl_->model);
 }
 
 Robot::~Robot() = default;

@@ -77,9 +77,10 @@ static std::streamoff bytes_left(std::ifstream& in) {
   return in ? left : -1;
 }
 
-Array read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path);
+namespace {
+
+// The header dictionary of the .npy file open in `in`, its length checked against the file first.
+std::string read_header(std::ifstream& in, const std::string& path) {
   char magic[8];
   if (!in.read(magic, 8) || std::memcmp(magic, "\x93NUMPY", 6) != 0)
     throw std::runtime_error(path + ": not a .npy file (bad magic)");
@@ -102,6 +103,37 @@ Array read(const std::string& path) {
                              std::to_string(left) + " in the file)");
   std::string h(hl, '\0');
   if (!in.read(h.data(), hl)) throw std::runtime_error(path + ": truncated .npy header");
+
+  return h;
+}
+
+// The values of n elements of dtype (kind, size) in raw, as doubles.
+std::vector<double> to_doubles(const std::vector<char>& raw, size_t n, char kind, int size) {
+  std::vector<double> values(n);
+  for (size_t i = 0; i < n; ++i) {
+    const char* p = raw.data() + i * size;
+    double v = 0;
+    if (kind == 'f' && size == 4) { float f; std::memcpy(&f, p, 4); v = f; }
+    else if (kind == 'f') { double f; std::memcpy(&f, p, 8); v = f; }
+    else if (kind == 'b' || (kind == 'u' && size == 1)) v = static_cast<unsigned char>(*p);
+    else if (kind == 'i' && size == 1) v = static_cast<signed char>(*p);
+    else if (kind == 'i' && size == 2) { int16_t x; std::memcpy(&x, p, 2); v = x; }
+    else if (kind == 'u' && size == 2) { uint16_t x; std::memcpy(&x, p, 2); v = x; }
+    else if (kind == 'i' && size == 4) { int32_t x; std::memcpy(&x, p, 4); v = x; }
+    else if (kind == 'u' && size == 4) { uint32_t x; std::memcpy(&x, p, 4); v = x; }
+    else if (kind == 'i') { int64_t x; std::memcpy(&x, p, 8); v = static_cast<double>(x); }
+    else { uint64_t x; std::memcpy(&x, p, 8); v = static_cast<double>(x); }
+    values[i] = v;
+  }
+  return values;
+}
+
+}  // namespace
+
+Array read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  const std::string h = read_header(in, path);
 
   Array a;
   std::string descr = dict_value(h, "descr", path);
@@ -145,22 +177,7 @@ Array read(const std::string& path) {
   std::vector<char> raw(n * size);
   if (!in.read(raw.data(), static_cast<std::streamsize>(raw.size())))
     throw std::runtime_error(path + ": truncated .npy data (expected " + std::to_string(n) + " values)");
-  a.values.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const char* p = raw.data() + i * size;
-    double v = 0;
-    if (kind == 'f' && size == 4) { float f; std::memcpy(&f, p, 4); v = f; }
-    else if (kind == 'f') { double f; std::memcpy(&f, p, 8); v = f; }
-    else if (kind == 'b' || (kind == 'u' && size == 1)) v = static_cast<unsigned char>(*p);
-    else if (kind == 'i' && size == 1) v = static_cast<signed char>(*p);
-    else if (kind == 'i' && size == 2) { int16_t x; std::memcpy(&x, p, 2); v = x; }
-    else if (kind == 'u' && size == 2) { uint16_t x; std::memcpy(&x, p, 2); v = x; }
-    else if (kind == 'i' && size == 4) { int32_t x; std::memcpy(&x, p, 4); v = x; }
-    else if (kind == 'u' && size == 4) { uint32_t x; std::memcpy(&x, p, 4); v = x; }
-    else if (kind == 'i') { int64_t x; std::memcpy(&x, p, 8); v = static_cast<double>(x); }
-    else { uint64_t x; std::memcpy(&x, p, 8); v = static_cast<double>(x); }
-    a.values[i] = v;
-  }
+  a.values = to_doubles(raw, n, kind, size);
   return a;
 }
 
