@@ -83,12 +83,13 @@ nlohmann::json placement_json(const PlaceArgs& a, const LoadedPoints& lp, const 
 }
 
 void print_placement(const nlohmann::json& j, const LoadedPoints& lp) {
+  const nlohmann::json points = j.value("points", nlohmann::json::array());
   std::printf("placement of %zu recognised points in the PCA space of %s (clusters by %s, %.0f%% spread)\n",
-              j["points"].size(), lp.source.c_str(), j["clusters_by"].get<std::string>().c_str(),
-              100 * j["level"].get<double>());
-  for (const auto& pj : j["points"]) {
+              points.size(), lp.source.c_str(), j.at("clusters_by").get<std::string>().c_str(),
+              100 * j.at("level").get<double>());
+  for (const auto& pj : points) {
     std::printf("%s: nearest", pj["name"].get<std::string>().c_str());
-    for (const auto& nj : pj["nearest"])
+    for (const auto& nj : pj.value("nearest", nlohmann::json::array()))
       std::printf(" %s (%.3g)", nj.contains("name") ? nj["name"].get<std::string>().c_str()
                                                     : std::to_string(nj["index"].get<int>()).c_str(),
                   nj["distance"].get<double>());

@@ -313,9 +313,9 @@ struct Draft {
     if (!md.empty()) nb.markdown("left-out-" + std::to_string(res.left_out.size()), md);
     return md.empty();
   }
-  void left_out(const std::string& id, const std::string& why) {
+  void left_out(const std::string& id, const std::string& why, const std::string& end = "") {
     res.left_out.push_back(why);
-    nb.markdown(id, "*" + why + "*\n");
+    nb.markdown(id, "*" + why + end + "*\n");
   }
   std::vector<int> clamp_steps(std::vector<int> v) const {
     for (int& s : v) s = std::min(std::max(s, 0), T - 1);
@@ -374,7 +374,7 @@ struct Draft {
     } catch (const std::exception&) {
       for (int c = 0; c < std::min(3, C); ++c) axes.push_back(c);
     }
-    if (pull < 2 || axes.size() < 2) return left_out("fig9-left-out", "Fig. 9 left out: model.h5 has fewer than 2 pull tasks.");
+    if (pull < 2 || axes.size() < 2) return left_out("fig9-left-out", "Fig. 9 left out: model.h5 has fewer than 2 pull tasks", ".");
     std::string title;
     for (size_t i = 0; i < axes.size(); ++i) title += (i ? ", PC" : "") + std::to_string(axes[i] + 1);
     std::string src = replace_all(kPca, "@AXES@", py_list(axes));

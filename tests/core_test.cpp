@@ -229,6 +229,16 @@ TEST(Paths, RecordedSourceIsFoundFromTheRecordersFolder) {
   EXPECT_EQ(resolve_recorded_path("none.h5", dir + "/model.h5"), dir + "/none.h5");  // where it should be
   EXPECT_EQ(resolve_recorded_path("cae.h5 + none.h5", dir + "/model.h5"), dir + "/cae.h5 + " + dir + "/none.h5");
   EXPECT_EQ(resolve_recorded_path("", dir + "/model.h5"), "");
+  // An absolute path of a run that has moved: the file of the same name beside.
+  EXPECT_EQ(resolve_recorded_path("/gone/run/cae.h5", dir + "/model.h5"), dir + "/cae.h5");
+  EXPECT_EQ(resolve_recorded_path("/gone/run/none.h5", dir + "/model.h5"), "/gone/run/none.h5");
+  // A recorder reached through a link in another folder: its sources are beside the link's target.
+  const std::string other = tmp("elsewhere");
+  fs::create_directories(other);
+  fs::remove(other + "/model.h5");
+  std::ofstream(dir + "/model.h5") << "x";
+  fs::create_symlink(dir + "/model.h5", other + "/model.h5");
+  EXPECT_EQ(resolve_recorded_path("cae.h5", other + "/model.h5"), fs::weakly_canonical(dir + "/cae.h5").string());
 }
 
 TEST(AtomicFile, UncommittedLeavesNothing) {

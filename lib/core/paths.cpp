@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <vector>
 
 namespace cslens {
 namespace {
@@ -38,13 +39,17 @@ std::string recorded_path(const std::string& source, const std::string& recorder
 std::string resolve_recorded_path(const std::string& recorded, const std::string& recorder) {
   return each_part(recorded, [&](const std::string& r) {
     std::error_code ec;
-    const fs::path p(r);
-    if (p.is_absolute()) return r;
-    const fs::path own = (fs::path(recorder).parent_path() / p).lexically_normal();
-    if (fs::is_regular_file(own, ec)) return own.string();
-    if (fs::is_regular_file(p, ec)) return r;
-    const fs::path beside = fs::path(recorder).parent_path() / p.filename();
-    if (fs::is_regular_file(beside, ec)) return beside.string();
+    const fs::path p(r), folder = fs::path(recorder).parent_path();
+    // The recorder may be a link to a file in another folder: its sources are beside the target.
+    const fs::path target = fs::weakly_canonical(recorder, ec), target_folder = ec ? folder : target.parent_path();
+    const fs::path own = p.is_absolute() ? p : (folder / p).lexically_normal();
+    std::vector<fs::path> candidates = {own};
+    if (!p.is_absolute()) candidates.push_back((target_folder / p).lexically_normal());  // through a link
+    if (!p.is_absolute()) candidates.push_back(p);  // older files: from the writer's working directory
+    candidates.push_back(folder / p.filename());    // moved with the recorder
+    candidates.push_back(target_folder / p.filename());
+    for (const fs::path& c : candidates)
+      if (fs::is_regular_file(c, ec)) return c == p ? r : c.string();
     return own.string();
   });
 }

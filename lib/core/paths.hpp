@@ -13,9 +13,11 @@ namespace cslens {
 std::string recorded_path(const std::string& source, const std::string& recorder);
 
 // The path from the working directory of what `recorder` records as `recorded`. Looked for, in
-// order: relative to the recorder's folder (how files record their sources); as written, from the
-// working directory (files of versions before 2026-12-17); a file of the same name beside the
-// recorder. When none exists, the first: the place the file should be. "" stays "".
+// order: relative to the recorder's folder (how files record their sources), or as written when
+// absolute; relative to the folder of the file the recorder links to, when it is a link; as
+// written, from the working directory (files of versions before 2026-12-17); a file of the same
+// name beside the recorder, or beside the file it links to. When none exists, the first: the place
+// the file should be. "" stays "".
 std::string resolve_recorded_path(const std::string& recorded, const std::string& recorder);
 
 }  // namespace cslens
