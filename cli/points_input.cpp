@@ -55,8 +55,7 @@ std::vector<std::string> read_label_spec(const std::string& spec) {
     if (col[0] != '/') col = "/labels/" + col;
     H5::H5File f = h5::open_read(file);
     if (!h5::exists(f, col)) throw std::invalid_argument("unknown label dataset " + col + " in " + file);
-    H5::DataSet ds = f.openDataSet(col);
-    if (ds.getTypeClass() == H5T_STRING) return h5::read_strings(f, col);
+    if (h5::is_string_dataset(f, col)) return h5::read_strings(f, col);
     h5::Shape shape;
     std::vector<int64_t> v = h5::read<int64_t>(f, col, &shape);
     if (shape.size() != 1) throw std::invalid_argument(file + ":" + col + " has shape " + h5::shape_str(shape) + "; labels must be 1-D");

@@ -1,6 +1,8 @@
 # libFuzzer targets, one per reader of outside data (cmake --preset fuzz; clang 14).
 # Each links the library it fuzzes; fuzz/corpus/<target>/ holds its seed inputs, and
-# fuzz/run-all runs every target for a bounded time.
+# fuzz/run-all runs every target for a bounded time. In the ordinary build with tests, each target
+# is also built as replay_<target> (replay_main.cpp: no libFuzzer), which test_fuzz_regressions
+# runs on every found input of tests/data/fuzz/.
 set(CSLENS_FUZZ_TARGETS dataset features cae mtrnn recognition generation npy table world_config)
 set(deps_dataset cslens_core)
 set(deps_features cslens_nn cslens_mtrnn)
@@ -11,6 +13,17 @@ set(deps_generation cslens_figures cslens_mtrnn)
 set(deps_npy cslens_core)
 set(deps_table cslens_analysis)
 set(deps_world_config cslens_world)
+if(CSLENS_BUILD_TESTS)
+  foreach(t ${CSLENS_FUZZ_TARGETS})
+    add_executable(replay_${t} fuzz_${t}.cpp replay_main.cpp)
+    target_link_libraries(replay_${t} PRIVATE ${deps_${t}} cslens_warnings)
+    target_include_directories(replay_${t} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/lib)
+  endforeach()
+endif()
+if(NOT CSLENS_BUILD_FUZZ)
+  return()
+endif()
+
 add_custom_target(fuzz_all)
 foreach(t ${CSLENS_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)

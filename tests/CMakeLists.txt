@@ -50,6 +50,7 @@ cslens_test(test_export_cli SOURCES export_cli_test.cpp LIBS cslens_core LABEL s
 # kill -9 and resume, for training and for reproduce (whose reference is the small run).
 # The inputs on which fuzz/ found a fault, read by the commands.
 cslens_test(test_fuzz_regressions SOURCES fuzz_regressions_test.cpp LIBS cslens_core LABEL slow)
+target_compile_definitions(test_fuzz_regressions PRIVATE CSLENS_FUZZ_REPLAY_DIR="$<TARGET_FILE_DIR:replay_dataset>")
 # A full disk for every command that writes, over a copy of the small run.
 cslens_test(test_fault_disk SOURCES fault_disk_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
 cslens_test(test_fault_kill SOURCES fault_kill_test.cpp LIBS cslens_nn cslens_mtrnn LABEL slow PROPS FIXTURES_REQUIRED small_run)

@@ -1,5 +1,7 @@
-// Every input on which fuzz/ found a crash, a hang or a runaway allocation (tests/data/fuzz/), read
-// by the command a user would run on it: each must end in a message and exit 1.
+// Every input on which fuzz/ found a crash, a hang, a runaway allocation or an escaped exception
+// (tests/data/fuzz/<target>-*), read by the command a user would run on it: each must end in a
+// message and exit 1. And each read by the library readers its fuzz target calls (replay_<target>,
+// the target built without libFuzzer): nothing but the toolkit's own error may leave a reader.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -38,4 +40,24 @@ TEST(FuzzRegressions, EveryFoundInputEndsInAMessage) {
     ++n;
   }
   EXPECT_GE(n, 6);
+}
+
+TEST(FuzzRegressions, TheReadersLetOnlyTheToolkitsErrorsOut) {
+  int n = 0;
+  auto replay = [&](const std::string& target, const std::string& file) {
+    const cli_test::Result r = cli_test::run(std::string(CSLENS_FUZZ_REPLAY_DIR) + "/replay_" + target + " " + file);
+    // 0: read or refused with a std::exception; 1 with a message: the release build's guard ended
+    // a fault inside HDF5 (lib/core/h5.cpp). A signal or std::terminate is a failure.
+    EXPECT_TRUE(r.code == 0 || (r.code == 1 && r.out.find("cslens: error:") != std::string::npos))
+        << target << " " << file << ": exit " << r.code << "\n" << r.out;
+    ++n;
+  };
+  const std::string src = CSLENS_SOURCE_DIR;
+  for (const auto& e : fs::directory_iterator(src + "/tests/data/fuzz")) {
+    const std::string name = e.path().filename().string();
+    replay(name.substr(0, name.find('-')), e.path().string());
+  }
+  for (const auto& dir : fs::directory_iterator(src + "/fuzz/corpus"))  // the seeds are read too
+    for (const auto& e : fs::directory_iterator(dir.path())) replay(dir.path().filename().string(), e.path().string());
+  EXPECT_GE(n, 20);
 }

@@ -128,8 +128,7 @@ namespace {
 
 // Frames are uint8 RGB: floats in [0, 1] cast to uint8 would be trained on as black frames.
 void require_uint8(const H5::H5File& f, const char* name) {
-  const H5::DataSet ds = f.openDataSet(name);
-  if (ds.getTypeClass() != H5T_INTEGER || ds.getIntType().getSize() != 1 || ds.getIntType().getSign() != H5T_SGN_NONE)
+  if (!h5::is_uint8_dataset(f, name))
     throw std::runtime_error(std::string("/") + name + " must be uint8 (0 to 255 RGB); convert float frames in [0, 1] with "
                              "np.round(x * 255).astype(np.uint8)");
 }

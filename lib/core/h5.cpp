@@ -47,6 +47,9 @@ void on_fault_reading(int sig) {
 
 void note_reading(const std::string& path) {
   std::snprintf(g_reading, sizeof g_reading, "%s", path.c_str());
+#ifdef CSLENS_FUZZING
+  return;  // the fuzzers' sanitizers report the fault themselves, with its stack (fuzz/classify)
+#endif
   static bool installed = false;
   if (installed) return;
   installed = true;
@@ -59,6 +62,13 @@ void note_reading(const std::string& path) {
 
 template <class F>
 void guarded(const std::string& file, const std::string& what, F&& read) {
+#ifdef CSLENS_FUZZING
+  // Under the fuzzers a fault or a hang is left to the sanitizer and to libFuzzer's -timeout, which
+  // report it with the stack that fuzz/classify sorts by (HDF5's own or ours).
+  (void)file, (void)what;
+  read();
+  return;
+#endif
   sigjmp_buf env;
   struct sigaction act {}, old_segv {}, old_bus {}, old_alrm {};
   act.sa_handler = on_fault;
@@ -172,6 +182,42 @@ H5::Group require_group(H5::Group& g, const std::string& path) {
     }
   }
   return g.openGroup(path);
+}
+
+H5::Group open_group(const H5::Group& g, const std::string& path) {
+  return translated(g, "group " + path, [&] {
+    if (!exists(g, path)) throw std::runtime_error("missing group " + path);
+    if (g.childObjType(path) != H5O_TYPE_GROUP) throw std::runtime_error(path + " is not a group");
+    return g.openGroup(path);
+  });
+}
+
+std::vector<std::string> member_names(const H5::Group& g) {
+  return translated(g, "the members of group " + g.getObjName(), [&] {
+    std::vector<std::string> names;
+    const hsize_t n = g.getNumObjs();
+    for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
+    return names;
+  });
+}
+
+static H5::DataSet open_dataset(const H5::Group& g, const std::string& name) {
+  if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
+  if (g.childObjType(name) != H5O_TYPE_DATASET) throw std::runtime_error(name + " is not a dataset");
+  return g.openDataSet(name);
+}
+
+bool is_string_dataset(const H5::Group& g, const std::string& name) {
+  return translated(g, "dataset " + name, [&] { return open_dataset(g, name).getTypeClass() == H5T_STRING; });
+}
+
+bool is_uint8_dataset(const H5::Group& g, const std::string& name) {
+  return translated(g, "dataset " + name, [&] {
+    const H5::DataSet ds = open_dataset(g, name);
+    if (ds.getTypeClass() != H5T_INTEGER) return false;
+    const H5::IntType t = ds.getIntType();
+    return t.getSize() == 1 && t.getSign() == H5T_SGN_NONE;
+  });
 }
 
 // Creates, writes and closes one dataset with the C API: a failure (a full disk shows at the

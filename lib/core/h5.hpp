@@ -29,6 +29,12 @@ void close(H5::H5File& f, const std::string& target);
 
 bool exists(const H5::Group& g, const std::string& path);  // link exists (nested paths allowed)
 H5::Group require_group(H5::Group& g, const std::string& path);  // creates intermediate groups
+// Reading a file's structure; errors (missing, a dataset where a group is expected, damage) throw
+// std::runtime_error naming the file and the object, never HDF5's own exceptions.
+H5::Group open_group(const H5::Group& g, const std::string& path);
+std::vector<std::string> member_names(const H5::Group& g);  // in HDF5's order (by name)
+bool is_string_dataset(const H5::Group& g, const std::string& name);
+bool is_uint8_dataset(const H5::Group& g, const std::string& name);
 
 // Arrays: row-major (C order), as numpy/h5py see them. `chunk_rows` > 0 enables gzip level 4
 // compression with chunks of that many leading-dimension rows.

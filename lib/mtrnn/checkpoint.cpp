@@ -200,7 +200,7 @@ TrainConfig read_train_config(H5::H5File& f) {
 
 // The optimiser's state and the loss log (/train).
 void read_optimiser(H5::H5File& f, Checkpoint& ck) {
-  H5::Group tg = f.openGroup("train");
+  H5::Group tg = h5::open_group(f, "train");
   const hsize_t Pt = hsize_t(ck.theta.size());
   auto m = read_as_float(tg, "adam_m", {Pt});
   auto v = read_as_float(tg, "adam_v", {Pt});
@@ -249,9 +249,8 @@ TrainedPoints read_trained_points(const std::string& path) {
         throw std::runtime_error("/cs0 holds a NaN or infinite value (entry " + std::to_string(i) + ")");
     out.cs0 = Eigen::Map<MatR<double>>(v.data(), long(s[0]), long(s[1]));
     if (!h5::exists(f, "/labels")) return out;
-    H5::Group g = f.openGroup("/labels");
-    for (hsize_t i = 0; i < g.getNumObjs(); ++i) {
-      const std::string name = g.getObjnameByIdx(i);
+    H5::Group g = h5::open_group(f, "/labels");
+    for (const std::string& name : h5::member_names(g)) {
       std::vector<std::string> col = h5::read_strings(g, name);
       if (col.size() != s[0])
         throw std::runtime_error("/labels/" + name + " holds " + std::to_string(col.size()) + " labels but /cs0 has " +

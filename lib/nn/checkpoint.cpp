@@ -144,7 +144,7 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     if (ho.size() != tr.size() || sec.size() != tr.size())
       throw std::runtime_error("/history datasets have different lengths");
     for (size_t e = 0; e < tr.size(); ++e) ck.history.push_back({tr[e], ho[e], sec[e]});
-    H5::Group t = f.openGroup("training");
+    H5::Group t = h5::open_group(f, "training");
     ck.seed = uint64_t(h5::attr_int(t, "seed"));
     ck.batch = int(h5::attr_int(t, "batch"));
     ck.lr = h5::attr_double(t, "lr");
