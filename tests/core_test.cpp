@@ -196,6 +196,40 @@ TEST(Dataset, RefusesTruncatedFile) {
   EXPECT_THROW(read_dataset(tmp("t.h5")), std::runtime_error);
 }
 
+// Reading a file's structure throws the toolkit's error naming the object (the readers add the
+// file, as for every h5 helper), where HDF5's C++ API would throw its own exceptions (not
+// std::exception): a missing group, a dataset where a group is expected and the other way round.
+TEST(H5, StructureReadsThrowTheToolkitsErrorNamingTheObject) {
+  const std::string path = tmp("structure.h5");
+  {
+    H5::H5File f = h5::create(path);
+    const double x[2] = {1, 2};
+    h5::write<double>(f, "labels/a", x, {2});
+    h5::write_strings(f, "labels/b", {"u", "v"});
+    const uint8_t px[3] = {0, 1, 2};
+    h5::write<uint8_t>(f, "frames", px, {3});
+    h5::close(f, path);
+  }
+  H5::H5File f = h5::open_read(path);
+  EXPECT_EQ(h5::member_names(h5::open_group(f, "labels")), (std::vector<std::string>{"a", "b"}));
+  EXPECT_TRUE(h5::is_string_dataset(f, "labels/b"));
+  EXPECT_FALSE(h5::is_string_dataset(f, "labels/a"));
+  EXPECT_TRUE(h5::is_uint8_dataset(f, "frames"));
+  EXPECT_FALSE(h5::is_uint8_dataset(f, "labels/a"));
+  auto message = [&](auto&& read) -> std::string {
+    try {
+      read();
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(message([&] { h5::open_group(f, "train"); }), "missing group train");
+  EXPECT_EQ(message([&] { h5::open_group(f, "frames"); }), "frames is not a group");
+  EXPECT_EQ(message([&] { h5::is_string_dataset(f, "labels"); }), "labels is not a dataset");
+  EXPECT_EQ(message([&] { h5::is_uint8_dataset(f, "nothing"); }), "missing dataset nothing");
+}
+
 TEST(Dataset, ValidateNamesField) {
   Dataset d = tiny_dataset();
   d.labels.tool.pop_back();
