@@ -193,7 +193,7 @@ H5::Group open_group(const H5::Group& g, const std::string& path) {
 }
 
 std::vector<std::string> member_names(const H5::Group& g) {
-  return translated(g, "the members of group " + g.getObjName(), [&] {
+  return translated(g, "the members of a group", [&] {
     std::vector<std::string> names;
     const hsize_t n = g.getNumObjs();
     for (hsize_t i = 0; i < n; ++i) names.push_back(g.getObjnameByIdx(i));
@@ -257,8 +257,7 @@ void write(H5::Group& g, const std::string& name, const T* data, const Shape& sh
 
 Shape shape_of(const H5::Group& g, const std::string& name) {
   return translated(g, "dataset /" + name, [&] {
-    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
-    H5::DataSet ds = g.openDataSet(name);
+    H5::DataSet ds = open_dataset(g, name);
     H5::DataSpace space = ds.getSpace();
     Shape shape(space.getSimpleExtentNdims());
     space.getSimpleExtentDims(shape.data());
@@ -303,8 +302,7 @@ static void check_claim(const H5::Group& g, const H5::DataSet& ds, const std::st
 template <class T>
 std::vector<T> read(const H5::Group& g, const std::string& name, Shape* shape_out) {
   return translated(g, "dataset /" + name, [&] {
-    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
-    H5::DataSet ds = g.openDataSet(name);
+    H5::DataSet ds = open_dataset(g, name);
     H5T_class_t cls = ds.getTypeClass();
     if (cls != H5T_INTEGER && cls != H5T_FLOAT)
       throw std::runtime_error("dataset " + name + " is not numeric");
@@ -365,8 +363,7 @@ template <class T>
 void read_rows(const H5::Group& g, const std::string& name, hsize_t row0, hsize_t rows, T* out) {
   if (rows == 0) return;
   translated(g, "dataset /" + name, [&] {
-    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
-    H5::DataSet ds = g.openDataSet(name);
+    H5::DataSet ds = open_dataset(g, name);
     const H5T_class_t cls = ds.getTypeClass();
     if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw std::runtime_error("dataset " + name + " is not numeric");
     Shape count;
@@ -415,8 +412,7 @@ void write_strings(H5::Group& g, const std::string& name, const std::vector<std:
 
 std::vector<std::string> read_strings(const H5::Group& g, const std::string& name) {
   return translated(g, "dataset /" + name, [&] {
-    if (!exists(g, name)) throw std::runtime_error("missing dataset " + name);
-    H5::DataSet ds = g.openDataSet(name);
+    H5::DataSet ds = open_dataset(g, name);
     if (ds.getTypeClass() != H5T_STRING)
       throw std::runtime_error("dataset " + name + " does not hold strings");
     H5::DataSpace space = ds.getSpace();

@@ -29,8 +29,9 @@ void close(H5::H5File& f, const std::string& target);
 
 bool exists(const H5::Group& g, const std::string& path);  // link exists (nested paths allowed)
 H5::Group require_group(H5::Group& g, const std::string& path);  // creates intermediate groups
-// Reading a file's structure; errors (missing, a dataset where a group is expected, damage) throw
-// std::runtime_error naming the file and the object, never HDF5's own exceptions.
+// Reading a file's structure; errors throw std::runtime_error, never HDF5's own exceptions: a
+// missing object or one of the other kind names the object (the reader adds the file, as for every
+// helper here), damage names the file and the object.
 H5::Group open_group(const H5::Group& g, const std::string& path);
 std::vector<std::string> member_names(const H5::Group& g);  // in HDF5's order (by name)
 bool is_string_dataset(const H5::Group& g, const std::string& name);
