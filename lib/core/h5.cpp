@@ -1,5 +1,6 @@
 #include "core/h5.hpp"
 
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -20,9 +21,28 @@ namespace {
 // library's state is no longer to be trusted (even its destructors may crash), so the program ends
 // here with a message naming the file and the dataset and exit code 1, as main() does for errors.
 // The same library loops forever on some damaged heaps (found by fuzz/): a string read that has
-// not ended after kStringReadSeconds is taken for one of those.
+// not ended after kStringReadMs is taken for one of those.
 thread_local sigjmp_buf* g_guard = nullptr;
-constexpr unsigned kStringReadSeconds = 10;
+#ifdef CSLENS_FUZZ_LONG
+// The fuzz-long preset keeps these guards, for the fuzzers' speed: a string read gets 0.2 s (each of
+// HDF5's hangs then costs the run a fifth of a second, not libFuzzer's one-second timeout) and the
+// program ends in abort(), which libFuzzer keeps as a finding for fuzz/run-long to replay under ASan.
+constexpr long kStringReadMs = 200;
+#else
+constexpr long kStringReadMs = 10000;
+#endif
+
+[[noreturn]] void end_program() {
+  std::fflush(nullptr);
+#ifdef CSLENS_FUZZ_LONG
+  g_guard = nullptr;
+  const itimerval off{};
+  setitimer(ITIMER_REAL, &off, nullptr);
+  std::signal(SIGALRM, SIG_IGN);
+  std::abort();
+#endif
+  std::_Exit(1);
+}
 
 void on_fault(int sig) {
   if (g_guard) siglongjmp(*g_guard, sig);
@@ -41,8 +61,7 @@ void on_fault_reading(int sig) {
                "cslens: error: %s after reading %s: a damaged HDF5 file makes the HDF5 library fault; "
                "check that file (h5dump) or write it again\n",
                what, g_reading[0] ? g_reading : "an HDF5 file");
-  std::fflush(nullptr);
-  std::_Exit(1);
+  end_program();
 }
 
 void note_reading(const std::string& path) {
@@ -76,10 +95,13 @@ void guarded(const std::string& file, const std::string& what, F&& read) {
   sigaction(SIGSEGV, &act, &old_segv);
   sigaction(SIGBUS, &act, &old_bus);
   sigaction(SIGALRM, &act, &old_alrm);
-  const unsigned old_alarm = alarm(kStringReadSeconds);
+  itimerval timer {}, old_timer {};
+  timer.it_value.tv_sec = kStringReadMs / 1000;
+  timer.it_value.tv_usec = kStringReadMs % 1000 * 1000;
+  setitimer(ITIMER_REAL, &timer, &old_timer);
   auto restore = [&] {
     g_guard = nullptr;
-    alarm(old_alarm);
+    setitimer(ITIMER_REAL, &old_timer, nullptr);
     sigaction(SIGSEGV, &old_segv, nullptr);
     sigaction(SIGBUS, &old_bus, nullptr);
     sigaction(SIGALRM, &old_alrm, nullptr);
@@ -88,8 +110,7 @@ void guarded(const std::string& file, const std::string& what, F&& read) {
     std::fprintf(stderr, "cslens: error: %s: %s is corrupted (%s)\n", file.c_str(), what.c_str(),
                  sig == SIGALRM ? "reading its strings did not end: its string heap is damaged"
                                 : "its strings point outside the file's string heap");
-    std::fflush(nullptr);
-    std::_Exit(1);
+    end_program();
   }
   g_guard = &env;
   try {
