@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <string>
 
 namespace cslens::fuzz {
@@ -20,11 +21,17 @@ inline std::string as_file(const uint8_t* data, size_t size, const char* extensi
   return path;
 }
 
-// Runs a reader; the toolkit's refusals are expected outcomes, not findings.
+// Runs a reader; the toolkit's refusals are expected outcomes, not findings. A failed allocation
+// is a finding: a reader refuses a size its file cannot hold before it allocates, so an allocation
+// beyond the memory limit (libFuzzer's -malloc_limit_mb, the regression test's ulimit -v) means a
+// size was trusted.
 template <class F>
 int refused_or_read(F&& read) {
   try {
     read();
+  } catch (const std::bad_alloc&) {
+    std::fputs("fuzz: an allocation failed: the reader trusted a size from the file\n", stderr);
+    std::abort();
   } catch (const std::exception&) {
   }
   return 0;

@@ -45,9 +45,13 @@ TEST(FuzzRegressions, EveryFoundInputEndsInAMessage) {
 TEST(FuzzRegressions, TheReadersLetOnlyTheToolkitsErrorsOut) {
   int n = 0;
   auto replay = [&](const std::string& target, const std::string& file) {
-    const cli_test::Result r = cli_test::run(std::string(CSLENS_FUZZ_REPLAY_DIR) + "/replay_" + target + " " + file);
+    // Within 2 GiB of address space: an allocation the file's size cannot justify fails (the
+    // target aborts on std::bad_alloc).
+    const cli_test::Result r =
+        cli_test::run("ulimit -v 2097152; " + std::string(CSLENS_FUZZ_REPLAY_DIR) + "/replay_" + target + " " + file);
     // 0: read or refused with a std::exception; 1 with a message: the release build's guard ended
-    // a fault inside HDF5 (lib/core/h5.cpp). A signal or std::terminate is a failure.
+    // a fault inside HDF5 (lib/core/h5.cpp). A signal, std::terminate or a failed allocation is a
+    // failure.
     EXPECT_TRUE(r.code == 0 || (r.code == 1 && r.out.find("cslens: error:") != std::string::npos))
         << target << " " << file << ": exit " << r.code << "\n" << r.out;
     ++n;

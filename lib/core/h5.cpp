@@ -99,12 +99,14 @@ void guarded(const std::string& file, const std::string& what, F&& read) {
   timer.it_value.tv_sec = kStringReadMs / 1000;
   timer.it_value.tv_usec = kStringReadMs % 1000 * 1000;
   setitimer(ITIMER_REAL, &timer, &old_timer);
-  auto restore = [&] {
-    g_guard = nullptr;
-    setitimer(ITIMER_REAL, &old_timer, nullptr);
+  auto restore = [&] {  // the timer off before its handler goes, the old timer back after it
+    const itimerval off{};
+    setitimer(ITIMER_REAL, &off, nullptr);
     sigaction(SIGSEGV, &old_segv, nullptr);
     sigaction(SIGBUS, &old_bus, nullptr);
     sigaction(SIGALRM, &old_alrm, nullptr);
+    g_guard = nullptr;
+    setitimer(ITIMER_REAL, &old_timer, nullptr);
   };
   if (const int sig = sigsetjmp(env, 1); sig != 0) {
     std::fprintf(stderr, "cslens: error: %s: %s is corrupted (%s)\n", file.c_str(), what.c_str(),

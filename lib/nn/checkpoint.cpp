@@ -127,7 +127,9 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     c.hidden = int(h5::attr_int(f, "hidden"));
     c.features = int(h5::attr_int(f, "features"));
     Cae<float> model(c);
-    ck.params.resize(size_t(model.num_params()));
+    // Every weight is read (each dataset's size checked against the file) before the flat vector
+    // the attributes ask for is allocated: damaged attributes must not ask for gigabytes (fuzz/).
+    std::vector<std::pair<long, std::vector<float>>> weights;
     for (int i = 0; i < model.num_layers(); ++i)
       for (const ParamView& v : model.layer(i).params()) {
         const std::string name = model.layer_name(i) + "/" + v.name;
@@ -136,8 +138,10 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
           if (!std::isfinite(data[k]))
             throw std::runtime_error("/" + name + " holds a NaN or infinite weight (entry " + std::to_string(k) +
                                      "); the CAE is unusable");
-        std::copy(data.begin(), data.end(), ck.params.data() + model.offset(i) + v.offset);
+        weights.emplace_back(model.offset(i) + v.offset, std::move(data));
       }
+    ck.params.resize(size_t(model.num_params()));
+    for (const auto& [offset, data] : weights) std::copy(data.begin(), data.end(), ck.params.data() + offset);
     const auto tr = h5::read<double>(f, "history/train_loss");
     const auto ho = h5::read<double>(f, "history/holdout_loss");
     const auto sec = h5::read<double>(f, "history/seconds");
