@@ -35,10 +35,11 @@ constexpr long kStringReadMs = 10000;
 [[noreturn]] void end_program() {
   std::fflush(nullptr);
 #ifdef CSLENS_FUZZ_LONG
+  // libFuzzer's report of the abort may itself deadlock on a heap that HDF5 damaged (in malloc's
+  // lock); SIGALRM's default action then ends the process 5 s later.
   g_guard = nullptr;
-  const itimerval off{};
-  setitimer(ITIMER_REAL, &off, nullptr);
-  std::signal(SIGALRM, SIG_IGN);
+  std::signal(SIGALRM, SIG_DFL);
+  alarm(5);
   std::abort();
 #endif
   std::_Exit(1);
