@@ -103,6 +103,12 @@ Architecture read_architecture(H5::H5File& f) {
   h5::Shape s;
   auto groups = h5::read<int32_t>(f, "groups", &s);
   if (s != h5::Shape{3}) throw std::runtime_error("/groups has shape " + h5::shape_str(s) + ", expected [3]");
+  // Each group's size checked before any is added up (a damaged file's sizes overflowed N; fuzz/).
+  constexpr int32_t kMaxGroup = 1 << 20;
+  for (int k = 0; k < 3; ++k)
+    if (groups[k] < 0 || groups[k] > kMaxGroup)
+      throw std::runtime_error("/groups[" + std::to_string(k) + "] is " + std::to_string(groups[k]) +
+                               " nodes; a group holds 0 to " + std::to_string(kMaxGroup));
   Architecture a;
   a.n_io = groups[0];
   a.n_cf = groups[1];
