@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   std::printf("{\"impl\": \"cslens\", \"what\": \"train\", \"scalar\": \"float32\", \"threads\": %d, \"parts\": %d, \"sequences\": %d, "
               "\"steps\": %d, \"iterations\": %ld, \"seconds_per_iteration\": %.6g, \"iterations_per_second\": %.6g, "
               "\"minutes_for_150000\": %.4g, \"cpu_seconds_per_iteration\": %.6g, \"cpu_minutes_for_150000\": %.4g, "
-              "\"final_loss\": %.6g}\n",
+              "\"final_loss\": %.17g}\n",
               threads, parts, B, T, iterations, dt, 1.0 / dt, dt * 150000 / 60, dc, dc * 150000 / 60, last);
 
   // Recognition: E tasks x R restarts batched, weights frozen, Cs(0) only.
@@ -72,11 +72,12 @@ int main(int argc, char** argv) {
   MatR<float> cand = tr.cs0();
   const auto t1 = Clock::now();
   const double c1 = cpu_seconds();
-  recognize(arch, tr.params(), task, cand, rc);
+  const RecognitionResult rr = recognize(arch, tr.params(), task, cand, rc);
   const double dr = std::chrono::duration<double>(Clock::now() - t1).count() / double(rec_iterations);
   const double dcr = (cpu_seconds() - c1) / double(rec_iterations);
   std::printf("{\"impl\": \"cslens\", \"what\": \"recognition\", \"tasks\": %d, \"restarts\": %d, \"iterations\": %ld, "
-              "\"seconds_per_iteration\": %.6g, \"iterations_per_second\": %.6g, \"cpu_seconds_per_iteration\": %.6g}\n",
-              E, R, rec_iterations, dr, 1.0 / dr, dcr);
+              "\"seconds_per_iteration\": %.6g, \"iterations_per_second\": %.6g, \"cpu_seconds_per_iteration\": %.6g, "
+              "\"final_loss_sum\": %.17g}\n",
+              E, R, rec_iterations, dr, 1.0 / dr, dcr, rr.restart_loss.sum());
   return 0;
 }

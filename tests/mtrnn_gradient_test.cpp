@@ -199,3 +199,83 @@ TEST(MtrnnKernels, FastEqualsNaiveReference) {
   for (float x : {-9.f, -3.f, -0.5f, -1e-5f, 0.f, 2e-4f, 0.1f, 1.f, 4.f, 20.f})
     EXPECT_NEAR(kernel::tanh_approx(x), std::tanh(x), 2e-7f * std::max(1.f, std::abs(x))) << x;
 }
+
+// Every row of C is summed in the same order whatever block of rows holds it (blocks of up to 11
+// rows), so a batch split anywhere gives the same rows bit for bit.
+TEST(MtrnnKernels, RowsDoNotDependOnTheBatch) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  const int n = 82, k = 82;
+  std::vector<float> B(size_t(k) * n);
+  for (auto& x : B) x = u(rng);
+  for (int m : {1, 2, 3, 5, 6, 7, 9, 10, 11, 12, 13, 17, 22, 23, 32, 36, 82}) {
+    std::vector<float> A(size_t(m) * k), At(size_t(k) * m), C0(size_t(m) * n);
+    for (auto& x : A) x = u(rng);
+    for (int i = 0; i < m; ++i)
+      for (int p = 0; p < k; ++p) At[size_t(p) * m + i] = A[size_t(i) * k + p];
+    for (auto& x : C0) x = u(rng);
+    std::vector<float> whole = C0, whole_t = C0;
+    kernel::gemm_nn_acc(m, n, k, A.data(), k, B.data(), n, whole.data(), n);
+    kernel::gemm_tn_acc(m, n, k, At.data(), m, B.data(), n, whole_t.data(), n);
+    for (int i = 0; i < m; ++i) {  // row i alone
+      std::vector<float> row(C0.begin() + long(i) * n, C0.begin() + long(i + 1) * n), row_t = row;
+      kernel::gemm_nn_acc(1, n, k, A.data() + long(i) * k, k, B.data(), n, row.data(), n);
+      kernel::gemm_tn_acc(1, n, k, At.data() + i, m, B.data(), n, row_t.data(), n);
+      for (int j = 0; j < n; ++j) {
+        ASSERT_EQ(row[size_t(j)], whole[size_t(i) * n + j]) << "nn, m " << m << ", row " << i << ", column " << j;
+        ASSERT_EQ(row_t[size_t(j)], whole_t[size_t(i) * n + j]) << "tn, m " << m << ", row " << i << ", column " << j;
+      }
+    }
+  }
+}
+
+// The two elementwise kernels over a whole (m, n) block against their formulas, element by element,
+// with and without the gradient from the next step, the loss targets and the loss weights.
+TEST(MtrnnKernels, ElementwiseStepsMatchTheirFormulas) {
+  std::mt19937 rng(14);
+  std::uniform_real_distribution<float> u(-1.f, 1.f), pos(0.05f, 1.f);
+  const int m = 9, n = 82, n_io = 26;
+  const long count = long(m) * n;
+  auto random = [&](long len, auto& dist) {
+    std::vector<float> v(static_cast<size_t>(len));
+    for (auto& x : v) x = dist(rng);
+    return v;
+  };
+  const size_t cells = static_cast<size_t>(count);
+  std::vector<float> decay(cells), inv(cells), fb(cells);
+  const float io_feedback = 0.7f;
+  for (long q = 0; q < count; ++q) {
+    const int j = int(q % n);
+    const float tau = j < n_io ? 1.f : (j < 76 ? 5.f : 40.f);
+    decay[size_t(q)] = 1.f - 1.f / tau;
+    inv[size_t(q)] = 1.f / tau;
+    fb[size_t(q)] = j < n_io ? io_feedback : 1.f;
+  }
+  {
+    const auto Z = random(count, u), U0 = random(count, u);
+    std::vector<float> U = U0, Y(cells);
+    kernel::leaky_tanh_forward(count, decay.data(), inv.data(), Z.data(), U.data(), Y.data());
+    for (long q = 0; q < count; ++q) {
+      const double v = double(decay[size_t(q)]) * U0[size_t(q)] + double(inv[size_t(q)]) * Z[size_t(q)];
+      ASSERT_NEAR(U[size_t(q)], v, 1e-6) << q;
+      ASSERT_NEAR(Y[size_t(q)], std::tanh(v), 1e-6) << q;
+    }
+  }
+  const auto Y = random(count, u), R = random(long(m) * n_io, u), w = random(n_io, pos), dX = random(count, u),
+             dU0 = random(count, u);
+  for (int key = 0; key < 8; ++key) {
+    const bool has_dx = key & 4, has_r = key & 2, has_w = key & 1;
+    std::vector<float> dU = dU0, dZ(cells, 123.f);
+    kernel::bptt_step(m, n, n_io, fb.data(), decay.data(), inv.data(), Y.data(), has_r ? R.data() : nullptr, n_io,
+                      has_w ? w.data() : nullptr, has_dx ? dX.data() : nullptr, dU.data(), dZ.data());
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) {
+        const size_t q = size_t(i) * n + j;
+        double dy = has_dx ? double(j < n_io ? io_feedback : 1.f) * dX[q] : 0.0;
+        if (has_r && j < n_io) dy += 2.0 * (has_w ? w[size_t(j)] : 1.f) * (double(Y[q]) - R[size_t(i) * n_io + j]);
+        const double g = dy * (1.0 - double(Y[q]) * Y[q]) + double(decay[q]) * dU0[q];
+        ASSERT_NEAR(dU[q], g, 1e-5) << "case " << key << " at (" << i << ", " << j << ")";
+        ASSERT_NEAR(dZ[q], g * inv[q], 1e-5) << "case " << key << " at (" << i << ", " << j << ")";
+      }
+  }
+}

@@ -1,6 +1,7 @@
 // Forward (eq. (1)-(3)) and BPTT of the unrolled MTRNN; see bptt.hpp for the equations and shapes.
 #include "mtrnn/bptt.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -97,16 +98,25 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
   MatR<S> Z(B, N);                              // (B, N) W x(s) + b
   const MatR<S> Wt = W.transpose();             // (N, N) W^T, rows contiguous for the float kernel
   constexpr bool fast = std::is_same_v<S, float>;
+  MatR<S> decay_rows, inv_rows;                 // (B, N) each row decay, 1/tau: per element for the kernel
+  if constexpr (fast) {
+    decay_rows = decay.replicate(B, 1);
+    inv_rows = inv.replicate(B, 1);
+  }
   for (int s = 1; s < T; ++s) {
     auto xs = out.X.middleRows((s - 1) * B, B);        // (B, N) x(s)
     auto yp = out.Y.middleRows(long(s - 1) * B, B);    // (B, N) y(s-1)
-    if (s == 1 || a == 1.0)
-      xs.leftCols(IO) = teacher.middleRows(a == 1.0 ? (s - 1) * B : 0, B);  // x_io = T(s-1)
-    else if (a == 0.0)
-      xs.leftCols(IO) = yp.leftCols(IO);                                   // x_io = y_io(s-1)
-    else  // x_io = a T(s-1) + (1 - a) y_io(s-1)
+    // x_ctx(s) = y_ctx(s-1), and x_io = y_io(s-1) for a start: one copy of the whole (B, N) block
+    std::copy(yp.data(), yp.data() + B * N, xs.data());
+    if (s == 1 || a == 1.0) {  // x_io = T(s-1)
+      const long first = a == 1.0 ? (s - 1) * B : 0, pitch = teacher.outerStride();  // a Ref may be strided
+      for (long r = 0; r < B; ++r) {
+        const S* t = teacher.data() + (first + r) * pitch;
+        std::copy(t, t + IO, xs.data() + r * N);
+      }
+    } else if (a != 0.0) {     // x_io = a T(s-1) + (1 - a) y_io(s-1)
       xs.leftCols(IO) = sa * teacher.middleRows((s - 1) * B, B) + sb * yp.leftCols(IO);
-    xs.rightCols(N - IO) = yp.rightCols(N - IO);       // x_ctx(s) = y_ctx(s-1)
+    }
     if constexpr (fast) {                              // Z = b + x W^T
       Z.rowwise() = b;
       kernel::gemm_nn_acc(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, Z.data(), N);
@@ -115,7 +125,7 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
       Z.rowwise() += b;                                //     + b
     }
     if constexpr (fast) {  // u(s) = (1 - 1/tau) u(s-1) + (1/tau) Z;  y(s) = tanh(u(s))
-      kernel::leaky_tanh_forward(int(B), int(N), decay.data(), inv.data(), Z.data(), out.U.data(),
+      kernel::leaky_tanh_forward(B * N, decay_rows.data(), inv_rows.data(), Z.data(), out.U.data(),
                                  out.Y.data() + long(s) * B * N);
     } else {
       out.U.array() = out.U.array().rowwise() * decay.array() + Z.array().rowwise() * inv.array();
@@ -177,10 +187,15 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
   ws.dX.resize(B, N);
   if constexpr (std::is_same_v<S, float>) {
     // ws.dX holds dE/dx(s+1) from the previous (later) step; ws.dY is used only at s = 0.
+    // Per element of a (B, N) block: the feedback weight (1 - a on the IO columns, 1 on the
+    // others), 1 - 1/tau and 1/tau.
+    MatR<S> fb_rows = MatR<S>::Ones(B, N);
+    fb_rows.leftCols(IO).setConstant(feedback);
+    const MatR<S> decay_rows = decay.replicate(B, 1), inv_rows = inv.replicate(B, 1);
     for (int s = T - 1; s >= 1; --s) {
       const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
       auto dZs = ws.dZ.middleRows((s - 1) * B, B);
-      kernel::bptt_step(int(B), int(N), int(IO), feedback, decay.data(), inv.data(), tr.y(s).data(),
+      kernel::bptt_step(int(B), int(N), int(IO), fb_rows.data(), decay_rows.data(), inv_rows.data(), tr.y(s).data(),
                         has_loss ? spec.target.data() + long(s) * B * IO : nullptr, IO,
                         spec.uniform ? nullptr : spec.weight.row(s).data(), s == T - 1 ? nullptr : ws.dX.data(),
                         ws.dU.data(), dZs.data());

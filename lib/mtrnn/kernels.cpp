@@ -59,20 +59,28 @@ void row_block(int n, int k, const float* A, long ar, long ap, const float* B, l
     tile<R>(k, A, ar, ap, B, ldb, starts[q], keeps[q], starts[q], starts[q] + 16, C, ldc);
 }
 
-// Rows of C six at a time; A(i, p) = A[i*ar + p*ap].
+// Rows of C in as few blocks as hold at most 11 rows each (22 accumulators, within AVX-512's 32
+// registers), the rows shared out evenly (82 rows: six blocks of 10 and two of 11). A taller block
+// reads each row of B once for more rows of C: the weight gradient (82 x 82 over k = 1,287) is
+// bound by reading B from L2, and a batch of 9 is one pass over B, not two. Every element is summed
+// over p in the same order in any block, so the block sizes do not change a bit of C.
+// A(i, p) = A[i*ar + p*ap].
 void gemm(int m, int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc) {
-  int i = 0;
-  static_assert(kRowBlock == 6, "the blocks below are of six rows");
-  for (; i + 6 <= m; i += 6) row_block<6>(n, k, A + i * ar, ar, ap, B, ldb, C + long(i) * ldc, ldc);
-  const float* Ai = A + i * ar;
-  float* Ci = C + long(i) * ldc;
-  switch (m - i) {
-    case 5: row_block<5>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
-    case 4: row_block<4>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
-    case 3: row_block<3>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
-    case 2: row_block<2>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
-    case 1: row_block<1>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
-    default: break;
+  constexpr int kMaxRows = 11;
+  const int blocks = (m + kMaxRows - 1) / kMaxRows;
+  for (int q = 0, i = 0; q < blocks; ++q) {
+    const int rows = m / blocks + (q < m % blocks ? 1 : 0);
+    const float* Ai = A + i * ar;
+    float* Ci = C + long(i) * ldc;
+    switch (rows) {
+#define CSLENS_ROWS(R) \
+  case R: row_block<R>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
+      CSLENS_ROWS(1) CSLENS_ROWS(2) CSLENS_ROWS(3) CSLENS_ROWS(4) CSLENS_ROWS(5) CSLENS_ROWS(6)
+      CSLENS_ROWS(7) CSLENS_ROWS(8) CSLENS_ROWS(9) CSLENS_ROWS(10) CSLENS_ROWS(11)
+#undef CSLENS_ROWS
+      default: break;
+    }
+    i += rows;
   }
 }
 
@@ -106,56 +114,60 @@ float tanh_approx(float a) {
   return (a < 0.0004f && a > -0.0004f) ? a : t;  // tanh(x) = x to float precision near 0
 }
 
-void leaky_tanh_forward(int m, int n, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y) {
-  for (int i = 0; i < m; ++i) {
-    float* __restrict u = U + long(i) * n;
-    float* __restrict y = Y + long(i) * n;
-    const float* __restrict z = Z + long(i) * n;
-    for (int j = 0; j < n; ++j) {
-      const float v = decay[j] * u[j] + inv_tau[j] * z[j];  // u = (1 - 1/tau) u + (1/tau) z
-      u[j] = v;
-      y[j] = tanh_approx(v);                                // y = tanh(u)
-    }
+void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y) {
+  float* __restrict u = U;
+  float* __restrict y = Y;
+  const float* __restrict z = Z;
+  const float* __restrict dec = decay;
+  const float* __restrict inv = inv_tau;
+  for (long q = 0; q < count; ++q) {
+    const float v = dec[q] * u[q] + inv[q] * z[q];  // u = (1 - 1/tau) u + (1/tau) z
+    u[q] = v;
+    y[q] = tanh_approx(v);                                // y = tanh(u)
   }
 }
 
 namespace {
 
-// bptt_step's rows with the optional inputs resolved at compile time, so both loops vectorise.
+// The elementwise pass of bptt_step over the whole block; dz holds the loss term (HasR) on entry.
+template <bool HasDx, bool HasR>
+void bptt_pass(long count, const float* __restrict fb, const float* __restrict dx, const float* __restrict y,
+               const float* __restrict decay, const float* __restrict inv_tau, float* __restrict du,
+               float* __restrict dz) {
+  for (long q = 0; q < count; ++q) {
+    float dy = 0.0f;
+    if constexpr (HasR) dy = dz[q];
+    if constexpr (HasDx) dy = fb[q] * dx[q] + dy;                 // fed back through x(s+1)
+    const float g = dy * (1.0f - y[q] * y[q]) + decay[q] * du[q];  // dE/du(s)
+    du[q] = g;
+    dz[q] = inv_tau[q] * g;                                       // dE/dZ(s)
+  }
+}
+
+// bptt_step with the optional inputs resolved at compile time, so that every loop vectorises.
 template <bool HasDx, bool HasR, bool HasW>
-void bptt_rows(int m, int n, int n_io, float fb, const float* decay, const float* inv_tau, const float* Y,
-               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
-  for (int i = 0; i < m; ++i) {
-    const float* __restrict y = Y + long(i) * n;
-    float* __restrict du = dU + long(i) * n;
-    float* __restrict dz = dZ + long(i) * n;
-    const float* __restrict dx = HasDx ? dX_next + long(i) * n : nullptr;
-    const float* __restrict r = HasR ? R + long(i) * ldr : nullptr;
-    for (int j = 0; j < n_io; ++j) {  // IO columns: fed back with weight fb, and the loss
-      float dy = 0.0f;
-      if constexpr (HasDx) dy = fb * dx[j];
-      if constexpr (HasR) dy += 2.0f * (HasW ? w[j] : 1.0f) * (y[j] - r[j]);  // dE/dy_io = 2 w (y - R)
-      const float g = dy * (1.0f - y[j] * y[j]) + decay[j] * du[j];          // dE/du(s)
-      du[j] = g;
-      dz[j] = inv_tau[j] * g;                                                // dE/dZ(s)
-    }
-    for (int j = n_io; j < n; ++j) {  // context columns: fed back as they are
-      const float dy = HasDx ? dx[j] : 0.0f;
-      const float g = dy * (1.0f - y[j] * y[j]) + decay[j] * du[j];
-      du[j] = g;
-      dz[j] = inv_tau[j] * g;
+void bptt_block(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
+                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
+  if constexpr (HasR) {  // the loss term first, on the IO columns: dY = 2 w (y - R), 0 elsewhere
+    for (int i = 0; i < m; ++i) {
+      float* __restrict d = dZ + long(i) * n;
+      const float* __restrict yi = Y + long(i) * n;
+      const float* __restrict r = R + long(i) * ldr;
+      for (int j = 0; j < n_io; ++j) d[j] = 2.0f * (HasW ? w[j] : 1.0f) * (yi[j] - r[j]);  // dE/dy_io = 2 w (y - R)
+      for (int j = n_io; j < n; ++j) d[j] = 0.0f;
     }
   }
+  bptt_pass<HasDx, HasR>(long(m) * n, fb, dX_next, Y, decay, inv_tau, dU, dZ);
 }
 
 }  // namespace
 
-void bptt_step(int m, int n, int n_io, float io_feedback, const float* decay, const float* inv_tau, const float* Y,
+void bptt_step(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
   const int key = (dX_next ? 4 : 0) | (R ? 2 : 0) | (w ? 1 : 0);
   switch (key) {
 #define CSLENS_BPTT_CASE(K, A, B, C) \
-  case K: return bptt_rows<A, B, C>(m, n, n_io, io_feedback, decay, inv_tau, Y, R, ldr, w, dX_next, dU, dZ);
+  case K: return bptt_block<A, B, C>(m, n, n_io, fb, decay, inv_tau, Y, R, ldr, w, dX_next, dU, dZ);
     CSLENS_BPTT_CASE(0, false, false, false)
     CSLENS_BPTT_CASE(1, false, false, true)
     CSLENS_BPTT_CASE(2, false, true, false)

@@ -8,8 +8,9 @@
 
 namespace cslens::mtrnn::kernel {
 
-// The GEMMs compute rows of C six at a time, the last (m mod 6) rows by a shorter block whose
-// rounding may differ: a batch split at multiples of kRowBlock rows gives the same rows bit for bit.
+// The GEMMs compute rows of C in blocks of up to 11; each element of C is summed over k in the
+// same order in any block, so a batch split anywhere gives the same rows bit for bit (test
+// MtrnnKernels.RowsDoNotDependOnTheBatch). Recognition splits its batch at multiples of kRowBlock.
 inline constexpr int kRowBlock = 6;
 
 // C += A B          A (m, k) row-major, B (k, n) row-major
@@ -17,18 +18,21 @@ void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, 
 // C += A^T B        A (k, m) row-major, B (k, n) row-major
 void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
 
-// One leaky-integrator step over a (m, n) block, rows contiguous (leading dimension n):
-//   U = decay * U + inv_tau * Z;  Y = tanh(U)      (decay = 1 - 1/tau, per column)
+// One leaky-integrator step over `count` contiguous elements (a whole (m, n) block at once, so
+// that the vector loop has one tail, not one per row), decay and inv_tau given per element:
+//   U = decay * U + inv_tau * Z;  Y = tanh(U)      (decay = 1 - 1/tau of the element's column)
 // tanh is a rational approximation (max error a few float ulps; Eigen's float tanh uses the same
 // published coefficients), written so that the compiler vectorises it.
-void leaky_tanh_forward(int m, int n, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y);
+void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y);
 float tanh_approx(float x);
 // One BPTT step of the leaky-tanh units over a (m, n) block (leading dimension n), with the
 // gradient that reaches y(s) through x(s+1) (dX_next, null at the last step) and the loss:
-//   dY = fb * dX_next + 2 w (Y - R)   (fb = io_feedback on the first n_io columns, 1 on the others;
-//                                      loss term on the first n_io columns; R, w may be null)
+//   dY = fb * dX_next + 2 w (Y - R)   (loss term on the first n_io columns; R, w may be null)
 //   dU = dY * (1 - Y^2) + decay * dU;  dZ = inv_tau * dU
-void bptt_step(int m, int n, int n_io, float io_feedback, const float* decay, const float* inv_tau, const float* Y,
+// fb, decay and inv_tau are given per element of the block (m * n; fb = io_feedback on the first
+// n_io columns of each row, 1 on the others), so that the two elementwise passes run over the
+// whole block at once.
+void bptt_step(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ);
 
 // sum over rows i < m, columns j < n of w_j (Y_ij - R_ij)^2 (w null: all ones), each row summed in
