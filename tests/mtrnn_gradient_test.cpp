@@ -177,7 +177,7 @@ TEST(MtrnnGradient, BadShapesAreRefused) {
 TEST(MtrnnKernels, FastEqualsNaiveReference) {
   std::mt19937 rng(12);
   std::uniform_real_distribution<float> u(-1.f, 1.f);
-  const int shapes[][3] = {{36, 82, 82}, {7, 17, 13}, {1, 16, 5}, {13, 33, 40}, {5, 3, 9}, {6, 48, 100}};
+  const int shapes[][3] = {{36, 82, 82}, {7, 17, 13}, {1, 16, 5}, {13, 33, 40}, {5, 3, 9}, {6, 48, 100}, {3, 1030, 7}};
   for (const auto& sh : shapes) {
     const int m = sh[0], n = sh[1], k = sh[2];
     std::vector<float> A(size_t(m) * k), At(size_t(k) * m), B(size_t(k) * n);

@@ -25,38 +25,46 @@ inline void add16(float* c, int j, int keep, v16 v) {  // C(j .. j+15) += v, col
   }
 }
 
-// C(r, j0..j0+15) and C(r, j1..j1+15) += sum_p A(r, p) B(p, j..), r < R; A(r, p) = A[r*ar + p*ap].
-template <int R>
-void tile(int k, const float* A, long ar, long ap, const float* B, long ldb, int j0, int keep0, int j1, int keep1,
-          float* C, long ldc) {
-  v16 acc0[R], acc1[R];
-  for (int r = 0; r < R; ++r) acc0[r] = acc1[r] = v16{};
+// C(r, j[c]..j[c]+15) += sum_p A(r, p) B(p, j[c]..) for r < R and the NC column blocks c, the
+// columns below keep[c] untouched; A(r, p) = A[r*ar + p*ap].
+template <int R, int NC>
+void tile(int k, const float* A, long ar, long ap, const float* B, long ldb, const int* j, const int* keep, float* C,
+          long ldc) {
+  v16 acc[NC][R];
+  for (int c = 0; c < NC; ++c)
+    for (int r = 0; r < R; ++r) acc[c][r] = v16{};
   for (int p = 0; p < k; ++p) {
-    const float* b = B + long(p) * ldb;
-    const v16 b0 = load16(b + j0), b1 = load16(b + j1);
+    const float* bp = B + long(p) * ldb;
+    v16 b[NC];
+    for (int c = 0; c < NC; ++c) b[c] = load16(bp + j[c]);
     const float* a = A + long(p) * ap;
     for (int r = 0; r < R; ++r) {
       const float x = a[r * ar];
-      acc0[r] += x * b0;  // C(r, j0..) += A(r, p) B(p, j0..)
-      acc1[r] += x * b1;
+      for (int c = 0; c < NC; ++c) acc[c][r] += x * b[c];  // C(r, j[c]..) += A(r, p) B(p, j[c]..)
     }
   }
-  for (int r = 0; r < R; ++r) {
-    add16(C + r * ldc, j0, keep0, acc0[r]);
-    add16(C + r * ldc, j1, keep1, acc1[r]);
-  }
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < NC; ++c) add16(C + r * ldc, j[c], keep[c], acc[c][r]);
 }
 
+// Column blocks 16 wide at 0, 16, 32, ..., the last one at n - 16 when n % 16 != 0 (its columns
+// below 16 * (n / 16) kept as the block before wrote them), NC blocks per tile: three when R <= 9
+// (27 accumulators), else two, within AVX-512's 32 registers. A slot past the last block repeats
+// it and writes nothing.
 template <int R>
 void row_block(int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc) {
-  // Column blocks 0, 16, 32, ... and a last one at n - 16 when n % 16 != 0, taken in pairs.
-  int starts[64], keeps[64], nb = 0;
-  for (int j = 0; j + 16 <= n && nb < 62; j += 16) { starts[nb] = j; keeps[nb] = j; ++nb; }
-  if (n % 16) { starts[nb] = n - 16; keeps[nb] = (n / 16) * 16; ++nb; }
-  int q = 0;
-  for (; q + 2 <= nb; q += 2) tile<R>(k, A, ar, ap, B, ldb, starts[q], keeps[q], starts[q + 1], keeps[q + 1], C, ldc);
-  if (q < nb)  // odd block count: the second slot repeats the block and writes nothing
-    tile<R>(k, A, ar, ap, B, ldb, starts[q], keeps[q], starts[q], starts[q] + 16, C, ldc);
+  constexpr int NC = R <= 9 ? 3 : 2;
+  const int nb = (n + 15) / 16;
+  auto start = [&](int q) { return q < n / 16 ? 16 * q : n - 16; };
+  for (int q0 = 0; q0 < nb; q0 += NC) {
+    int j[NC], keep[NC];
+    for (int c = 0; c < NC; ++c) {
+      const int q = q0 + c;
+      j[c] = start(q < nb ? q : nb - 1);
+      keep[c] = q < nb ? 16 * q : j[c] + 16;
+    }
+    tile<R, NC>(k, A, ar, ap, B, ldb, j, keep, C, ldc);
+  }
 }
 
 // Rows of C in as few blocks as hold at most 11 rows each (22 accumulators, within AVX-512's 32
