@@ -1,6 +1,7 @@
 // CAE training and encoding throughput, the counterpart of ../shared/bench/torch_cae.py:
 // the same architecture, image count, minibatch and thread count; uniform random images in [0, 1];
-// Adam at lr 1e-3; one warm-up of 4 minibatches, then one timed epoch. Prints one JSON object last.
+// Adam at lr 1e-3, split over the threads as train-cae splits it; one warm-up of 4 minibatches, then
+// one timed epoch. Prints one JSON object last.
 // With --torch SCRIPT it then runs that PyTorch reference with the same arguments (OPENBLAS_CORETYPE
 // and OPENBLAS_L2_SIZE unset, as its README asks) and prints both figures and their ratio.
 // --conv im2col runs every convolution on the im2col reference path (as cslens --conv im2col);
@@ -18,6 +19,8 @@
 #include <cstring>
 #include <random>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "core/optim.hpp"
 #include "nn/augment.hpp"
@@ -83,7 +86,14 @@ int main(int argc, char** argv) {
       const int B = int(std::min<long>(batch, n - i));
       if (object_weight > 0) object_weights(X.data() + i * fs, B * fs / 3, object_weight, weight.data());
       runner.loss_grad(p.data(), X.data() + i * fs, B, grad, object_weight > 0 ? weight.data() : nullptr);
-      adam.step(p, Eigen::Map<const Eigen::VectorXf>(grad.data(), p.size()));
+      // Adam split over the threads, as train-cae does (each element's update is its own)
+      const Adam<float>::Step st = adam.begin_step(p.size());
+      const long P = p.size();
+      std::vector<std::thread> pool;
+      for (int t = 1; t < threads; ++t)
+        pool.emplace_back([&, t] { adam.update(st, p.data(), grad.data(), P * t / threads, P * (t + 1) / threads); });
+      adam.update(st, p.data(), grad.data(), 0, P / threads);
+      for (auto& th : pool) th.join();
     }
   };
   using clock = std::chrono::steady_clock;
