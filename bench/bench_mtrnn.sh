@@ -8,6 +8,8 @@
 # share the cores): cslens' own process CPU time per iteration against PyTorch's, the latter from
 # two runs of different length under /usr/bin/time (the difference cancels start-up and import).
 # Peak memory of the cslens run via /usr/bin/time -v.
+# BASELINE_BUILD=dir also runs that build's bench_mtrnn in every round, just before this build's,
+# and prints its times and ratios beside them: a change to the kernels measured under the same load.
 set -euo pipefail
 build=${1:-build}
 iters=${2:-1000}
@@ -28,7 +30,12 @@ torch_run() {  # $1 iterations, $2 round -> JSON on stdout, CPU seconds (user + 
   awk '{print $1 + $2}' "$tmp/t_$1_$2" > "$tmp/cpu_$1_$2"
 }
 short=$((titers / 4))
+base=${BASELINE_BUILD:-}
 for r in $(seq 1 "$rounds"); do
+  if [ -n "$base" ]; then
+    "$base/bench/bench_mtrnn" --iterations "$iters" --threads "$threads" > "$tmp/base_$r"
+    cat "$tmp/base_$r"
+  fi
   OMP_NUM_THREADS=1 /usr/bin/time -v -o "$tmp/mem_$r" "$build/bench/bench_mtrnn" --iterations "$iters" --threads "$threads" > "$tmp/cs_$r"
   cat "$tmp/cs_$r"
   torch_run "$short" "$r" > /dev/null
@@ -51,6 +58,14 @@ for r in range(1, rounds + 1):
           f"cpu cslens {cc[-1]*1e3:.2f}, pytorch {tc*1e3:.2f} ms/it, ratio {tc/cc[-1]:.1f}x; "
           f"150000 iterations {cw[-1]*150000/60:.2f} min")
 m = statistics.median
+import os
+if os.path.exists(f"{d}/base_1"):
+    bw = [json.loads(open(f"{d}/base_{r}").readline())["seconds_per_iteration"] for r in range(1, rounds + 1)]
+    for r in range(rounds):
+        print(f"round {r + 1}: baseline build {bw[r]*1e3:.2f} ms/it, ratio to pytorch {tw[r]/bw[r]:.1f}x; "
+              f"this build {cw[r]*1e3:.2f} ms/it, {bw[r]/cw[r]:.2f}x the baseline build's speed")
+    print(f"median of {rounds}: baseline build {m(bw)*1e3:.2f} ms/it, ratio to pytorch {m(tw)/m(bw):.1f}x; "
+          f"this build {m(bw)/m(cw):.2f}x its speed")
 print(f"median of {rounds}: wall cslens {m(cw)*1e3:.2f} ms/it, pytorch {m(tw)*1e3:.2f} ms/it, ratio {m(tw)/m(cw):.1f}x, "
       f"150000 iterations {m(cw)*150000/60:.2f} min")
 print(f"median of {rounds}: cpu  cslens {m(cc)*1e3:.2f} ms/it, pytorch {m(tcs)*1e3:.2f} ms/it, ratio {m(tcs)/m(cc):.1f}x")
