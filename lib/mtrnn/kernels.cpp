@@ -1,6 +1,6 @@
-// See kernels.hpp. The fast kernels keep a tile of C (up to 6 rows x 32 columns) in vector registers
-// while running over k: each step loads two 16-float slices of a row of B and broadcasts one
-// entry of A per tile row. Column blocks are 16 wide; when n is not a multiple of 16 the last
+// See kernels.hpp. The fast kernels keep a tile of C (up to 9 rows x 48 columns, or 11 x 32) in
+// vector registers while running over k: each step loads three (or two) 16-float slices of a row of
+// B and broadcasts one entry of A per tile row. Column blocks are 16 wide; when n is not a multiple of 16 the last
 // block starts at n - 16 and overlaps the previous one (only its new columns are written), so no
 // load ever leaves a row of B or C. No Eigen and no standard-library templates here: this file
 // alone may carry -march=native.
