@@ -4,7 +4,8 @@
 // (clock x FMA units x lanes x 2), which a VM cannot confirm: it shows neither the vector clock nor
 // the FMA units per core, nor whether two of its cores share one physical core.
 //
-//   bench_peak [--threads T] [--millions N]    (T default: the hardware's; N: FMA rounds, default 200)
+//   bench_peak [--threads T] [--millions N]    (T: threads, default the hardware's; N: millions of
+//                                               FMAs per thread and width, default 200)
 // Prints one JSON line per width: GFLOP/s of one thread (by its CPU time, and by wall time), and of
 // T threads at once (wall time, all threads' work).
 #include <immintrin.h>

@@ -1,8 +1,8 @@
 // See kernels.hpp. The fast kernels keep a tile of C (up to 9 rows x 48 columns, or 11 x 32) in
 // vector registers while running over k: each step loads three (or two) 16-float slices of a row of
-// B and broadcasts one entry of A per tile row. Column blocks are 16 wide; when n is not a multiple of 16 the last
-// block starts at n - 16 and overlaps the previous one (only its new columns are written), so no
-// load ever leaves a row of B or C. No Eigen and no standard-library templates here: this file
+// B and broadcasts one entry of A per tile row. Column blocks are 16 wide; when n is not a multiple
+// of 16 the last block starts at n - 16 and overlaps the previous one (only its new columns are
+// written), so no load ever leaves a row of B or C. No Eigen and no standard-library templates here: this file
 // alone may carry -march=native.
 #include "mtrnn/kernels.hpp"
 
@@ -131,7 +131,7 @@ void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, co
   for (long q = 0; q < count; ++q) {
     const float v = dec[q] * u[q] + inv[q] * z[q];  // u = (1 - 1/tau) u + (1/tau) z
     u[q] = v;
-    y[q] = tanh_approx(v);                                // y = tanh(u)
+    y[q] = tanh_approx(v);                          // y = tanh(u)
   }
 }
 
