@@ -30,3 +30,7 @@ target_link_libraries(cslens PRIVATE cslens_mtrnn)
 target_link_libraries(cslens PRIVATE cslens_nn OpenCV::imgcodecs OpenCV::imgproc)
 target_link_libraries(cslens PRIVATE cslens_figures cslens_verdict cslens_exports)
 install(TARGETS cslens RUNTIME DESTINATION bin)
+# CLI11 2.1 is header-only, and each file that registers options spends 10 to 18 s compiling its
+# inline functions again; the commands are therefore compiled in batches of files (a unity build),
+# which pays that cost once per batch.
+set_target_properties(cslens PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 7)

@@ -2,11 +2,8 @@
 // LLVMFuzzerTestOneInput once, in the ordinary build. The found inputs of tests/data/fuzz/ run
 // through it in test_fuzz_regressions: a reader may refuse a file with the toolkit's error (the
 // target catches it); an HDF5 exception escaping a reader ends here in std::terminate, a failure.
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <string>
 #include <iterator>
@@ -24,10 +21,5 @@ int main(int argc, char** argv) {
     const std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
   }
-  // The targets' private copies of the input (fuzz_input.hpp) go with the process.
-  const std::string mine = "cslens-fuzz-" + std::to_string(getpid()) + ".";
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator("/dev/shm", ec))
-    if (e.path().filename().string().rfind(mine, 0) == 0) std::filesystem::remove(e.path(), ec);
-  return 0;
+  return 0;  // the targets' private copies of the input (fuzz_input.hpp) go with the process
 }

@@ -89,6 +89,10 @@ void guarded(const std::string& file, const std::string& what, F&& read) {
   read();
   return;
 #endif
+  // The message is made before the read: a fault may have damaged the heap that `file` and `what`
+  // live on (found by fuzz/run-long: printing them faulted again).
+  thread_local char message[sizeof g_reading + 256];
+  std::snprintf(message, sizeof message, "%s: %s is corrupted", file.c_str(), what.c_str());
   sigjmp_buf env;
   struct sigaction act {}, old_segv {}, old_bus {}, old_alrm {};
   act.sa_handler = on_fault;
@@ -100,17 +104,24 @@ void guarded(const std::string& file, const std::string& what, F&& read) {
   timer.it_value.tv_sec = kStringReadMs / 1000;
   timer.it_value.tv_usec = kStringReadMs % 1000 * 1000;
   setitimer(ITIMER_REAL, &timer, &old_timer);
-  auto restore = [&] {  // the timer off before its handler goes, the old timer back after it
+  auto disarm = [&] {  // the timer off before its handler goes: a late SIGALRM would end the run
     const itimerval off{};
     setitimer(ITIMER_REAL, &off, nullptr);
     sigaction(SIGSEGV, &old_segv, nullptr);
     sigaction(SIGBUS, &old_bus, nullptr);
     sigaction(SIGALRM, &old_alrm, nullptr);
     g_guard = nullptr;
+  };
+  auto restore = [&] {  // and the old timer back after it
+    disarm();
     setitimer(ITIMER_REAL, &old_timer, nullptr);
   };
   if (const int sig = sigsetjmp(env, 1); sig != 0) {
-    std::fprintf(stderr, "cslens: error: %s: %s is corrupted (%s)\n", file.c_str(), what.c_str(),
+    // Disarmed first: with the guard still set, a fault while reporting jumped back here, and the
+    // program faulted and reported for ever (found by fuzz/run-long). A fault from here on ends the
+    // program through the handler that was there before the guard.
+    disarm();
+    std::fprintf(stderr, "cslens: error: %s (%s)\n", message,
                  sig == SIGALRM ? "reading its strings did not end: its string heap is damaged"
                                 : "its strings point outside the file's string heap");
     end_program();
