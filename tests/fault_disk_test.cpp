@@ -79,8 +79,10 @@ TEST(FullDisk, EveryCommandThatWritesKeepsThePreviousFile) {
     const auto before = folder ? snapshot(c.output) : std::map<std::string, std::string>{{c.output, slurp(c.output)}};
     long bytes = 0;
     for (const auto& [p, s] : before) bytes = std::max<long>(bytes, long(s.size()));
-    // Half the largest file: the write begins and fails part way (a file under 2 KiB: at once).
-    const Result r = run(capped(cmd, bytes / 2048));
+    // Half the largest file: the write begins and fails part way. A small file (a report, a CSV) is
+    // capped at zero: its new content may be shorter than half the old (report --model writes less
+    // than reproduce's report), and would then fit.
+    const Result r = run(capped(cmd, bytes < 64 * 1024 ? 0 : bytes / 2048));
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("error:"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(folder ? c.output : fs::path(c.output).filename().string()), std::string::npos)
