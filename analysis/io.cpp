@@ -117,7 +117,7 @@ Points load_h5_points(const std::string& file, const std::string& dataset) {
   try {
     v = h5::read<double>(f, dataset, &shape);
   } catch (const std::exception& e) {
-    throw std::runtime_error(file + ": " + e.what());
+    throw h5::in_file(file, e);
   }
   if (shape.size() != 2)
     throw std::runtime_error(file + ":" + dataset + " has shape " + h5::shape_str(shape) +

@@ -230,6 +230,15 @@ TEST(H5, StructureReadsThrowTheToolkitsErrorNamingTheObject) {
   EXPECT_EQ(message([&] { h5::is_uint8_dataset(f, "nothing"); }), "missing dataset nothing");
 }
 
+// A reader names its file once: it adds the path to a helper's message, unless the message (a
+// damaged file's) begins with it already.
+TEST(H5, InFileNamesThePathOnce) {
+  EXPECT_STREQ(h5::in_file("m.h5", std::runtime_error("missing group train")).what(), "m.h5: missing group train");
+  EXPECT_STREQ(h5::in_file("m.h5", std::runtime_error("m.h5: dataset /a claims 9 bytes")).what(),
+               "m.h5: dataset /a claims 9 bytes");
+  EXPECT_STREQ(h5::in_file("m.h5", std::runtime_error("m.h5x: other file")).what(), "m.h5: m.h5x: other file");
+}
+
 TEST(Dataset, ValidateNamesField) {
   Dataset d = tiny_dataset();
   d.labels.tool.pop_back();

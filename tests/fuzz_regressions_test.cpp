@@ -21,15 +21,17 @@ TEST(FuzzRegressions, EveryFoundInputEndsInAMessage) {
     if (target == "mtrnn") return cli + " generate --model " + f + " --cae none --out " + out;
     if (target == "npy") return cli + " pca --points " + f + " --json";
     if (target == "recognition") return cli + " execute --generated " + f + " --out " + out;
+    if (target == "generation")
+      return cli + " frames --predicted " + f + ":0 --reference " + f + ":0 --steps 0 --out " + out + ".png";
     return "";
   };
   int n = 0;
   for (const auto& e : fs::directory_iterator(std::string(CSLENS_SOURCE_DIR) + "/tests/data/fuzz")) {
     const std::string name = e.path().filename().string(), target = name.substr(0, name.find('-'));
-    // npy: the reader sees the extension
+    // npy and generation (FILE.h5:KEY): the reader sees the extension
     std::string f = e.path().string();
-    if (target == "npy") {
-      f = (fs::temp_directory_path() / (name + ".npy")).string();
+    if (target == "npy" || target == "generation") {
+      f = (fs::temp_directory_path() / (name + (target == "npy" ? ".npy" : ".h5"))).string();
       fs::copy_file(e.path(), f, fs::copy_options::overwrite_existing);
     }
     const std::string cmd = command(target, f);
@@ -37,6 +39,8 @@ TEST(FuzzRegressions, EveryFoundInputEndsInAMessage) {
     const cli_test::Result r = cli_test::run(cmd);
     EXPECT_EQ(r.code, 1) << name << "\n" << r.out;
     EXPECT_NE(r.out.find("error:"), std::string::npos) << name << "\n" << r.out;
+    EXPECT_NE(r.out.find(f), std::string::npos) << name << ": the message does not name the file\n" << r.out;
+    EXPECT_EQ(r.out.find(f + ": " + f + ":"), std::string::npos) << name << ": the file is named twice\n" << r.out;
     ++n;
   }
   EXPECT_GE(n, 6);

@@ -145,7 +145,7 @@ h5::Shape dataset_frames_shape(const H5::H5File& f, const std::string& path) {
       throw std::runtime_error("/images has shape " + h5::shape_str(s) + ", expected [N, T, H, W, C]");
     return s;
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
 }
 
@@ -186,7 +186,7 @@ Dataset read_dataset(const std::string& path, bool with_images) {
     }
     d.validate(with_images);
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
   return d;
 }

@@ -72,7 +72,7 @@ void DatasetFrames::read(long s, uint8_t* out) const {
   try {
     h5::read_rows(files_[k], "images", hsize_t(s - first_sequence_[k]), 1, out);
   } catch (const std::exception& e) {
-    throw std::runtime_error(paths_[k] + ": " + e.what());
+    throw h5::in_file(paths_[k], e);
   }
 }
 

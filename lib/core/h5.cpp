@@ -157,6 +157,11 @@ auto translated(const H5::H5Location& where, const std::string& what, F&& f) -> 
 
 void quiet() { H5::Exception::dontPrint(); }
 
+std::runtime_error in_file(const std::string& path, const std::exception& e) {
+  const std::string what = e.what();
+  return std::runtime_error(what.rfind(path + ": ", 0) == 0 ? what : path + ": " + what);
+}
+
 H5::H5File open_read(const std::string& path) {
   quiet();
   note_reading(path);

@@ -6,6 +6,7 @@
 #include <H5Cpp.h>
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -72,6 +73,10 @@ bool has_attr(const H5::H5Object& o, const std::string& name);
 std::string attr_string(const H5::H5Object& o, const std::string& name);
 double attr_double(const H5::H5Object& o, const std::string& name);
 int64_t attr_int(const H5::H5Object& o, const std::string& name);
+
+// The error a reader of `path` throws for `e`: e's message after the path, unless the message
+// begins with it already (damage is named with the file, see above), so the path is said once.
+std::runtime_error in_file(const std::string& path, const std::exception& e);
 
 // Format header: root attributes "format" and "format_version".
 void write_format(H5::H5File& f, const std::string& format, int version);

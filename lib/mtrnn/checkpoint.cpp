@@ -236,7 +236,7 @@ Checkpoint load_checkpoint(const std::string& path) {
     ck.train = read_train_config(f);
     read_optimiser(f, ck);
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
   return ck;
 }
@@ -264,7 +264,7 @@ TrainedPoints read_trained_points(const std::string& path) {
       out.labels.emplace_back(name, std::move(col));
     }
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
   return out;
 }

@@ -69,7 +69,9 @@ void write_generated(const std::string& path, const Generated& g, const std::str
   af.commit();
 }
 
-Recognized read_recognized(const std::string& path) {
+namespace {
+
+Recognized read_recognized_unnamed(const std::string& path) {
   H5::H5File f = h5::open_read(path);
   h5::check_format(f, path, kRecognitionFormat, 1);
   Recognized r;
@@ -108,6 +110,17 @@ Recognized read_recognized(const std::string& path) {
   if (h5::has_attr(f, "prior_sigma")) r.prior_sigma = h5::attr_double(f, "prior_sigma");
   r.targets = h5::has_attr(f, "targets") ? h5::attr_string(f, "targets") : "experiments";
   return r;
+}
+
+}  // namespace
+
+// Every error names the file once (the helpers' messages of a missing or truncated dataset do not).
+Recognized read_recognized(const std::string& path) {
+  try {
+    return read_recognized_unnamed(path);
+  } catch (const std::exception& e) {
+    throw h5::in_file(path, e);
+  }
 }
 
 void write_recognized(const std::string& path, const std::vector<std::string>& names, const std::vector<int>& sequence,
@@ -153,7 +166,9 @@ std::string format_of(const std::string& path) {
   return h5::has_attr(f, "format") ? h5::attr_string(f, "format") : "";
 }
 
-GeneratedFile read_generated(const std::string& path) {
+namespace {
+
+GeneratedFile read_generated_unnamed(const std::string& path) {
   H5::H5File f = h5::open_read(path);
   h5::check_format(f, path, kGenerationFormat, 1);
   GeneratedFile out;
@@ -195,6 +210,17 @@ GeneratedFile read_generated(const std::string& path) {
   out.model = h5::has_attr(f, "model") ? resolve_recorded_path(h5::attr_string(f, "model"), path) : "";
   out.cae = h5::has_attr(f, "cae") ? resolve_recorded_path(h5::attr_string(f, "cae"), path) : "";
   return out;
+}
+
+}  // namespace
+
+// Every error names the file once (the helpers' messages of a missing or truncated dataset do not).
+GeneratedFile read_generated(const std::string& path) {
+  try {
+    return read_generated_unnamed(path);
+  } catch (const std::exception& e) {
+    throw h5::in_file(path, e);
+  }
 }
 
 }  // namespace cslens::mtrnn

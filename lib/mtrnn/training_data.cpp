@@ -123,7 +123,7 @@ TrainingData read_training_data(const std::string& path, const Normalisation* bo
     d.goal_features = ff.goal_features;
     check_finite(d.goal_features, 1, d.F, "/experiments/goal_features");
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
   return d;
 }

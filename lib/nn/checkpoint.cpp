@@ -180,7 +180,7 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     throw std::runtime_error(path + ": cannot read the CAE checkpoint (truncated or damaged?): " +
                              e.getDetailMsg());
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
   return ck;
 }

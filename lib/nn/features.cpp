@@ -141,7 +141,7 @@ FeaturesFile read_features(const std::string& path) {
   } catch (const H5::Exception& e) {
     throw std::runtime_error(path + ": cannot read the features file (truncated or damaged?): " + e.getDetailMsg());
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
   return ff;
 }
@@ -154,7 +154,7 @@ Bounds read_bounds(const std::string& path) {
     if (F.size() != 1 || D.size() != 1) throw std::runtime_error("/bounds datasets must be one-dimensional");
     return read_bounds_of(f, F[0], D[0]);
   } catch (const std::exception& e) {
-    throw std::runtime_error(path + ": " + e.what());
+    throw h5::in_file(path, e);
   }
 }
 
