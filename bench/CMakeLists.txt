@@ -15,3 +15,6 @@ target_link_libraries(bench_figures PRIVATE cslens_figures cslens_warnings)
 add_executable(bench_peak bench_peak.cpp)
 target_link_libraries(bench_peak PRIVATE Threads::Threads cslens_warnings)
 target_compile_options(bench_peak PRIVATE -march=native -Wno-uninitialized)  # GCC 12: false warning in its AVX-512 header
+# The CAE's products at FP32 and BF16, shape by shape (one thread).
+add_executable(bench_gemm bench_gemm.cpp)
+target_link_libraries(bench_gemm PRIVATE cslens_nn cslens_warnings)

@@ -6,11 +6,12 @@
 // and OPENBLAS_L2_SIZE unset, as its README asks) and prints both figures and their ratio.
 // --conv im2col runs every convolution on the im2col reference path (as cslens --conv im2col);
 // the default, auto, runs the kernel-4 stride-2 layers with >= 8 channels on Winograd.
+// --precision bf16 runs the products with BF16 operands and FP32 sums (as cslens --precision bf16).
 // --object-weight L times train-cae's object-weighted loss instead: each minibatch's weights are
 // computed (augment.hpp) inside the timed epoch, as the trainer does; 0, the default, is plain MSE
 // as in the reference.
 //
-//   bench_cae --threads 2 --images 5184 --batch 64 [--conv auto|im2col] [--object-weight L] [--torch ../shared/bench/torch_cae.py]
+//   bench_cae --threads 2 --images 5184 --batch 64 [--conv auto|im2col] [--precision fp32|bf16] [--object-weight L] [--torch ../shared/bench/torch_cae.py]
 //             [--python /usr/bin/python3]
 #include <chrono>
 #include <ctime>
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
   int threads = 2, images = 5184, batch = 64;
   bool json_only = false;
   double object_weight = 0;
-  std::string torch, python = "/usr/bin/python3", conv = "auto";
+  std::string torch, python = "/usr/bin/python3", conv = "auto", precision = "fp32";
   for (int i = 1; i < argc; ++i) {
     auto next = [&]() { return i + 1 < argc ? std::atoi(argv[++i]) : 0; };
     if (!std::strcmp(argv[i], "--threads")) threads = next();
@@ -46,9 +47,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--torch") && i + 1 < argc) torch = argv[++i];
     else if (!std::strcmp(argv[i], "--python") && i + 1 < argc) python = argv[++i];
     else if (!std::strcmp(argv[i], "--conv") && i + 1 < argc) conv = argv[++i];
+    else if (!std::strcmp(argv[i], "--precision") && i + 1 < argc) precision = argv[++i];
     else if (!std::strcmp(argv[i], "--object-weight") && i + 1 < argc) object_weight = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only] [--conv auto|im2col] [--object-weight L] "
+      std::fprintf(stderr, "usage: bench_cae [--threads N] [--images N] [--batch N] [--json-only] [--conv auto|im2col] [--precision fp32|bf16] [--object-weight L] "
                            "[--torch SCRIPT] [--python PYTHON]\n");
       return 2;
     }
@@ -61,8 +63,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_cae: --conv must be auto or im2col\n");
     return 2;
   }
+  if (precision != "fp32" && precision != "bf16") {
+    std::fprintf(stderr, "bench_cae: --precision must be fp32 or bf16\n");
+    return 2;
+  }
   CaeConfig config;
   config.conv = parse_conv_algorithm(conv);
+  config.precision = parse_precision(precision);
   Cae<float> model(config);
   int winograd_layers = 0;  // convolutions the model runs on Winograd
   for (int i = 0; i < model.num_layers(); ++i) {
@@ -117,8 +124,8 @@ int main(int argc, char** argv) {
   for (int i = 0; i < adam_steps; ++i) adam.step(p, Eigen::Map<const Eigen::VectorXf>(grad.data(), p.size()));
   const double adam_ms = 1e3 * std::chrono::duration<double>(clock::now() - t0).count() / adam_steps;
   if (!json_only)
-    std::printf("cslens, %d thread(s), conv %s (%d layers on Winograd), object weight %g: %.2f s/epoch, %.0f images/s "
-                "training, %.0f images/s encoding\n", threads, conv.c_str(), winograd_layers, object_weight, dt, images / dt,
+    std::printf("cslens, %d thread(s), conv %s (%d layers on Winograd), %s, object weight %g: %.2f s/epoch, %.0f images/s "
+                "training, %.0f images/s encoding\n", threads, conv.c_str(), winograd_layers, precision.c_str(), object_weight, dt, images / dt,
                 images / de);
   double torch_ips = 0;
   if (!torch.empty()) {
@@ -142,10 +149,10 @@ int main(int argc, char** argv) {
                   images / dt / torch_ips);
   }
   std::printf("{\"impl\": \"cslens\", \"threads\": %d, \"images\": %d, \"batch\": %d, \"parameters\": %ld, "
-              "\"conv\": \"%s\", \"winograd_layers\": %d, \"object_weight\": %g, "
+              "\"conv\": \"%s\", \"precision\": \"%s\", \"winograd_layers\": %d, \"object_weight\": %g, "
               "\"seconds_per_epoch\": %.4f, \"cpu_seconds_per_epoch\": %.4f, \"images_per_second\": %.2f, "
               "\"encode_images_per_second\": %.2f, \"adam_step_ms\": %.3f",
-              threads, images, batch, model.num_params(), conv.c_str(), winograd_layers, object_weight, dt, dcpu, images / dt,
+              threads, images, batch, model.num_params(), conv.c_str(), precision.c_str(), winograd_layers, object_weight, dt, dcpu, images / dt,
               images / de, adam_ms);
   if (torch_ips > 0)
     std::printf(", \"pytorch_images_per_second\": %.2f, \"ratio\": %.3f", torch_ips, images / dt / torch_ips);

@@ -1,5 +1,6 @@
 // The machine's measured FP32 peak: independent fused multiply-adds on one thread, then on every
-// thread at once, for each vector width this build's CPU flags allow (AVX-512, AVX2 + FMA).
+// thread at once, for each vector width this build's CPU flags allow (AVX-512, AVX2 + FMA), and the
+// BF16 dot product (AVX-512 BF16) where the CPU has it.
 // RESULTS.md gives each kernel's speed as a fraction of this figure beside the nominal peak
 // (clock x FMA units x lanes x 2), which a VM cannot confirm: it shows neither the vector clock nor
 // the FMA units per core, nor whether two of its cores share one physical core.
@@ -34,8 +35,9 @@ struct Run {
   double flop = 0, cpu_seconds = 0, sink = 0;
 };
 
+// flop_per_lane: 2 for an FMA; 4 for a BF16 dot product (two products and two sums per FP32 lane).
 template <class V, class Set, class Fma, class Sum>
-Run fma_rounds(long rounds, Set set1, Fma fma, Sum sum) {
+Run fma_rounds(long rounds, Set set1, Fma fma, Sum sum, int flop_per_lane = 2) {
   const V b = set1(1.0000001f), c = set1(1e-7f);
 #define CSLENS_DECLARE(i) V a##i = set1(float(i));
   CSLENS_TWELVE(CSLENS_DECLARE)
@@ -51,7 +53,7 @@ Run fma_rounds(long rounds, Set set1, Fma fma, Sum sum) {
   }
   Run r;
   r.cpu_seconds = thread_cpu_seconds() - t0;
-  r.flop = double(rounds) * 12 * 2 * (sizeof(V) / sizeof(float));
+  r.flop = double(rounds) * 12 * flop_per_lane * (sizeof(V) / sizeof(float));
 #define CSLENS_SUM(i) r.sink += sum(a##i);
   CSLENS_TWELVE(CSLENS_SUM)
 #undef CSLENS_SUM
@@ -106,6 +108,16 @@ int main(int argc, char** argv) {
   if (threads < 1) threads = 1;
   const long rounds = millions * 1000000 / 12;
   int widths = 0;
+#ifdef __AVX512BF16__
+  // VDPBF16PS: per FP32 lane, a += b0 c0 + b1 c1 over a pair of BF16 values (FP32 accumulation).
+  measure("avx512_bf16", threads, rounds, [](long n) {
+    return fma_rounds<__m512>(
+        n, [](float x) { return _mm512_set1_ps(x); },
+        [](__m512 a, __m512 b, __m512 c) { return _mm512_dpbf16_ps(a, (__m512bh)b, (__m512bh)c); },
+        [](__m512 a) { return double(_mm512_reduce_add_ps(a)); }, 4);
+  });
+  ++widths;
+#endif
 #ifdef __AVX512F__
   measure("avx512", threads, rounds, [](long n) {
     return fma_rounds<__m512>(n, [](float x) { return _mm512_set1_ps(x); },

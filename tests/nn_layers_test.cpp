@@ -102,6 +102,59 @@ void check_gemm(double tol) {
 TEST(Gemm, FloatMatchesNaiveLoop) { check_gemm<float>(2e-4); }
 TEST(Gemm, DoubleMatchesNaiveLoop) { check_gemm<double>(1e-12); }
 
+// gemm_bf16 against its reference (the BF16-rounded operands, products summed in double): only the
+// FP32 sums differ, so the error is at most a few FP32 ulps of sum_k |a b| (bound: 1e-5 of it).
+// Against the FP32 product the error is BF16's rounding of both operands (unit roundoff 2^-8 each):
+// at most 2^-7 of sum_k |a b|.
+// The shapes cover partial row groups (M % 32), partial column tiles (N % 12), an odd K, K past one
+// block (256), M past one block (256), and every op and accumulate combination.
+TEST(Gemm, Bf16MatchesItsReferenceAndFp32WithinRounding) {
+  struct Shape { long M, N, K; };
+  for (Shape sh : {Shape{37, 29, 53}, Shape{64, 24, 128}, Shape{300, 13, 601}, Shape{5, 1, 1}, Shape{32, 40, 2}}) {
+    const long M = sh.M, N = sh.N, K = sh.K;
+    for (Op oa : {Op::N, Op::T})
+      for (Op ob : {Op::N, Op::T})
+        for (bool acc : {false, true}) {
+          const long lda = (oa == Op::N ? M : K) + 3, ldb = (ob == Op::N ? K : N) + 2, ldc = M + 1;
+          auto A = random_vec<float>(size_t(lda * (oa == Op::N ? K : M)), 4);
+          auto B = random_vec<float>(size_t(ldb * (ob == Op::N ? N : K)), 5);
+          auto C = random_vec<float>(size_t(ldc * N), 6), R = C, F = C, C0 = C;
+          gemm_bf16(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, C.data(), ldc, acc);
+          gemm_bf16_naive(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, R.data(), ldc, acc);
+          gemm_naive(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, F.data(), ldc, acc);
+          double worst_ref = 0, worst_fp32 = 0;
+          for (long j = 0; j < N; ++j)
+            for (long i = 0; i < M; ++i) {
+              double scale = acc ? std::abs(double(C0[i + j * ldc])) : 0;
+              for (long k = 0; k < K; ++k)
+                scale += std::abs(double(oa == Op::N ? A[i + k * lda] : A[k + i * lda]) *
+                                  double(ob == Op::N ? B[k + j * ldb] : B[j + k * ldb]));
+              scale += 1e-30;
+              worst_ref = std::max(worst_ref, std::abs(double(C[i + j * ldc]) - double(R[i + j * ldc])) / scale);
+              worst_fp32 = std::max(worst_fp32, std::abs(double(C[i + j * ldc]) - double(F[i + j * ldc])) / scale);
+            }
+          const std::string what = "M " + std::to_string(M) + " N " + std::to_string(N) + " K " + std::to_string(K) +
+                                   " op " + std::to_string(int(oa)) + std::to_string(int(ob)) + " acc " +
+                                   std::to_string(acc);
+          EXPECT_LT(worst_ref, 1e-5) << what;
+          EXPECT_LT(worst_fp32, 1.0 / 128) << what;
+          EXPECT_GT(worst_fp32, 0.0) << what << ": the operands were not rounded";
+        }
+  }
+}
+
+TEST(Gemm, Bf16RoundsToNearestEven) {
+  EXPECT_EQ(to_bf16(1.0f), 0x3f80);
+  EXPECT_EQ(from_bf16(to_bf16(1.0f + 1.0f / 256)), 1.0f);              // halfway: to the even 1.0
+  EXPECT_EQ(from_bf16(to_bf16(1.0f + 3.0f / 256)), 1.0f + 4.0f / 256);  // halfway: to the even 1 + 2^-6
+  EXPECT_EQ(from_bf16(to_bf16(1.0f + 1.0f / 256 + 1e-6f)), 1.0f + 2.0f / 256);
+  EXPECT_EQ(from_bf16(to_bf16(-2.5f)), -2.5f);
+  EXPECT_TRUE(std::isnan(from_bf16(to_bf16(std::nanf("")))));
+  EXPECT_EQ(parse_precision("bf16"), Precision::Bf16);
+  EXPECT_EQ(parse_precision("fp32"), Precision::Fp32);
+  EXPECT_THROW(parse_precision("fp16"), std::invalid_argument);
+}
+
 TEST(Conv2d, ForwardMatchesFormulaLoops) {
   for (const auto& g : kGeometries) {
     const int B = 2, cout = 5;

@@ -76,20 +76,20 @@ Cae<Scalar>::Cae(const CaeConfig& c) : config_(c) {
   Shape3 s{c.height, c.width, c.channels};
   for (size_t i = 0; i < c.conv_channels.size(); ++i) {
     PatchGeometry g{s.h, s.w, s.c, c.kernel, c.stride, c.padding};
-    add(std::make_unique<Conv2d<Scalar>>(g, c.conv_channels[i], c.conv), Activation::Relu, "encoder/conv" + std::to_string(i));
+    add(std::make_unique<Conv2d<Scalar>>(g, c.conv_channels[i], c.conv, c.precision), Activation::Relu, "encoder/conv" + std::to_string(i));
     s = layers_.back()->out_shape();
   }
   const Shape3 map = s;  // the smallest map, e.g. 6x8x128
-  add(std::make_unique<Linear<Scalar>>(map, c.hidden), Activation::Relu, "encoder/fc0");
-  add(std::make_unique<Linear<Scalar>>(Shape3{1, 1, c.hidden}, c.features), Activation::Tanh, "encoder/fc1");
+  add(std::make_unique<Linear<Scalar>>(map, c.hidden, c.precision), Activation::Relu, "encoder/fc0");
+  add(std::make_unique<Linear<Scalar>>(Shape3{1, 1, c.hidden}, c.features, c.precision), Activation::Tanh, "encoder/fc1");
   code_layer_ = num_layers() - 1;
-  add(std::make_unique<Linear<Scalar>>(Shape3{1, 1, c.features}, c.hidden), Activation::Relu, "decoder/fc0");
-  add(std::make_unique<Linear<Scalar>>(Shape3{1, 1, c.hidden}, int(map.size())), Activation::Relu, "decoder/fc1");
+  add(std::make_unique<Linear<Scalar>>(Shape3{1, 1, c.features}, c.hidden, c.precision), Activation::Relu, "decoder/fc0");
+  add(std::make_unique<Linear<Scalar>>(Shape3{1, 1, c.hidden}, int(map.size()), c.precision), Activation::Relu, "decoder/fc1");
   s = map;
   const int n = int(c.conv_channels.size());
   for (int i = n - 1; i >= 0; --i) {
     const int cout = i > 0 ? c.conv_channels[i - 1] : c.channels;
-    add(std::make_unique<Deconv2d<Scalar>>(s, cout, c.kernel, c.stride, c.padding, c.conv),
+    add(std::make_unique<Deconv2d<Scalar>>(s, cout, c.kernel, c.stride, c.padding, c.conv, c.precision),
         i > 0 ? Activation::Relu : Activation::Sigmoid, "decoder/deconv" + std::to_string(n - 1 - i));
     s = layers_.back()->out_shape();
   }

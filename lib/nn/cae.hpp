@@ -30,6 +30,9 @@ struct CaeConfig {
   int features = 20;                           // F
   // How the convolutions compute (Winograd or the im2col reference): not architecture, not saved.
   ConvAlgorithm conv = ConvAlgorithm::Auto;
+  // How the products compute (gemm.hpp): Fp32, or Bf16 operands with FP32 sums (a float model
+  // only; the parameters, gradients and Adam stay FP32). Not architecture, not saved.
+  Precision precision = Precision::Fp32;
   // Throws std::invalid_argument naming the field, e.g. when the decoder cannot reproduce H x W.
   void validate() const;
   std::string conv_channels_str() const;                 // "32,64,128"

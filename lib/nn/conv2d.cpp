@@ -13,13 +13,14 @@ template <class Scalar>
 using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 template <class Scalar>
-Conv2d<Scalar>::Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo) : g_(g), cout_(out_channels) {
+Conv2d<Scalar>::Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo, Precision prec)
+    : g_(g), cout_(out_channels), prec_(prec) {
   g_.validate("Conv2d");
   if (out_channels <= 0) throw std::invalid_argument("Conv2d: out_channels must be positive");
   if (algo == ConvAlgorithm::Winograd && !winograd_fits(g))
     throw std::invalid_argument("Conv2d: Winograd needs kernel 4, stride 2, padding 1 and at least 8 channels");
   if (algo == ConvAlgorithm::Winograd || (algo == ConvAlgorithm::Auto && winograd_fits(g)))
-    wino_.emplace(g, out_channels);
+    wino_.emplace(g, out_channels, 0, prec);
 }
 
 template <class Scalar>
@@ -54,7 +55,7 @@ void Conv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y,
     Scalar* cols = scratch.data();                            // [K, nb*P]
     Scalar* yc = y + b0 * P * cout_;                          // [Cout, nb*P]
     im2col(g_, nb, x + b0 * g_.image_size(), cols);
-    gemm(Op::T, Op::N, cout_, n, K, Wt, K, cols, K, yc, cout_, false);  // y = W cols
+    gemm(prec_, Op::T, Op::N, cout_, n, K, Wt, K, cols, K, yc, cout_, false);  // y = W cols
     Eigen::Map<Mat<Scalar>>(yc, cout_, n).colwise() += bias;            // y += b
   }
 }
@@ -90,9 +91,9 @@ void Conv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
     Scalar *pc = scratch.data(), *dcols = pc + nc;           // [K, nb*P] each
     const Scalar* dyc = dy + b0 * P * cout_;                 // [Cout, nb*P]
     im2col(g_, nb, x + b0 * g_.image_size(), pc);            // the patches forward used
-    gemm(Op::N, Op::T, K, cout_, n, pc, K, dyc, cout_, dp, K, true);  // dL/dW' += cols dy'
+    gemm(prec_, Op::N, Op::T, K, cout_, n, pc, K, dyc, cout_, dp, K, true);  // dL/dW' += cols dy'
     if (!dx) continue;
-    gemm(Op::N, Op::N, K, n, cout_, Wt, K, dyc, cout_, dcols, K, false);  // dL/dcols = W' dy
+    gemm(prec_, Op::N, Op::N, K, n, cout_, Wt, K, dyc, cout_, dcols, K, false);  // dL/dcols = W' dy
     Scalar* dxc = dx + b0 * g_.image_size();
     std::fill(dxc, dxc + nb * g_.image_size(), Scalar(0));
     col2im(g_, nb, dcols, dxc);  // dL/dx = col2im(dL/dcols)

@@ -21,7 +21,9 @@ template <class Scalar>
 class Conv2d final : public Layer<Scalar> {
  public:
   // Throws std::invalid_argument on bad sizes, or for Winograd on a geometry it does not fit.
-  Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo = ConvAlgorithm::Auto);
+  // prec: how its products compute (gemm.hpp); Bf16 applies to a float layer only.
+  Conv2d(const PatchGeometry& g, int out_channels, ConvAlgorithm algo = ConvAlgorithm::Auto,
+         Precision prec = Precision::Fp32);
   std::string kind() const override { return "conv"; }
   ConvAlgorithm algorithm() const { return wino_ ? ConvAlgorithm::Winograd : ConvAlgorithm::Im2col; }
   Shape3 in_shape() const override { return {g_.height, g_.width, g_.channels}; }
@@ -36,6 +38,7 @@ class Conv2d final : public Layer<Scalar> {
  private:
   PatchGeometry g_;
   int cout_;
+  Precision prec_;
   std::optional<StridedWinograd<Scalar>> wino_;  // set when the layer runs Winograd
 };
 

@@ -13,8 +13,9 @@ template <class Scalar>
 using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 template <class Scalar>
-Deconv2d<Scalar>::Deconv2d(Shape3 in, int cout, int kernel, int stride, int padding, ConvAlgorithm algo)
-    : in_(in) {
+Deconv2d<Scalar>::Deconv2d(Shape3 in, int cout, int kernel, int stride, int padding, ConvAlgorithm algo,
+                           Precision prec)
+    : in_(in), prec_(prec) {
   if (in.h <= 0 || in.w <= 0 || in.c <= 0) throw std::invalid_argument("Deconv2d: input shape must be positive");
   if (cout <= 0) throw std::invalid_argument("Deconv2d: out_channels must be positive");
   if (kernel <= 0 || stride <= 0 || padding < 0 || padding >= kernel)
@@ -33,7 +34,7 @@ Deconv2d<Scalar>::Deconv2d(Shape3 in, int cout, int kernel, int stride, int padd
   if (algo == ConvAlgorithm::Winograd && !winograd_fits(g_))
     throw std::invalid_argument("Deconv2d: Winograd needs kernel 4, stride 2, padding 1 and at least 8 output channels");
   if (algo == ConvAlgorithm::Winograd || (algo == ConvAlgorithm::Auto && winograd_fits(g_)))
-    wino_.emplace(g_, in.c);
+    wino_.emplace(g_, in.c, 0, prec);
 }
 
 template <class Scalar>
@@ -66,7 +67,7 @@ void Deconv2d<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* 
     const int nb = std::min(chunk, B - b0);
     Scalar* cols = scratch.data();                            // [K, nb*P]
     Scalar* yc = y + b0 * img;                                // (nb, Ho, Wo, Cout)
-    gemm(Op::N, Op::N, K, nb * P, in_.c, Wm, K, x + b0 * P * in_.c, in_.c, cols, K, false);  // cols = W x
+    gemm(prec_, Op::N, Op::N, K, nb * P, in_.c, Wm, K, x + b0 * P * in_.c, in_.c, cols, K, false);  // cols = W x
     std::fill(yc, yc + nb * img, Scalar(0));
     col2im(g_, nb, cols, yc);                                 // y = col2im(cols)
     Eigen::Map<Mat<Scalar>>(yc, cout, long(nb) * g_.height * g_.width).colwise() += bias;  // y += b
@@ -103,8 +104,8 @@ void Deconv2d<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* 
     Scalar* dcols = scratch.data();                                     // [K, nb*P]
     const Scalar* xc = x + b0 * P * in_.c;                              // [Cin, nb*P]
     im2col(g_, nb, dy + b0 * img, dcols);                               // dL/dcols = im2col(dy)
-    gemm(Op::N, Op::T, K, in_.c, n, dcols, K, xc, in_.c, dp, K, true);  // dL/dW += dcols x'
-    if (dx) gemm(Op::T, Op::N, in_.c, n, K, Wm, K, dcols, K, dx + b0 * P * in_.c, in_.c, false);  // dL/dx = W' dcols
+    gemm(prec_, Op::N, Op::T, K, in_.c, n, dcols, K, xc, in_.c, dp, K, true);  // dL/dW += dcols x'
+    if (dx) gemm(prec_, Op::T, Op::N, in_.c, n, K, Wm, K, dcols, K, dx + b0 * P * in_.c, in_.c, false);  // dL/dx = W' dcols
   }
 }
 

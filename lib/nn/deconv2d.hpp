@@ -24,9 +24,9 @@ template <class Scalar>
 class Deconv2d final : public Layer<Scalar> {
  public:
   // in = (H, W, Cin); throws std::invalid_argument on bad sizes, or for Winograd on a geometry it
-  // does not fit
+  // does not fit. prec: how its products compute (gemm.hpp); Bf16 applies to a float layer only.
   Deconv2d(Shape3 in, int out_channels, int kernel, int stride, int padding,
-           ConvAlgorithm algo = ConvAlgorithm::Auto);
+           ConvAlgorithm algo = ConvAlgorithm::Auto, Precision prec = Precision::Fp32);
   std::string kind() const override { return "deconv"; }
   ConvAlgorithm algorithm() const { return wino_ ? ConvAlgorithm::Winograd : ConvAlgorithm::Im2col; }
   Shape3 in_shape() const override { return in_; }
@@ -41,6 +41,7 @@ class Deconv2d final : public Layer<Scalar> {
  private:
   Shape3 in_;
   PatchGeometry g_;  // geometry of the OUTPUT image; its patch grid is the input (H, W)
+  Precision prec_;
   std::optional<StridedWinograd<Scalar>> wino_;  // the convolution g_ -> in_, when running Winograd
 };
 

@@ -6,6 +6,7 @@
 #define EIGEN_DEFAULT_DENSE_INDEX_TYPE long long
 #include <Eigen/Core>
 #include <algorithm>
+#include <stdexcept>
 
 namespace cslens::nn {
 
@@ -57,6 +58,14 @@ void gemm_naive(Op opa, Op opb, long M, long N, long K, const Scalar* A, long ld
       C[i + j * ldc] = accumulate ? C[i + j * ldc] + s : s;
     }
 }
+
+Precision parse_precision(const std::string& s) {
+  if (s == "fp32") return Precision::Fp32;
+  if (s == "bf16") return Precision::Bf16;
+  throw std::invalid_argument("precision '" + s + "': expected fp32 or bf16");
+}
+
+std::string precision_name(Precision p) { return p == Precision::Bf16 ? "bf16" : "fp32"; }
 
 bool gemm_is_native() {
 #ifdef CSLENS_NN_NATIVE_GEMM

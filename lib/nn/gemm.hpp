@@ -11,10 +11,19 @@
 // its own and never merges with the SSE2 build of the same template elsewhere; this header includes
 // no Eigen, so no Eigen object crosses between the two configurations.
 #pragma once
+#include <cstdint>
+#include <string>
 
 namespace cslens::nn {
 
 enum class Op { N, T };
+
+// How the CAE's products are computed: Fp32 (the reference) or Bf16, the operands rounded to BF16
+// (round to nearest even) and the products summed in FP32 (gemm_bf16 below). Like the convolution
+// algorithm it is how the model computes, not part of the model, and is not saved with it.
+enum class Precision { Fp32, Bf16 };
+Precision parse_precision(const std::string& s);  // fp32 | bf16; throws std::invalid_argument naming s
+std::string precision_name(Precision p);          // "fp32", "bf16"
 
 template <class Scalar>
 void gemm(Op opa, Op opb, long M, long N, long K, const Scalar* A, long lda, const Scalar* B, long ldb, Scalar* C,
@@ -26,5 +35,25 @@ void gemm_naive(Op opa, Op opb, long M, long N, long K, const Scalar* A, long ld
                 Scalar* C, long ldc, bool accumulate);
 
 bool gemm_is_native();  // whether gemm.cpp was compiled with CSLENS_NN_NATIVE
+
+// The same product with BF16 operands and FP32 sums (gemm_bf16.cpp): VDPBF16PS where the build's
+// CPU has AVX-512 BF16, FP32 FMAs on the rounded operands elsewhere. gemm_bf16_naive is its
+// reference: the rounded operands multiplied and summed in double.
+void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+               long ldc, bool accumulate);
+void gemm_bf16_naive(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb,
+                     float* C, long ldc, bool accumulate);
+bool gemm_bf16_is_native();  // whether gemm_bf16 runs VDPBF16PS
+uint16_t to_bf16(float x);   // round to nearest even
+float from_bf16(uint16_t h);
+
+// gemm<Scalar> at precision p: Bf16 applies to float only (a double model always runs in double).
+template <class Scalar>
+inline void gemm(Precision p, Op opa, Op opb, long M, long N, long K, const Scalar* A, long lda, const Scalar* B,
+                 long ldb, Scalar* C, long ldc, bool accumulate) {
+  if constexpr (sizeof(Scalar) == sizeof(float))
+    if (p == Precision::Bf16) return gemm_bf16(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+  gemm<Scalar>(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+}
 
 }  // namespace cslens::nn

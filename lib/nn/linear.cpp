@@ -12,7 +12,7 @@ template <class Scalar>
 using Vec = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
 
 template <class Scalar>
-Linear<Scalar>::Linear(Shape3 in, int out) : in_(in), m_(out) {
+Linear<Scalar>::Linear(Shape3 in, int out, Precision prec) : in_(in), m_(out), prec_(prec) {
   if (in.size() <= 0 || out <= 0) throw std::invalid_argument("Linear: input and output sizes must be positive");
 }
 
@@ -27,7 +27,7 @@ void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y,
   const long n = in_.size();
   const Scalar* Wt = p;                                 // [n, m]
   Eigen::Map<const Vec<Scalar>> bias(p + n * m_, m_);   // [m]
-  gemm(Op::T, Op::N, m_, B, n, Wt, n, x, n, y, m_, false);  // y = W x
+  gemm(prec_, Op::T, Op::N, m_, B, n, Wt, n, x, n, y, m_, false);  // y = W x
   Eigen::Map<Mat<Scalar>> Y(y, m_, B);                  // [m, B]
   Y.colwise() += bias;                                  // y += b
 }
@@ -39,10 +39,10 @@ void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
   const Scalar* Wt = p;                           // [n, m]
   Eigen::Map<const Mat<Scalar>> dY(dy, m_, B);    // [m, B]
   Eigen::Map<Vec<Scalar>> dbias(dp + n * m_, m_); // [m]
-  gemm(Op::N, Op::T, n, m_, B, x, n, dy, m_, dp, n, true);  // dL/dW' += x dy'
+  gemm(prec_, Op::N, Op::T, n, m_, B, x, n, dy, m_, dp, n, true);  // dL/dW' += x dy'
   dbias += dY.rowwise().sum();                               // dL/db += sum_b dy
   if (!dx) return;
-  gemm(Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);  // dL/dx = W' dy
+  gemm(prec_, Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);  // dL/dx = W' dy
 }
 
 template class Linear<float>;

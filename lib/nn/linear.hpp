@@ -5,6 +5,7 @@
 // Parameters (flat, row-major): weight [m, n], then bias [m]; as a column-major Eigen view the
 // weight is Wt [n, m], so Y [m, B] = Wt' X + bias.
 #pragma once
+#include "nn/gemm.hpp"
 #include "nn/layer.hpp"
 
 namespace cslens::nn {
@@ -13,7 +14,8 @@ template <class Scalar>
 class Linear final : public Layer<Scalar> {
  public:
   // in: the map this layer flattens; out: m. Throws std::invalid_argument on non-positive sizes.
-  Linear(Shape3 in, int out);
+  // prec: how its products compute (gemm.hpp); Bf16 applies to a float layer only.
+  Linear(Shape3 in, int out, Precision prec = Precision::Fp32);
   std::string kind() const override { return "linear"; }
   Shape3 in_shape() const override { return in_; }
   Shape3 out_shape() const override { return {1, 1, m_}; }
@@ -27,6 +29,7 @@ class Linear final : public Layer<Scalar> {
  private:
   Shape3 in_;
   int m_;
+  Precision prec_;
 };
 
 }  // namespace cslens::nn

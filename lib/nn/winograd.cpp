@@ -153,8 +153,8 @@ std::vector<S> transpose(const std::vector<S>& M, int rows, int cols) {
 }  // namespace
 
 template <class Scalar>
-StridedWinograd<Scalar>::StridedWinograd(const PatchGeometry& g, int out_channels, int m)
-    : g_(g), co_(out_channels), c4_(4L * g.channels) {
+StridedWinograd<Scalar>::StridedWinograd(const PatchGeometry& g, int out_channels, int m, Precision prec)
+    : g_(g), prec_(prec), co_(out_channels), c4_(4L * g.channels) {
   g_.validate("StridedWinograd");
   if (g.kernel != 4 || g.stride != 2 || g.padding != 1)
     throw std::invalid_argument("StridedWinograd: needs kernel 4, stride 2, padding 1");
@@ -333,21 +333,21 @@ template <class Scalar>
 void StridedWinograd<Scalar>::multiply(const Scalar* U, const Scalar* V, int B, Scalar* M) const {
   const long T = tiles(B), Co = co_, C4 = c4_;
   for (long xi = 0; xi < long(a_) * a_; ++xi)  // M_xi [Co, T] = U_xi' [Co, C4] V_xi [C4, T]
-    gemm(Op::T, Op::N, Co, T, C4, U + xi * Co * C4, C4, V + xi * T * C4, C4, M + xi * T * Co, Co, false);
+    gemm(prec_, Op::T, Op::N, Co, T, C4, U + xi * Co * C4, C4, V + xi * T * C4, C4, M + xi * T * Co, Co, false);
 }
 
 template <class Scalar>
 void StridedWinograd<Scalar>::multiply_input_grad(const Scalar* U, const Scalar* dM, int B, Scalar* dV) const {
   const long T = tiles(B), Co = co_, C4 = c4_;
   for (long xi = 0; xi < long(a_) * a_; ++xi)  // dV_xi [C4, T] = U_xi [C4, Co] dM_xi [Co, T]
-    gemm(Op::N, Op::N, C4, T, Co, U + xi * Co * C4, C4, dM + xi * T * Co, Co, dV + xi * T * C4, C4, false);
+    gemm(prec_, Op::N, Op::N, C4, T, Co, U + xi * Co * C4, C4, dM + xi * T * Co, Co, dV + xi * T * C4, C4, false);
 }
 
 template <class Scalar>
 void StridedWinograd<Scalar>::multiply_filter_grad(const Scalar* V, const Scalar* dM, int B, Scalar* dU) const {
   const long T = tiles(B), Co = co_, C4 = c4_;
   for (long xi = 0; xi < long(a_) * a_; ++xi)  // dU_xi [C4, Co] = V_xi [C4, T] dM_xi' [T, Co]
-    gemm(Op::N, Op::T, C4, Co, T, V + xi * T * C4, C4, dM + xi * T * Co, Co, dU + xi * Co * C4, C4, false);
+    gemm(prec_, Op::N, Op::T, C4, Co, T, V + xi * T * C4, C4, dM + xi * T * Co, Co, dU + xi * Co * C4, C4, false);
 }
 
 template class StridedWinograd<float>;

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "nn/gemm.hpp"
 #include "nn/patches.hpp"
 
 namespace cslens::nn {
@@ -52,7 +53,8 @@ class StridedWinograd {
  public:
   // g: the convolution's input geometry (kernel 4, stride 2, padding 1); m = 2, 3, 4 or 0 for the
   // m of fewest multiplications on this output size. Throws std::invalid_argument otherwise.
-  StridedWinograd(const PatchGeometry& g, int out_channels, int m = 0);
+  // prec: how the channel products compute (gemm.hpp).
+  StridedWinograd(const PatchGeometry& g, int out_channels, int m = 0, Precision prec = Precision::Fp32);
   int tile() const { return m_; }
   long filter_size() const { return long(a_) * a_ * co_ * c4_; }           // U, dU
   long input_size(int B) const { return long(a_) * a_ * tiles(B) * c4_; }  // V, dV
@@ -73,6 +75,7 @@ class StridedWinograd {
 
  private:
   PatchGeometry g_;
+  Precision prec_;
   int co_, m_, a_, ho_, wo_, ty_, tx_;
   long c4_;
   // Row-major transform matrices: AT [m, a], A [a, m], BT [a, a], Bm [a, a], G [a, 2], GT [2, a]

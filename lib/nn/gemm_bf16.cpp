@@ -1,0 +1,299 @@
+// See gemm.hpp: gemm_bf16, the product with BF16 inputs and FP32 accumulation. Compiled alone with
+// -march=native when CSLENS_NN_NATIVE is on (no Eigen here).
+//
+// The operands are rounded to BF16 (round to nearest even) while they are packed, two consecutive k
+// to one 32-bit word (a "pair word"), and multiplied in FP32 by VDPBF16PS: per FP32 lane,
+//   c += a(i, 2p) b(2p, j) + a(i, 2p+1) b(2p+1, j).
+// Blocking (BLIS order): K in blocks of KC, M in blocks of MC, N in blocks of NC.
+//   Ap  [MC/32][KC/2][32]  pair words, 32 rows per k pair (two 16-lane vectors), rows past M zero
+//   Bp  [NC][KC/2]         pair words, one column after the other (the kernel broadcasts them)
+// Micro-kernel: a 32 x 12 tile of C in 24 vector accumulators.
+// Without AVX-512 BF16 the same packs are multiplied by FP32 FMAs on the two halves of each word
+// (AVX-512F), and without AVX-512 the rounded operands go through gemm<float>: the same products to
+// the order of the FP32 sums.
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "nn/gemm.hpp"
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
+namespace cslens::nn {
+
+// Round to nearest even; a NaN stays a (quiet) NaN.
+uint16_t to_bf16(float x) {
+  uint32_t u;
+  std::memcpy(&u, &x, 4);
+  if ((u & 0x7fffffffu) > 0x7f800000u) return uint16_t((u >> 16) | 0x40u);
+  return uint16_t((u + 0x7fffu + ((u >> 16) & 1u)) >> 16);
+}
+
+float from_bf16(uint16_t h) {
+  const uint32_t u = uint32_t(h) << 16;
+  float x;
+  std::memcpy(&x, &u, 4);
+  return x;
+}
+
+void gemm_bf16_naive(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb,
+                     float* C, long ldc, bool accumulate) {
+  for (long j = 0; j < N; ++j)
+    for (long i = 0; i < M; ++i) {
+      double s = 0;
+      for (long k = 0; k < K; ++k) {
+        const float a = opa == Op::N ? A[i + k * lda] : A[k + i * lda];
+        const float b = opb == Op::N ? B[k + j * ldb] : B[j + k * ldb];
+        s += double(from_bf16(to_bf16(a))) * double(from_bf16(to_bf16(b)));
+      }
+      C[i + j * ldc] = accumulate ? C[i + j * ldc] + float(s) : float(s);
+    }
+}
+
+#if defined(__AVX512F__)
+
+namespace {
+
+constexpr long MR = 32, NR = 12, KC = 256, MC = 256, NC = 1152;  // KC even; MC a multiple of MR
+
+// 16 floats to 16 BF16 (round to nearest even), in the low half of the result's 32-bit lanes' order.
+inline __m256i cvt16(__m512 x) {
+#if defined(__AVX512BF16__)
+  return (__m256i)_mm512_cvtneps_pbh(x);
+#else
+  // the bit formula of to_bf16, on 16 lanes (no NaN special case: the CAE's values are finite)
+  const __m512i u = _mm512_castps_si512(x);
+  const __m512i lsb = _mm512_and_si512(_mm512_srli_epi32(u, 16), _mm512_set1_epi32(1));
+  const __m512i r = _mm512_srli_epi32(_mm512_add_epi32(u, _mm512_add_epi32(lsb, _mm512_set1_epi32(0x7fff))), 16);
+  return _mm512_cvtepi32_epi16(r);
+#endif
+}
+
+// Pair words of two 16-float vectors: word l = (lo[l], hi[l]).
+inline __m512i pair16(__m512 lo, __m512 hi) {
+  const __m512i a = _mm512_cvtepu16_epi32(cvt16(lo)), b = _mm512_cvtepu16_epi32(cvt16(hi));
+  return _mm512_or_si512(a, _mm512_slli_epi32(b, 16));
+}
+
+// Pair words of 32 consecutive floats (16 words), n < 32 of them valid, the rest zero.
+inline __m512i pairs_of_run(const float* x, long n) {
+  const __mmask16 m0 = n >= 16 ? __mmask16(0xffff) : __mmask16((1u << n) - 1);
+  const long n1 = std::max(0L, n - 16);
+  const __mmask16 m1 = n1 >= 16 ? __mmask16(0xffff) : __mmask16((1u << n1) - 1);
+  const __m512 a = _mm512_maskz_loadu_ps(m0, x), b = _mm512_maskz_loadu_ps(m1, x + 16);
+  // floats 0..31 -> words (x0, x1), (x2, x3), ...: pick even and odd elements
+  const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
+  const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
+  return pair16(_mm512_permutex2var_ps(a, even, b), _mm512_permutex2var_ps(a, odd, b));
+}
+
+// r[i][j] -> r[j][i] for a 16 x 16 block of 32-bit words: pairs of rows, then quads within each
+// 128-bit lane, then the 4 x 4 lanes.
+inline void transpose16(__m512i* r) {
+  __m512i a[16], b[16];
+  for (int i = 0; i < 16; i += 2) {
+    a[i] = _mm512_unpacklo_epi32(r[i], r[i + 1]);
+    a[i + 1] = _mm512_unpackhi_epi32(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 16; i += 4) {  // b[i + q], lane L: column 4L + q of rows i..i+3
+    b[i] = _mm512_unpacklo_epi64(a[i], a[i + 2]);
+    b[i + 1] = _mm512_unpackhi_epi64(a[i], a[i + 2]);
+    b[i + 2] = _mm512_unpacklo_epi64(a[i + 1], a[i + 3]);
+    b[i + 3] = _mm512_unpackhi_epi64(a[i + 1], a[i + 3]);
+  }
+  for (int q = 0; q < 4; ++q) {  // column 4L + q: lane L of b[q], b[4 + q], b[8 + q], b[12 + q]
+    const __m512i y0 = _mm512_shuffle_i32x4(b[q], b[4 + q], _MM_SHUFFLE(2, 0, 2, 0));
+    const __m512i y1 = _mm512_shuffle_i32x4(b[q], b[4 + q], _MM_SHUFFLE(3, 1, 3, 1));
+    const __m512i y2 = _mm512_shuffle_i32x4(b[8 + q], b[12 + q], _MM_SHUFFLE(2, 0, 2, 0));
+    const __m512i y3 = _mm512_shuffle_i32x4(b[8 + q], b[12 + q], _MM_SHUFFLE(3, 1, 3, 1));
+    r[q] = _mm512_shuffle_i32x4(y0, y2, _MM_SHUFFLE(2, 0, 2, 0));
+    r[4 + q] = _mm512_shuffle_i32x4(y1, y3, _MM_SHUFFLE(2, 0, 2, 0));
+    r[8 + q] = _mm512_shuffle_i32x4(y0, y2, _MM_SHUFFLE(3, 1, 3, 1));
+    r[12 + q] = _mm512_shuffle_i32x4(y1, y3, _MM_SHUFFLE(3, 1, 3, 1));
+  }
+}
+
+inline float at(Op op, const float* X, long ld, long r, long c) { return op == Op::N ? X[r + c * ld] : X[c + r * ld]; }
+
+inline uint32_t pair_scalar(float lo, float hi) { return uint32_t(to_bf16(lo)) | (uint32_t(to_bf16(hi)) << 16); }
+
+// Ap for rows [i0, i0+mc), k [k0, k0+kc) of op(A).
+void pack_a(Op opa, const float* A, long lda, long i0, long mc, long k0, long kc, uint32_t* Ap) {
+  const long kp = (kc + 1) / 2;
+  for (long g = 0; g < mc; g += MR) {
+    uint32_t* dst = Ap + (g / MR) * kp * MR;
+    const long rows = std::min(MR, mc - g);
+    if (opa == Op::N && rows == MR) {  // column k holds the rows contiguously
+      for (long p = 0; p < kp; ++p) {
+        const long k = k0 + 2 * p;
+        const float* c0 = A + (i0 + g) + k * lda;
+        for (int h = 0; h < 2; ++h) {
+          const __m512 lo = _mm512_loadu_ps(c0 + 16 * h);
+          const __m512 hi = 2 * p + 1 < kc ? _mm512_loadu_ps(c0 + lda + 16 * h) : _mm512_setzero_ps();
+          _mm512_storeu_si512(dst + p * MR + 16 * h, pair16(lo, hi));
+        }
+      }
+    } else if (opa == Op::T && rows == MR) {  // row i holds k contiguously: words of 16 rows, transposed
+      for (long p0 = 0; p0 < kp; p0 += 16) {
+        const long np = std::min(16L, kp - p0);
+        for (int h = 0; h < 2; ++h) {
+          __m512i w[16];
+          for (int r = 0; r < 16; ++r)
+            w[r] = pairs_of_run(A + (k0 + 2 * p0) + (i0 + g + 16 * h + r) * lda, std::min(32L, kc - 2 * p0));
+          transpose16(w);
+          for (long p = 0; p < np; ++p) _mm512_storeu_si512(dst + (p0 + p) * MR + 16 * h, w[p]);
+        }
+      }
+    } else {  // the last, partial group of rows
+      for (long p = 0; p < kp; ++p)
+        for (long r = 0; r < MR; ++r) {
+          const long k = k0 + 2 * p, i = i0 + g + r;
+          dst[p * MR + r] = r < rows ? pair_scalar(at(opa, A, lda, i, k), 2 * p + 1 < kc ? at(opa, A, lda, i, k + 1) : 0.f)
+                                     : 0u;
+        }
+    }
+  }
+}
+
+// Bp for columns [j0, j0+nc), k [k0, k0+kc) of op(B).
+void pack_b(Op opb, const float* B, long ldb, long j0, long nc, long k0, long kc, uint32_t* Bp) {
+  const long kp = (kc + 1) / 2;
+  if (opb == Op::N) {  // column j holds k contiguously
+    for (long j = 0; j < nc; ++j)
+      for (long p = 0; p < kp; p += 16)
+        _mm512_storeu_si512(Bp + j * kp + p, pairs_of_run(B + (k0 + 2 * p) + (j0 + j) * ldb, std::min(32L, kc - 2 * p)));
+    return;
+  }
+  // row k holds the columns contiguously: rows k and k+1 give one word per column; 16 such words of
+  // 16 pairs, transposed, are 16 words of each of 16 columns
+  for (long p0 = 0; p0 < kp; p0 += 16) {
+    const long np = std::min(16L, kp - p0);
+    const __mmask16 mp = np >= 16 ? __mmask16(0xffff) : __mmask16((1u << np) - 1);
+    for (long j = 0; j < nc; j += 16) {
+      const long n = std::min(16L, nc - j);
+      const __mmask16 m = n >= 16 ? __mmask16(0xffff) : __mmask16((1u << n) - 1);
+      __m512i w[16];
+      for (long q = 0; q < 16; ++q) {
+        const long k = 2 * (p0 + q);
+        if (q >= np) {
+          w[q] = _mm512_setzero_si512();
+          continue;
+        }
+        const float* r0 = B + (k0 + k) * ldb + j0 + j;
+        const __m512 lo = _mm512_maskz_loadu_ps(m, r0), hi = k + 1 < kc ? _mm512_maskz_loadu_ps(m, r0 + ldb) : _mm512_setzero_ps();
+        w[q] = pair16(lo, hi);
+      }
+      transpose16(w);
+      for (long c = 0; c < n; ++c) _mm512_mask_storeu_epi32(Bp + (j + c) * kp + p0, mp, w[c]);
+    }
+  }
+}
+
+// acc[2 * j + h] += rows 16h..16h+15 of the A group times column j, over kp pair words.
+inline void tile(const uint32_t* Ap, const uint32_t* const* bj, long kp, __m512* acc) {
+  for (long p = 0; p < kp; ++p) {
+    const __m512i a0 = _mm512_loadu_si512(Ap + p * MR), a1 = _mm512_loadu_si512(Ap + p * MR + 16);
+#if defined(__AVX512BF16__)
+#pragma GCC unroll 12
+    for (int j = 0; j < NR; ++j) {
+      const __m512i b = _mm512_set1_epi32(int(bj[j][p]));
+      acc[2 * j] = _mm512_dpbf16_ps(acc[2 * j], (__m512bh)a0, (__m512bh)b);
+      acc[2 * j + 1] = _mm512_dpbf16_ps(acc[2 * j + 1], (__m512bh)a1, (__m512bh)b);
+    }
+#else
+    const __m512i hi = _mm512_set1_epi32(int(0xffff0000u));
+    const __m512 a0l = _mm512_castsi512_ps(_mm512_slli_epi32(a0, 16)), a0h = _mm512_castsi512_ps(_mm512_and_si512(a0, hi));
+    const __m512 a1l = _mm512_castsi512_ps(_mm512_slli_epi32(a1, 16)), a1h = _mm512_castsi512_ps(_mm512_and_si512(a1, hi));
+#pragma GCC unroll 12
+    for (int j = 0; j < NR; ++j) {
+      const uint32_t w = bj[j][p];
+      const __m512 bl = _mm512_set1_ps(from_bf16(uint16_t(w))), bh = _mm512_set1_ps(from_bf16(uint16_t(w >> 16)));
+      acc[2 * j] = _mm512_fmadd_ps(a0h, bh, _mm512_fmadd_ps(a0l, bl, acc[2 * j]));
+      acc[2 * j + 1] = _mm512_fmadd_ps(a1h, bh, _mm512_fmadd_ps(a1l, bl, acc[2 * j + 1]));
+    }
+#endif
+  }
+}
+
+}  // namespace
+
+void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+               long ldc, bool accumulate) {
+  if (M <= 0 || N <= 0) return;
+  if (K <= 0) {
+    if (!accumulate)
+      for (long j = 0; j < N; ++j) std::fill(C + j * ldc, C + j * ldc + M, 0.f);
+    return;
+  }
+  thread_local std::vector<uint32_t> ap, bp;  // the packs, kept between calls
+  const long mcap = std::min(MC, (M + MR - 1) / MR * MR), ncap = std::min(NC, N);
+  ap.resize(size_t(mcap * (KC / 2)));
+  bp.resize(size_t((ncap + 16) * (KC / 2) + 16));
+  for (long j0 = 0; j0 < N; j0 += NC) {
+    const long nc = std::min(NC, N - j0);
+    for (long k0 = 0; k0 < K; k0 += KC) {
+      const long kc = std::min(KC, K - k0), kp = (kc + 1) / 2;
+      const bool store = k0 == 0 && !accumulate;
+      pack_b(opb, B, ldb, j0, nc, k0, kc, bp.data());
+      for (long i0 = 0; i0 < M; i0 += MC) {
+        const long mc = std::min(MC, M - i0);
+        pack_a(opa, A, lda, i0, mc, k0, kc, ap.data());
+        for (long jr = 0; jr < nc; jr += NR) {
+          const long nr = std::min(NR, nc - jr);
+          const uint32_t* bj[NR];
+          for (long j = 0; j < NR; ++j) bj[j] = bp.data() + (jr + std::min(j, nr - 1)) * kp;  // past nr: repeat
+          for (long ir = 0; ir < mc; ir += MR) {
+            __m512 acc[2 * NR];
+#pragma GCC unroll 24
+            for (int v = 0; v < 2 * NR; ++v) acc[v] = _mm512_setzero_ps();
+            tile(ap.data() + (ir / MR) * kp * MR, bj, kp, acc);
+            const long rows = std::min(MR, mc - ir);
+            const __mmask16 m0 = rows >= 16 ? __mmask16(0xffff) : __mmask16((1u << rows) - 1);
+            const long r1 = std::max(0L, rows - 16);
+            const __mmask16 m1 = r1 >= 16 ? __mmask16(0xffff) : __mmask16((1u << r1) - 1);
+#pragma GCC unroll 12
+            for (int j = 0; j < NR; ++j) {  // a constant bound keeps acc in registers
+              if (j >= nr) break;
+              float* c = C + (i0 + ir) + (j0 + jr + j) * ldc;
+              if (store) {
+                _mm512_mask_storeu_ps(c, m0, acc[2 * j]);
+                _mm512_mask_storeu_ps(c + 16, m1, acc[2 * j + 1]);
+              } else {
+                _mm512_mask_storeu_ps(c, m0, _mm512_add_ps(_mm512_maskz_loadu_ps(m0, c), acc[2 * j]));
+                _mm512_mask_storeu_ps(c + 16, m1, _mm512_add_ps(_mm512_maskz_loadu_ps(m1, c + 16), acc[2 * j + 1]));
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+#else  // no AVX-512: the rounded operands through the FP32 GEMM
+
+void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+               long ldc, bool accumulate) {
+  const long ra = opa == Op::N ? M : K, ca = opa == Op::N ? K : M, rb = opb == Op::N ? K : N, cb = opb == Op::N ? N : K;
+  std::vector<float> a(size_t(ra * ca)), b(size_t(rb * cb));
+  for (long c = 0; c < ca; ++c)
+    for (long r = 0; r < ra; ++r) a[size_t(r + c * ra)] = from_bf16(to_bf16(A[r + c * lda]));
+  for (long c = 0; c < cb; ++c)
+    for (long r = 0; r < rb; ++r) b[size_t(r + c * rb)] = from_bf16(to_bf16(B[r + c * ldb]));
+  gemm<float>(opa, opb, M, N, K, a.data(), ra, b.data(), rb, C, ldc, accumulate);
+}
+
+#endif
+
+bool gemm_bf16_is_native() {
+#if defined(__AVX512BF16__)
+  return true;
+#else
+  return false;
+#endif
+}
+
+}  // namespace cslens::nn
