@@ -27,6 +27,7 @@ struct ReproduceOptions {
   std::string preset = "default";  // or "quick": fewer epochs and iterations, for trying things out
   int cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0;  // 0: the command's default (or the preset's)
   std::string cae_epoch_fraction;  // "" = train-cae's default
+  std::string cae_precision;       // "" = train-cae's default (fp32)
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
@@ -68,6 +69,7 @@ void run(const ReproduceOptions& given) {
         add({"--epochs", std::to_string(o.cae_epochs), "--lr-step-epoch",
              std::to_string(std::max(1L, std::lround(2.0 * o.cae_epochs / 3)))});
       if (!o.cae_epoch_fraction.empty()) add({"--epoch-fraction", o.cae_epoch_fraction});
+      if (!o.cae_precision.empty()) add({"--precision", o.cae_precision});
     } else if (s.name == "train-mtrnn") {
       add({"--seed", seed, "--threads", threads, "--resume"});
       if (o.mtrnn_iterations > 0) add({"--iterations", std::to_string(o.mtrnn_iterations)});
@@ -135,6 +137,9 @@ void add_reproduce(CLI::App& app) {
       ->capture_default_str()->check(CLI::IsMember({"default", "quick"}));
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's); the rate steps down after two thirds");
   c->add_option("--cae-epoch-fraction", o->cae_epoch_fraction, "share of the frames each CAE epoch visits (default: train-cae's)");
+  c->add_option("--cae-precision", o->cae_precision,
+                "CAE products: fp32, or bf16 (BF16 operands, FP32 sums; default: train-cae's, fp32)")
+      ->check(CLI::IsMember({"fp32", "bf16"}));
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");

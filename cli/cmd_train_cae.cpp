@@ -21,7 +21,7 @@ namespace cslens::cli {
 namespace {
 
 struct TrainCaeOptions {
-  std::string data, out, conv_channels = "32,64,128", init = "he", conv;
+  std::string data, out, conv_channels = "32,64,128", init = "he", conv, precision = "fp32";
   std::vector<std::string> extra;  // more frames, e.g. play.h5
   int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
@@ -53,6 +53,7 @@ nn::CaeCheckpoint resumed_checkpoint(const CLI::App& app, const TrainCaeOptions&
   check_same(app, "--object-weight", std::to_string(o.object_weight), std::to_string(ck.object_weight), o.out);
   check_same(app, "--epoch-fraction", std::to_string(o.epoch_fraction), std::to_string(ck.epoch_fraction), o.out);
   check_same(app, "--parts", std::to_string(o.parts), std::to_string(ck.parts), o.out);
+  check_same(app, "--precision", o.precision, nn::precision_name(c.precision), o.out);
   check_same(app, "--conv-channels", o.conv_channels, c.conv_channels_str(), o.out);
   for (auto [opt, v, s] : {std::tuple{"--height", o.height, c.height}, {"--width", o.width, c.width},
                            {"--kernel", o.kernel, c.kernel}, {"--stride", o.stride, c.stride},
@@ -77,6 +78,7 @@ nn::CaeCheckpoint fresh_checkpoint(const TrainCaeOptions& o) {
   c.padding = o.padding;
   c.hidden = o.hidden;
   c.features = o.features;
+  c.precision = nn::parse_precision(o.precision);
   nn::Cae<float> model(c);  // validates the architecture
   if (o.init != "he" && o.init != "torch") throw std::invalid_argument("--init must be 'he' or 'torch', got '" + o.init + "'");
   ck.params = model.init_params(o.seed, o.init == "he" ? nn::Cae<float>::Init::He : nn::Cae<float>::Init::Torch);
@@ -109,12 +111,13 @@ void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, boo
   char step[80] = "";
   if (ck.lr_step_epoch > 0)
     std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
-  std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s\n",
+  std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s%s\n",
                resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels,
                M > ck.buffer_frames ? (", read in windows of " + std::to_string(ck.buffer_frames) + " frames").c_str() : "",
                ck.batch, ck.parts, ck.lr, step, (unsigned long long)ck.seed, o.threads,
                ranks::size() > 1 ? (" on each of " + std::to_string(ranks::size()) + " MPI ranks").c_str() : "",
-               resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "");
+               resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "",
+               c.precision == nn::Precision::Bf16 ? ", bf16 products" : "");
 }
 
 // A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch.
@@ -238,6 +241,10 @@ void add_train_cae(CLI::App& app) {
   c->add_option("--init", o->init, "initial weights: he (sqrt(6/fan_in), zero biases) or torch (1/sqrt(fan_in))")
       ->capture_default_str();
   add_conv_option(c, &o->conv);
+  c->add_option("--precision", o->precision,
+                "CAE products: fp32, or bf16 (BF16 operands, FP32 sums, FP32 weights and Adam; fastest on a CPU "
+                "with AVX-512 BF16). Recorded in the checkpoint; a resumed run keeps it")
+      ->capture_default_str()->check(CLI::IsMember({"fp32", "bf16"}));
   c->add_flag("--resume", o->resume, "continue the checkpoint at --out if it exists");
   c->add_flag("--quiet", o->quiet, "no progress output");
   c->add_flag("--json", o->json, "print a JSON summary on stdout");

@@ -165,6 +165,38 @@ TEST(Training, TinyAutoEncoderLearnsFewFrames) {
   EXPECT_LT(last, 2e-3);
 }
 
+// BF16 products (FP32 sums, weights and Adam) train the synthetic CAE of the test above, from the
+// same start, to the FP32 run's loss within the stated margin: 25 % of it plus 2e-4 (a few tenths
+// of a dB of PSNR at this loss). Both layers of this model and its im2col first layer run BF16.
+TEST(Training, Bf16TrainsTheSyntheticAutoEncoderToTheFp32Loss) {
+  CaeConfig c = tiny_config();
+  c.conv_channels = {8, 16};
+  c.hidden = 32;
+  auto d = nntest::synthetic_dataset(2, 8, c.height, c.width);
+  CaeCheckpoint f = fresh(c, 7, 4, 3e-3);
+  f.holdout = 0;
+  CaeConfig cb = c;
+  cb.precision = Precision::Bf16;
+  CaeCheckpoint b = fresh(cb, 7, 4, 3e-3), b2 = fresh(cb, 7, 4, 3e-3);
+  b.holdout = b2.holdout = 0;
+  ASSERT_EQ(f.params, b.params);  // the same start
+  ASSERT_EQ(train_cae(f, d.images.data(), 16, 300, 1).status, TrainStatus::Completed);
+  ASSERT_EQ(train_cae(b, d.images.data(), 16, 300, 1).status, TrainStatus::Completed);
+  const double lf = f.history.back().train_loss, lb = b.history.back().train_loss;
+  RecordProperty("fp32_loss", std::to_string(lf));
+  RecordProperty("bf16_loss", std::to_string(lb));
+  EXPECT_LT(lb, 1.25 * lf + 2e-4) << "fp32 " << lf << " bf16 " << lb;
+  EXPECT_LT(lb, 2e-3);
+  EXPECT_NE(f.params, b.params) << "the precision does not reach the products";
+  // a fixed seed still gives the same bits, and the checkpoint keeps the precision
+  ASSERT_EQ(train_cae(b2, d.images.data(), 16, 300, 1).status, TrainStatus::Completed);
+  EXPECT_EQ(b.params, b2.params);
+  save_checkpoint(tmp("bf16.h5"), b);
+  EXPECT_EQ(load_checkpoint(tmp("bf16.h5")).config.precision, Precision::Bf16);
+  save_checkpoint(tmp("fp32.h5"), f);
+  EXPECT_EQ(load_checkpoint(tmp("fp32.h5")).config.precision, Precision::Fp32);
+}
+
 TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
   const CaeConfig c = tiny_config();
   auto d = nntest::synthetic_dataset(2, 10, c.height, c.width);

@@ -74,6 +74,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck, const std::string&
   h5::set_attr(t, "augment_hue", ck.augment_hue);
   h5::set_attr(t, "object_weight", ck.object_weight);
   h5::set_attr(t, "epoch_fraction", ck.epoch_fraction);
+  h5::set_attr(t, "precision", precision_name(ck.config.precision));  // how it was trained (gemm.hpp)
   h5::set_attr(t, "parts", int64_t(ck.parts));
   h5::set_attr(t, "buffer_frames", int64_t(ck.buffer_frames));
   h5::set_attr(t, "frames", int64_t(ck.frames));
@@ -161,6 +162,14 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
       throw std::runtime_error(path + ": /training attribute epoch_fraction " + std::to_string(ck.epoch_fraction) +
                                " is outside (0, 1]");
+    if (h5::has_attr(t, "precision")) {  // files written before it existed trained at fp32
+      const std::string prec = h5::attr_string(t, "precision");
+      try {
+        ck.config.precision = parse_precision(prec);
+      } catch (const std::invalid_argument&) {
+        throw std::runtime_error(path + ": /training attribute precision '" + prec + "' is not fp32 or bf16");
+      }
+    }
     ck.parts = h5::has_attr(t, "parts") ? int(h5::attr_int(t, "parts")) : 2;
     if (ck.parts < 1 || ck.parts > 4096)
       throw std::runtime_error(path + ": /training attribute parts " + std::to_string(ck.parts) + " is outside [1, 4096]");

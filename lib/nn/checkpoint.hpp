@@ -7,7 +7,7 @@
 //       conv   weight [Cout, k, k, Cin]    linear weight [out, in]    deconv weight [Cin, k, k, Cout]
 //       each group has attributes kind, activation, in_shape, out_shape (and kernel/stride/padding)
 //   /history/train_loss, /history/holdout_loss, /history/seconds   float64 [epochs]
-//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, holdout, augment_hue, object_weight, epoch_fraction, parts, buffer_frames, frames, dataset, epochs_done, adam_step;
+//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, holdout, augment_hue, object_weight, epoch_fraction, precision, parts, buffer_frames, frames, dataset, epochs_done, adam_step;
 //              datasets adam_m, adam_v float32 [parameters]
 #pragma once
 #include <cstdint>
