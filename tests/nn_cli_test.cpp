@@ -71,6 +71,40 @@ TEST_F(CaeCli, ResumeContinuesAndRefusesAnotherSeed) {
   EXPECT_NE(r.out.find("--seed 99 differs"), std::string::npos) << r.out;
 }
 
+// --precision bf16: recorded in the checkpoint, kept on resume, another precision on resume refused
+// by name, an unknown one refused before anything is written; the model still encodes.
+TEST_F(CaeCli, Bf16PrecisionIsRecordedKeptOnResumeAndChecked) {
+  const std::string out = path("bf16.h5");
+  CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + out +
+                   " --epochs 1 --threads 2 --precision bf16 --quiet --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  {
+    H5::H5File f(out, H5F_ACC_RDONLY);
+    EXPECT_EQ(h5::attr_string(h5::open_group(f, "training"), "precision"), "bf16");
+  }
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + out + " --epochs 2 --resume --quiet --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  {
+    H5::H5File f(out, H5F_ACC_RDONLY);
+    EXPECT_EQ(h5::attr_string(h5::open_group(f, "training"), "precision"), "bf16") << "resume lost the precision";
+  }
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + out +
+         " --epochs 3 --resume --precision fp32 --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("--precision fp32 differs from the checkpoint's bf16"), std::string::npos) << r.out;
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("fp16.h5") +
+         " --epochs 1 --precision fp16 --quiet");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--precision"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("fp16.h5")));
+  {
+    H5::H5File f(path("cae.h5"), H5F_ACC_RDONLY);  // the default run
+    EXPECT_EQ(h5::attr_string(h5::open_group(f, "training"), "precision"), "fp32");
+  }
+  r = sh(cli() + " encode --cae " + out + " --dataset " + path("world.h5") + " --out " + path("bf16-features.h5"));
+  EXPECT_EQ(r.code, 0) << r.out;
+}
+
 TEST_F(CaeCli, FramesBeyondTheBufferAreReadInWindowsAndTheWindowsSurviveTheCheckpoint) {
   // 24 frames in two sequences, a buffer of 12: one sequence in memory at a time.
   const std::string train = cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("win.h5") +

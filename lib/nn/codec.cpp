@@ -21,7 +21,16 @@ CaeCodec CaeCodec::load(const std::string& path, ConvAlgorithm conv) {
   return CaeCodec(std::move(ck));
 }
 
-CaeCodec::CaeCodec(CaeCheckpoint ck) : ck_(std::move(ck)), model_(ck_.config) {
+namespace {
+// Inference runs the FP32 reference products on the stored FP32 weights, whatever precision trained
+// them (train-cae --precision): features and decoded frames do not depend on how the CAE was trained.
+CaeCheckpoint in_fp32(CaeCheckpoint ck) {
+  ck.config.precision = Precision::Fp32;
+  return ck;
+}
+}  // namespace
+
+CaeCodec::CaeCodec(CaeCheckpoint ck) : ck_(in_fp32(std::move(ck))), model_(ck_.config) {
   if (long(ck_.params.size()) != model_.num_params())
     throw std::invalid_argument("CaeCodec: checkpoint has " + std::to_string(ck_.params.size()) +
                                 " parameters, its architecture needs " + std::to_string(model_.num_params()));

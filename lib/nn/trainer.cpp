@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -21,10 +22,11 @@ void shuffle(std::vector<long>& v, uint64_t seed) {  // Fisher-Yates, platform i
   for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
 }
 
-// fn(begin, end) on `threads` contiguous ranges of s, side by side.
-void parallel(ranks::Span s, int threads, const std::function<void(long, long)>& fn) {
+// fn(begin, end) on `threads` contiguous ranges of s, side by side; each range has at least `grain`
+// elements (small ranges: one thread).
+void parallel(ranks::Span s, int threads, const std::function<void(long, long)>& fn, long grain = 65536) {
   const long n = s.size();
-  const int T = int(std::max<long>(1, std::min<long>(threads, n / 65536)));  // small ranges: one thread
+  const int T = int(std::max<long>(1, std::min<long>(threads, n / grain)));
   std::vector<std::thread> pool;
   for (int t = 1; t < T; ++t) pool.emplace_back(fn, s.begin + n * t / T, s.begin + n * (t + 1) / T);
   fn(s.begin, s.begin + n / T);
@@ -224,6 +226,14 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   if (train.empty()) throw std::invalid_argument("no training frames left after the held-out split");
 
   CaeRunner<float> runner(model, threads, ck.parts, /*over_ranks=*/true);  // the same model for any threads or ranks
+  // The held-out loss is always that of the FP32 products (those encode and decode run), also when
+  // training runs BF16 products.
+  CaeConfig fp32_config = ck.config;
+  fp32_config.precision = Precision::Fp32;
+  const Cae<float> fp32_model(fp32_config);
+  std::optional<CaeRunner<float>> fp32_runner;
+  if (ck.config.precision != Precision::Fp32) fp32_runner.emplace(fp32_model, threads, ck.parts, /*over_ranks=*/true);
+  CaeRunner<float>& held_runner = fp32_runner ? *fp32_runner : runner;
   Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp); lr set per epoch
   const long P = model.num_params();
   restore_adam(ck, P, adam);
@@ -253,9 +263,12 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
         const long B = std::min<long>(ck.batch, long(ow.size()) - b0);
         // The frames of this process's parts only (all of them in one process): each rank prepares
         // the images it computes; a frame's augmentation depends on its place j in the epoch alone.
-        for (long i = B * my_parts.begin / ck.parts; i < B * my_parts.end / ck.parts; ++i)
-          prepare_frame(ck, window.frame(ow[size_t(b0 + i)]), fs, e, uint64_t(seen + i), x.data() + i * fs,
-                        weighted ? weight.data() + i * fs : nullptr);
+        // Split over the threads (the hue rotation and the object weights are a tenth of a step).
+        parallel({B * my_parts.begin / ck.parts, B * my_parts.end / ck.parts}, threads, [&](long i0, long i1) {
+          for (long i = i0; i < i1; ++i)
+            prepare_frame(ck, window.frame(ow[size_t(b0 + i)]), fs, e, uint64_t(seen + i), x.data() + i * fs,
+                          weighted ? weight.data() + i * fs : nullptr);
+        }, 8);
         const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr);
         ++done;
         if (!ranks::every(std::isfinite(s) && g.segment(slice.begin, slice.size()).allFinite())) {
@@ -278,7 +291,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
     }
     EpochRecord rec;
     rec.train_loss = sse / double(seen * fs);
-    rec.holdout_loss = held.empty() ? std::nan("") : held_out_sse(runner, window, held_windows, held, params.data()) / double(held.size() * fs);
+    rec.holdout_loss = held.empty() ? std::nan("") : held_out_sse(held_runner, window, held_windows, held, params.data()) / double(held.size() * fs);
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!std::isfinite(rec.train_loss) || !(held.empty() || std::isfinite(rec.holdout_loss))) {
       result.status = TrainStatus::NonFiniteLoss;  // e.g. the last step blew the weights up
