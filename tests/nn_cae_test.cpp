@@ -380,6 +380,14 @@ TEST(Checkpoint, RefusesOtherVersionsTruncatedFilesAndWrongShapes) {
     h5::write(conv, "weight", w.data(), {10});
   }
   expect_refusal(tmp("shape.h5"), "conv0/weight has shape [10]");
+  {  // a precision this version does not know
+    fs::copy_file(tmp("ok.h5"), tmp("fp16.h5"), fs::copy_options::overwrite_existing);
+    H5::H5File f(tmp("fp16.h5"), H5F_ACC_RDWR);
+    H5::Group t = f.openGroup("training");
+    t.removeAttr("precision");
+    h5::set_attr(t, "precision", std::string("fp16"));
+  }
+  expect_refusal(tmp("fp16.h5"), "fp16.h5: /training attribute precision 'fp16' is not fp32 or bf16");
   expect_refusal(tmp("missing.h5"), "missing.h5");
 }
 

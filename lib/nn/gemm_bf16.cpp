@@ -78,7 +78,7 @@ inline __m512i pair16(__m512 lo, __m512 hi) {
   return _mm512_or_si512(a, _mm512_slli_epi32(b, 16));
 }
 
-// Pair words of 32 consecutive floats (16 words), n < 32 of them valid, the rest zero.
+// Pair words of 32 consecutive floats (16 words): the first n (at most 32) are read, the rest zero.
 inline __m512i pairs_of_run(const float* x, long n) {
   const __mmask16 m0 = n >= 16 ? __mmask16(0xffff) : __mmask16((1u << n) - 1);
   const long n1 = std::max(0L, n - 16);

@@ -263,7 +263,8 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
         const long B = std::min<long>(ck.batch, long(ow.size()) - b0);
         // The frames of this process's parts only (all of them in one process): each rank prepares
         // the images it computes; a frame's augmentation depends on its place j in the epoch alone.
-        // Split over the threads (the hue rotation and the object weights are a tenth of a step).
+        // Split over the threads: the hue rotation and the object weights are computed per frame, and
+        // on one thread alone they would leave the others idle.
         parallel({B * my_parts.begin / ck.parts, B * my_parts.end / ck.parts}, threads, [&](long i0, long i1) {
           for (long i = i0; i < i1; ++i)
             prepare_frame(ck, window.frame(ow[size_t(b0 + i)]), fs, e, uint64_t(seen + i), x.data() + i * fs,
