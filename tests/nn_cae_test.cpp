@@ -151,10 +151,16 @@ TEST(Runner, ThreadSplitSumsToTheSameGradient) {
   for (size_t i = 0; i < f1.size(); ++i) EXPECT_NEAR(f1[i], f3[i], 1e-6);
 }
 
-TEST(Training, TinyAutoEncoderLearnsFewFrames) {
+// The tiny CAE with channels enough for Winograd in its middle layers (conv 8->16, deconv 16->8).
+static CaeConfig few_frames_config() {
   CaeConfig c = tiny_config();
   c.conv_channels = {8, 16};
   c.hidden = 32;
+  return c;
+}
+
+TEST(Training, TinyAutoEncoderLearnsFewFrames) {
+  const CaeConfig c = few_frames_config();
   auto d = nntest::synthetic_dataset(2, 8, c.height, c.width);
   CaeCheckpoint ck = fresh(c, 7, 4, 3e-3);
   ck.holdout = 0;
@@ -167,11 +173,9 @@ TEST(Training, TinyAutoEncoderLearnsFewFrames) {
 
 // BF16 products (FP32 sums, weights and Adam) train the synthetic CAE of the test above, from the
 // same start, to the FP32 run's loss within the stated margin: 25 % of it plus 2e-4 (a few tenths
-// of a dB of PSNR at this loss). Both layers of this model and its im2col first layer run BF16.
+// of a dB of PSNR at this loss). Every product runs BF16: Winograd's, im2col's and the linear layers'.
 TEST(Training, Bf16TrainsTheSyntheticAutoEncoderToTheFp32Loss) {
-  CaeConfig c = tiny_config();
-  c.conv_channels = {8, 16};
-  c.hidden = 32;
+  const CaeConfig c = few_frames_config();
   auto d = nntest::synthetic_dataset(2, 8, c.height, c.width);
   CaeCheckpoint f = fresh(c, 7, 4, 3e-3);
   f.holdout = 0;
