@@ -197,6 +197,7 @@ TEST(Training, Bf16TrainsTheSyntheticAutoEncoderToTheFp32Loss) {
   EXPECT_EQ(b.params, b2.params);
   save_checkpoint(tmp("bf16.h5"), b);
   EXPECT_EQ(load_checkpoint(tmp("bf16.h5")).config.precision, Precision::Bf16);
+  EXPECT_EQ(CaeCodec(b).config().precision, Precision::Fp32) << "inference must run the FP32 products";
   save_checkpoint(tmp("fp32.h5"), f);
   EXPECT_EQ(load_checkpoint(tmp("fp32.h5")).config.precision, Precision::Fp32);
 }

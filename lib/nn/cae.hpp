@@ -31,7 +31,8 @@ struct CaeConfig {
   // How the convolutions compute (Winograd or the im2col reference): not architecture, not saved.
   ConvAlgorithm conv = ConvAlgorithm::Auto;
   // How the products compute (gemm.hpp): Fp32, or Bf16 operands with FP32 sums (a float model
-  // only; the parameters, gradients and Adam stay FP32). Not architecture, not saved.
+  // only; the parameters, gradients and Adam stay FP32). Not architecture: the checkpoint records it
+  // as a training setting (/training attribute precision), and inference always runs Fp32 (codec.hpp).
   Precision precision = Precision::Fp32;
   // Throws std::invalid_argument naming the field, e.g. when the decoder cannot reproduce H x W.
   void validate() const;

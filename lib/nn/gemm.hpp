@@ -13,6 +13,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <type_traits>
 
 namespace cslens::nn {
 
@@ -20,7 +21,7 @@ enum class Op { N, T };
 
 // How the CAE's products are computed: Fp32 (the reference) or Bf16, the operands rounded to BF16
 // (round to nearest even) and the products summed in FP32 (gemm_bf16 below). Like the convolution
-// algorithm it is how the model computes, not part of the model, and is not saved with it.
+// algorithm it is how the model computes, not part of the model.
 enum class Precision { Fp32, Bf16 };
 Precision parse_precision(const std::string& s);  // fp32 | bf16; throws std::invalid_argument naming s
 std::string precision_name(Precision p);          // "fp32", "bf16"
@@ -51,7 +52,7 @@ float from_bf16(uint16_t h);
 template <class Scalar>
 inline void gemm(Precision p, Op opa, Op opb, long M, long N, long K, const Scalar* A, long lda, const Scalar* B,
                  long ldb, Scalar* C, long ldc, bool accumulate) {
-  if constexpr (sizeof(Scalar) == sizeof(float))
+  if constexpr (std::is_same_v<Scalar, float>)
     if (p == Precision::Bf16) return gemm_bf16(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
   gemm<Scalar>(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
 }
