@@ -1,4 +1,6 @@
-// The CAE's products at FP32 (gemm, Eigen's kernel) and BF16 (gemm_bf16), one thread, shape by shape:
+// The CAE's products, one thread, shape by shape, in three ways side by side: Eigen's FP32 kernel
+// (gemm<float>, the baseline), our packed FP32 kernel (gemm_fp32, what the CAE runs at fp32) and BF16
+// (gemm_bf16):
 // the shapes one 32-frame part of a training minibatch runs (Winograd's channel products of the two
 // middle convolutions, forward and both gradients; the big linear layer; the first convolution's
 // im2col product). Prints one JSON line per shape: GFLOP/s (2 M N K per product) of each.
@@ -75,15 +77,20 @@ int main(int argc, char** argv) {
     std::vector<float> A(size_t(ra * ca)), B(size_t(rb * cb)), C(size_t(s.M * s.N));
     for (float& x : A) x = u(rng);
     for (float& x : B) x = u(rng);
-    const double f32 = gflops(s, seconds, [&] {
+    const double eigen = gflops(s, seconds, [&] {
       gemm<float>(s.oa, s.ob, s.M, s.N, s.K, A.data(), ra, B.data(), rb, C.data(), s.M, false);
+    });
+    const double f32 = gflops(s, seconds, [&] {
+      gemm_fp32(s.oa, s.ob, s.M, s.N, s.K, A.data(), ra, B.data(), rb, C.data(), s.M, false);
     });
     const double b16 = gflops(s, seconds, [&] {
       gemm_bf16(s.oa, s.ob, s.M, s.N, s.K, A.data(), ra, B.data(), rb, C.data(), s.M, false);
     });
-    std::printf("{\"shape\": \"%s\", \"M\": %ld, \"N\": %ld, \"K\": %ld, \"fp32_gflops\": %.1f, \"bf16_gflops\": %.1f, "
-                "\"bf16_native\": %s, \"speedup\": %.2f}\n",
-                s.what, s.M, s.N, s.K, f32, b16, gemm_bf16_is_native() ? "true" : "false", b16 / f32);
+    std::printf("{\"shape\": \"%s\", \"M\": %ld, \"N\": %ld, \"K\": %ld, \"eigen_fp32_gflops\": %.1f, "
+                "\"fp32_gflops\": %.1f, \"bf16_gflops\": %.1f, \"fp32_packed\": %s, \"bf16_native\": %s, "
+                "\"fp32_over_eigen\": %.2f, \"bf16_over_fp32\": %.2f}\n",
+                s.what, s.M, s.N, s.K, eigen, f32, b16, gemm_fp32_is_packed() ? "true" : "false",
+                gemm_bf16_is_native() ? "true" : "false", f32 / eigen, b16 / f32);
   }
   return 0;
 }

@@ -102,6 +102,47 @@ void check_gemm(double tol) {
 TEST(Gemm, FloatMatchesNaiveLoop) { check_gemm<float>(2e-4); }
 TEST(Gemm, DoubleMatchesNaiveLoop) { check_gemm<double>(1e-12); }
 
+// gemm_fp32 (the packed AVX-512 kernel where the CPU has it) against the products summed in double:
+// only the FP32 sums differ, at most a few ulps of sum_k |a b| (bound 1e-5 of it; K up to 601 in
+// 128-k blocks). The shapes cover partial row groups (M % 32), partial column tiles (N % 12), odd K,
+// K past several blocks, M past one block (256), N past one block (1152), and every op and
+// accumulate combination; a second call gives the same bits.
+TEST(Gemm, Fp32MatchesADoubleReferenceWithinItsSums) {
+  struct Shape { long M, N, K; };
+  for (Shape sh : {Shape{37, 29, 53}, Shape{64, 24, 128}, Shape{300, 13, 601}, Shape{5, 1, 1}, Shape{32, 1200, 3}}) {
+    const long M = sh.M, N = sh.N, K = sh.K;
+    for (Op oa : {Op::N, Op::T})
+      for (Op ob : {Op::N, Op::T})
+        for (bool acc : {false, true}) {
+          const long lda = (oa == Op::N ? M : K) + 3, ldb = (ob == Op::N ? K : N) + 2, ldc = M + 1;
+          auto A = random_vec<float>(size_t(lda * (oa == Op::N ? K : M)), 4);
+          auto B = random_vec<float>(size_t(ldb * (ob == Op::N ? N : K)), 5);
+          auto C = random_vec<float>(size_t(ldc * N), 6), C0 = C, again = C;
+          gemm_fp32(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, C.data(), ldc, acc);
+          gemm_fp32(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, again.data(), ldc, acc);
+          double worst = 0;
+          for (long j = 0; j < N; ++j)
+            for (long i = 0; i < M; ++i) {
+              double ref = acc ? double(C0[i + j * ldc]) : 0, scale = std::abs(ref) + 1e-30;
+              for (long k = 0; k < K; ++k) {
+                const double ab = double(oa == Op::N ? A[i + k * lda] : A[k + i * lda]) *
+                                  double(ob == Op::N ? B[k + j * ldb] : B[j + k * ldb]);
+                ref += ab;
+                scale += std::abs(ab);
+              }
+              worst = std::max(worst, std::abs(double(C[i + j * ldc]) - ref) / scale);
+            }
+          const std::string what = "M " + std::to_string(M) + " N " + std::to_string(N) + " K " + std::to_string(K) +
+                                   " op " + std::to_string(int(oa)) + std::to_string(int(ob)) + " acc " +
+                                   std::to_string(acc) + (gemm_fp32_is_packed() ? " (packed)" : " (Eigen)");
+          EXPECT_LT(worst, 1e-5) << what;
+          EXPECT_EQ(C, again) << what;
+          for (long j = 0; j < N; ++j)  // nothing written past row M of a column
+            for (long i = M; i < ldc; ++i) EXPECT_EQ(C[i + j * ldc], C0[i + j * ldc]) << what;
+        }
+  }
+}
+
 // gemm_bf16 against its reference (the BF16-rounded operands, products summed in double): only the
 // FP32 sums differ, so the error is at most a few FP32 ulps of sum_k |a b| (bound: 1e-5 of it).
 // Against the FP32 product the error is BF16's rounding of both operands (unit roundoff 2^-8 each):

@@ -2,11 +2,11 @@
 # parameter vector, the threaded runner, training, checkpoint, the codec API and the features file.
 #
 # The GEMMs dominate; Debian's default x86-64 target has only SSE2, which halves Eigen's speed. With
-# CSLENS_NN_NATIVE (default ON) gemm.cpp and gemm_bf16.cpp alone are compiled for the building machine's CPU. Its header
+# CSLENS_NN_NATIVE (default ON) gemm.cpp and gemm_packed.cpp alone are compiled for the building machine's CPU. Its header
 # includes no Eigen and it instantiates Eigen's GEMM with its own index type (see gemm.hpp), so the
 # program never merges two Eigen configurations of one template. winograd.cpp (plain loops, no
 # Eigen) is compiled the same way.
-option(CSLENS_NN_NATIVE "Compile the CAE's GEMM and Winograd kernels (lib/nn/gemm.cpp, gemm_bf16.cpp, winograd.cpp) for the build machine's CPU" ON)
+option(CSLENS_NN_NATIVE "Compile the CAE's GEMM and Winograd kernels (lib/nn/gemm.cpp, gemm_packed.cpp, winograd.cpp) for the build machine's CPU" ON)
 
 add_library(cslens_nn
   activation.cpp
@@ -19,7 +19,7 @@ add_library(cslens_nn
   features.cpp
   frames_file.cpp
   gemm.cpp
-  gemm_bf16.cpp
+  gemm_packed.cpp
   layer.cpp
   linear.cpp
   patches.cpp
@@ -31,7 +31,7 @@ add_library(cslens_nn
 target_link_libraries(cslens_nn PUBLIC cslens_core Threads::Threads PRIVATE cslens_warnings)
 if(CSLENS_NN_NATIVE)
   # GCC 12 reports false "may be used uninitialized" inside its own AVX-512 intrinsic headers.
-  set_source_files_properties(gemm.cpp gemm_bf16.cpp winograd.cpp PROPERTIES
+  set_source_files_properties(gemm.cpp gemm_packed.cpp winograd.cpp PROPERTIES
     COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized"
     COMPILE_DEFINITIONS CSLENS_NN_NATIVE_GEMM)
 endif()

@@ -19,7 +19,7 @@ namespace cslens::nn {
 
 enum class Op { N, T };
 
-// How the CAE's products are computed: Fp32 (the reference) or Bf16, the operands rounded to BF16
+// How the CAE's products are computed: Fp32 (gemm_fp32 below) or Bf16, the operands rounded to BF16
 // (round to nearest even) and the products summed in FP32 (gemm_bf16 below). Like the convolution
 // algorithm it is how the model computes, not part of the model.
 enum class Precision { Fp32, Bf16 };
@@ -37,7 +37,14 @@ void gemm_naive(Op opa, Op opb, long M, long N, long K, const Scalar* A, long ld
 
 bool gemm_is_native();  // whether gemm.cpp was compiled with CSLENS_NN_NATIVE
 
-// The same product with BF16 operands and FP32 sums (gemm_bf16.cpp): VDPBF16PS where the build's
+// The CAE's FP32 product (gemm_packed.cpp): a packed AVX-512 kernel of our own where the build's CPU
+// has AVX-512 (Eigen's kernel reaches about 60 % of this CPU's FMA peak on the CAE's shapes, this one
+// about 85 %), gemm<float> elsewhere. Its references are gemm<float> and gemm_naive.
+void gemm_fp32(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+               long ldc, bool accumulate);
+bool gemm_fp32_is_packed();  // whether gemm_fp32 runs the packed AVX-512 kernel (else gemm<float>)
+
+// The same product with BF16 operands and FP32 sums (gemm_packed.cpp): VDPBF16PS where the build's
 // CPU has AVX-512 BF16, FP32 FMAs on the rounded operands elsewhere. gemm_bf16_naive is its
 // reference: the rounded operands multiplied and summed in double.
 void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
@@ -48,13 +55,17 @@ bool gemm_bf16_is_native();  // whether gemm_bf16 runs VDPBF16PS
 uint16_t to_bf16(float x);   // round to nearest even
 float from_bf16(uint16_t h);
 
-// gemm<Scalar> at precision p: Bf16 applies to float only (a double model always runs in double).
+// The layers' product at precision p: gemm_fp32 or gemm_bf16 for float; a double model (the
+// gradient checks) always runs gemm<double>.
 template <class Scalar>
 inline void gemm(Precision p, Op opa, Op opb, long M, long N, long K, const Scalar* A, long lda, const Scalar* B,
                  long ldb, Scalar* C, long ldc, bool accumulate) {
-  if constexpr (std::is_same_v<Scalar, float>)
+  if constexpr (std::is_same_v<Scalar, float>) {
     if (p == Precision::Bf16) return gemm_bf16(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
-  gemm<Scalar>(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+    return gemm_fp32(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+  } else {
+    gemm<Scalar>(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+  }
 }
 
 }  // namespace cslens::nn

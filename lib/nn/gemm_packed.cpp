@@ -1,16 +1,20 @@
-// See gemm.hpp: gemm_bf16, the product with BF16 inputs and FP32 accumulation. Compiled alone with
-// -march=native when CSLENS_NN_NATIVE is on (no Eigen here).
+// See gemm.hpp: the packed AVX-512 products, gemm_fp32 (FP32 operands and sums) and gemm_bf16 (BF16
+// operands, FP32 sums). Compiled alone with -march=native when CSLENS_NN_NATIVE is on (no Eigen here).
 //
-// The operands are rounded to BF16 (round to nearest even) while they are packed, two consecutive k
-// to one 32-bit word (a "pair word"), and multiplied in FP32 by VDPBF16PS: per FP32 lane,
-//   c += a(i, 2p) b(2p, j) + a(i, 2p+1) b(2p+1, j).
-// Blocking (BLIS order): K in blocks of KC, M in blocks of MC, N in blocks of NC.
-//   Ap  [MC/32][KC/2][32]  pair words, 32 rows per k pair (two 16-lane vectors), rows past M zero
-//   Bp  [NC][KC/2]         pair words, one column after the other (the kernel broadcasts them)
-// Micro-kernel: a 32 x 12 tile of C in 24 vector accumulators.
-// Without AVX-512 BF16 the same packs are multiplied by FP32 FMAs on the two halves of each word
-// (AVX-512F), and without AVX-512 the rounded operands go through gemm<float>: the same products to
-// the order of the FP32 sums.
+// One driver for both, in BLIS order: K in blocks of KC, M in blocks of MC, N in blocks of NC; the
+// blocks of op(A) and op(B) are packed into 32-bit words, KW consecutive k per word:
+//   FP32 (KW = 1): the word is the float itself, and the kernel multiplies with FMAs;
+//   BF16 (KW = 2): the operands are rounded to BF16 (round to nearest even) as they are packed, two
+//     consecutive k to one "pair word", and multiplied by VDPBF16PS: per FP32 lane,
+//       c += a(i, 2p) b(2p, j) + a(i, 2p+1) b(2p+1, j).
+//   Ap  [MC/32][KC/KW][32]  words, 32 rows per word of k (two 16-lane vectors), rows past M zero
+//   Bp  [NC][KC/KW]         words, one column after the other (the kernel broadcasts them)
+// A matrix stored with k contiguous along its rows is packed through 16 x 16 transposes of words.
+// Micro-kernel: a 32 x 12 tile of C in 24 vector accumulators, k in order, one FMA (or dot product)
+// per word: a product depends only on its shape and operands, never on the thread or the call.
+// Without AVX-512 BF16 the BF16 packs are multiplied by FP32 FMAs on the two halves of each word
+// (AVX-512F); without AVX-512 gemm_fp32 is gemm<float> (Eigen) and gemm_bf16 sends the rounded
+// operands through it: the same products to the order of the FP32 sums.
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -57,7 +61,12 @@ void gemm_bf16_naive(Op opa, Op opb, long M, long N, long K, const float* A, lon
 
 namespace {
 
-constexpr long MR = 32, NR = 12, KC = 256, MC = 256, NC = 1152;  // KC even; MC a multiple of MR
+// KW: k per 32-bit word of the packs: 1 for FP32 (the word is the float), 2 for BF16 (a pair word).
+// KC counts k; MC is a multiple of MR. FP32's KC is half BF16's, so that both micro-panels of A take
+// 16 KB of L1.
+constexpr long MR = 32, NR = 12, MC = 256, NC = 1152;
+template <int KW>
+constexpr long KC = KW == 2 ? 256 : 128;
 
 // 16 floats to 16 BF16 (round to nearest even), in the low half of the result's 32-bit lanes' order.
 inline __m256i cvt16(__m512 x) {
@@ -78,16 +87,38 @@ inline __m512i pair16(__m512 lo, __m512 hi) {
   return _mm512_or_si512(a, _mm512_slli_epi32(b, 16));
 }
 
-// Pair words of 32 consecutive floats (16 words): the first n (at most 32) are read, the rest zero.
-inline __m512i pairs_of_run(const float* x, long n) {
-  const __mmask16 m0 = n >= 16 ? __mmask16(0xffff) : __mmask16((1u << n) - 1);
-  const long n1 = std::max(0L, n - 16);
-  const __mmask16 m1 = n1 >= 16 ? __mmask16(0xffff) : __mmask16((1u << n1) - 1);
-  const __m512 a = _mm512_maskz_loadu_ps(m0, x), b = _mm512_maskz_loadu_ps(m1, x + 16);
-  // floats 0..31 -> words (x0, x1), (x2, x3), ...: pick even and odd elements
-  const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
-  const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
-  return pair16(_mm512_permutex2var_ps(a, even, b), _mm512_permutex2var_ps(a, odd, b));
+inline __mmask16 first(long n) { return n >= 16 ? __mmask16(0xffff) : n <= 0 ? __mmask16(0) : __mmask16((1u << n) - 1); }
+
+// The words of 16 KW consecutive floats: the first n are read, the rest zero.
+template <int KW>
+inline __m512i words_of_run(const float* x, long n) {
+  if constexpr (KW == 1) {
+    return _mm512_castps_si512(_mm512_maskz_loadu_ps(first(n), x));
+  } else {
+    const __m512 a = _mm512_maskz_loadu_ps(first(n), x), b = _mm512_maskz_loadu_ps(first(n - 16), x + 16);
+    // floats 0..31 -> words (x0, x1), (x2, x3), ...: pick even and odd elements
+    const __m512i even = _mm512_set_epi32(30, 28, 26, 24, 22, 20, 18, 16, 14, 12, 10, 8, 6, 4, 2, 0);
+    const __m512i odd = _mm512_add_epi32(even, _mm512_set1_epi32(1));
+    return pair16(_mm512_permutex2var_ps(a, even, b), _mm512_permutex2var_ps(a, odd, b));
+  }
+}
+
+// The words of 16 lanes of k (lo) and, for BF16, of k + 1 (hi).
+template <int KW>
+inline __m512i words_of(__m512 lo, __m512 hi) {
+  if constexpr (KW == 1) return _mm512_castps_si512(lo);
+  else return pair16(lo, hi);
+}
+
+template <int KW>
+inline uint32_t word_of(float lo, float hi) {
+  if constexpr (KW == 1) {
+    uint32_t u;
+    std::memcpy(&u, &lo, 4);
+    return u;
+  } else {
+    return uint32_t(to_bf16(lo)) | (uint32_t(to_bf16(hi)) << 16);
+  }
 }
 
 // r[i][j] -> r[j][i] for a 16 x 16 block of 32-bit words: pairs of rows, then quads within each
@@ -118,22 +149,21 @@ inline void transpose16(__m512i* r) {
 
 inline float at(Op op, const float* X, long ld, long r, long c) { return op == Op::N ? X[r + c * ld] : X[c + r * ld]; }
 
-inline uint32_t pair_scalar(float lo, float hi) { return uint32_t(to_bf16(lo)) | (uint32_t(to_bf16(hi)) << 16); }
-
 // Ap for rows [i0, i0+mc), k [k0, k0+kc) of op(A).
+template <int KW>
 void pack_a(Op opa, const float* A, long lda, long i0, long mc, long k0, long kc, uint32_t* Ap) {
-  const long kp = (kc + 1) / 2;
+  const long kp = (kc + KW - 1) / KW;
   for (long g = 0; g < mc; g += MR) {
     uint32_t* dst = Ap + (g / MR) * kp * MR;
     const long rows = std::min(MR, mc - g);
     if (opa == Op::N && rows == MR) {  // column k holds the rows contiguously
       for (long p = 0; p < kp; ++p) {
-        const long k = k0 + 2 * p;
+        const long k = k0 + KW * p;
         const float* c0 = A + (i0 + g) + k * lda;
         for (int h = 0; h < 2; ++h) {
           const __m512 lo = _mm512_loadu_ps(c0 + 16 * h);
-          const __m512 hi = 2 * p + 1 < kc ? _mm512_loadu_ps(c0 + lda + 16 * h) : _mm512_setzero_ps();
-          _mm512_storeu_si512(dst + p * MR + 16 * h, pair16(lo, hi));
+          const __m512 hi = KW == 2 && 2 * p + 1 < kc ? _mm512_loadu_ps(c0 + lda + 16 * h) : _mm512_setzero_ps();
+          _mm512_storeu_si512(dst + p * MR + 16 * h, words_of<KW>(lo, hi));
         }
       }
     } else if (opa == Op::T && rows == MR) {  // row i holds k contiguously: words of 16 rows, transposed
@@ -142,7 +172,7 @@ void pack_a(Op opa, const float* A, long lda, long i0, long mc, long k0, long kc
         for (int h = 0; h < 2; ++h) {
           __m512i w[16];
           for (int r = 0; r < 16; ++r)
-            w[r] = pairs_of_run(A + (k0 + 2 * p0) + (i0 + g + 16 * h + r) * lda, std::min(32L, kc - 2 * p0));
+            w[r] = words_of_run<KW>(A + (k0 + KW * p0) + (i0 + g + 16 * h + r) * lda, std::min(16L * KW, kc - KW * p0));
           transpose16(w);
           for (long p = 0; p < np; ++p) _mm512_storeu_si512(dst + (p0 + p) * MR + 16 * h, w[p]);
         }
@@ -150,97 +180,110 @@ void pack_a(Op opa, const float* A, long lda, long i0, long mc, long k0, long kc
     } else {  // the last, partial group of rows
       for (long p = 0; p < kp; ++p)
         for (long r = 0; r < MR; ++r) {
-          const long k = k0 + 2 * p, i = i0 + g + r;
-          dst[p * MR + r] = r < rows ? pair_scalar(at(opa, A, lda, i, k), 2 * p + 1 < kc ? at(opa, A, lda, i, k + 1) : 0.f)
-                                     : 0u;
+          const long k = k0 + KW * p, i = i0 + g + r;
+          dst[p * MR + r] =
+              r < rows ? word_of<KW>(at(opa, A, lda, i, k), KW == 2 && 2 * p + 1 < kc ? at(opa, A, lda, i, k + 1) : 0.f)
+                       : 0u;
         }
     }
   }
 }
 
 // Bp for columns [j0, j0+nc), k [k0, k0+kc) of op(B).
+template <int KW>
 void pack_b(Op opb, const float* B, long ldb, long j0, long nc, long k0, long kc, uint32_t* Bp) {
-  const long kp = (kc + 1) / 2;
+  const long kp = (kc + KW - 1) / KW;
   if (opb == Op::N) {  // column j holds k contiguously
     for (long j = 0; j < nc; ++j)
       for (long p = 0; p < kp; p += 16)
-        _mm512_storeu_si512(Bp + j * kp + p, pairs_of_run(B + (k0 + 2 * p) + (j0 + j) * ldb, std::min(32L, kc - 2 * p)));
+        _mm512_storeu_si512(Bp + j * kp + p,
+                            words_of_run<KW>(B + (k0 + KW * p) + (j0 + j) * ldb, std::min(16L * KW, kc - KW * p)));
     return;
   }
-  // row k holds the columns contiguously: rows k and k+1 give one word per column; 16 such words of
-  // 16 pairs, transposed, are 16 words of each of 16 columns
+  // row k holds the columns contiguously: row k (and k+1) give one word per column; 16 such rows of
+  // words, transposed, are 16 words of each of 16 columns
   for (long p0 = 0; p0 < kp; p0 += 16) {
     const long np = std::min(16L, kp - p0);
-    const __mmask16 mp = np >= 16 ? __mmask16(0xffff) : __mmask16((1u << np) - 1);
     for (long j = 0; j < nc; j += 16) {
       const long n = std::min(16L, nc - j);
-      const __mmask16 m = n >= 16 ? __mmask16(0xffff) : __mmask16((1u << n) - 1);
       __m512i w[16];
       for (long q = 0; q < 16; ++q) {
-        const long k = 2 * (p0 + q);
+        const long k = KW * (p0 + q);
         if (q >= np) {
           w[q] = _mm512_setzero_si512();
           continue;
         }
         const float* r0 = B + (k0 + k) * ldb + j0 + j;
-        const __m512 lo = _mm512_maskz_loadu_ps(m, r0), hi = k + 1 < kc ? _mm512_maskz_loadu_ps(m, r0 + ldb) : _mm512_setzero_ps();
-        w[q] = pair16(lo, hi);
+        const __m512 lo = _mm512_maskz_loadu_ps(first(n), r0);
+        const __m512 hi = KW == 2 && k + 1 < kc ? _mm512_maskz_loadu_ps(first(n), r0 + ldb) : _mm512_setzero_ps();
+        w[q] = words_of<KW>(lo, hi);
       }
       transpose16(w);
-      for (long c = 0; c < n; ++c) _mm512_mask_storeu_epi32(Bp + (j + c) * kp + p0, mp, w[c]);
+      for (long c = 0; c < n; ++c) _mm512_mask_storeu_epi32(Bp + (j + c) * kp + p0, first(np), w[c]);
     }
   }
 }
 
-// acc[2 * j + h] += rows 16h..16h+15 of the A group times column j, over kp pair words.
+// acc[2 * j + h] += rows 16h..16h+15 of the A group times column j, over kp words.
+template <int KW>
 inline void tile(const uint32_t* Ap, const uint32_t* const* bj, long kp, __m512* acc) {
   for (long p = 0; p < kp; ++p) {
     const __m512i a0 = _mm512_loadu_si512(Ap + p * MR), a1 = _mm512_loadu_si512(Ap + p * MR + 16);
+    if constexpr (KW == 1) {
+      const __m512 f0 = _mm512_castsi512_ps(a0), f1 = _mm512_castsi512_ps(a1);
+#pragma GCC unroll 12
+      for (int j = 0; j < NR; ++j) {
+        const __m512 b = _mm512_castsi512_ps(_mm512_set1_epi32(int(bj[j][p])));
+        acc[2 * j] = _mm512_fmadd_ps(f0, b, acc[2 * j]);
+        acc[2 * j + 1] = _mm512_fmadd_ps(f1, b, acc[2 * j + 1]);
+      }
+    } else {
 #if defined(__AVX512BF16__)
 #pragma GCC unroll 12
-    for (int j = 0; j < NR; ++j) {
-      const __m512i b = _mm512_set1_epi32(int(bj[j][p]));
-      acc[2 * j] = _mm512_dpbf16_ps(acc[2 * j], (__m512bh)a0, (__m512bh)b);
-      acc[2 * j + 1] = _mm512_dpbf16_ps(acc[2 * j + 1], (__m512bh)a1, (__m512bh)b);
-    }
+      for (int j = 0; j < NR; ++j) {
+        const __m512i b = _mm512_set1_epi32(int(bj[j][p]));
+        acc[2 * j] = _mm512_dpbf16_ps(acc[2 * j], (__m512bh)a0, (__m512bh)b);
+        acc[2 * j + 1] = _mm512_dpbf16_ps(acc[2 * j + 1], (__m512bh)a1, (__m512bh)b);
+      }
 #else
-    const __m512i hi = _mm512_set1_epi32(int(0xffff0000u));
-    const __m512 a0l = _mm512_castsi512_ps(_mm512_slli_epi32(a0, 16)), a0h = _mm512_castsi512_ps(_mm512_and_si512(a0, hi));
-    const __m512 a1l = _mm512_castsi512_ps(_mm512_slli_epi32(a1, 16)), a1h = _mm512_castsi512_ps(_mm512_and_si512(a1, hi));
+      const __m512i hi = _mm512_set1_epi32(int(0xffff0000u));
+      const __m512 a0l = _mm512_castsi512_ps(_mm512_slli_epi32(a0, 16)), a0h = _mm512_castsi512_ps(_mm512_and_si512(a0, hi));
+      const __m512 a1l = _mm512_castsi512_ps(_mm512_slli_epi32(a1, 16)), a1h = _mm512_castsi512_ps(_mm512_and_si512(a1, hi));
 #pragma GCC unroll 12
-    for (int j = 0; j < NR; ++j) {
-      const uint32_t w = bj[j][p];
-      const __m512 bl = _mm512_set1_ps(from_bf16(uint16_t(w))), bh = _mm512_set1_ps(from_bf16(uint16_t(w >> 16)));
-      acc[2 * j] = _mm512_fmadd_ps(a0h, bh, _mm512_fmadd_ps(a0l, bl, acc[2 * j]));
-      acc[2 * j + 1] = _mm512_fmadd_ps(a1h, bh, _mm512_fmadd_ps(a1l, bl, acc[2 * j + 1]));
-    }
+      for (int j = 0; j < NR; ++j) {
+        const uint32_t w = bj[j][p];
+        const __m512 bl = _mm512_set1_ps(from_bf16(uint16_t(w))), bh = _mm512_set1_ps(from_bf16(uint16_t(w >> 16)));
+        acc[2 * j] = _mm512_fmadd_ps(a0h, bh, _mm512_fmadd_ps(a0l, bl, acc[2 * j]));
+        acc[2 * j + 1] = _mm512_fmadd_ps(a1h, bh, _mm512_fmadd_ps(a1l, bl, acc[2 * j + 1]));
+      }
 #endif
+    }
   }
 }
 
-}  // namespace
-
-void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
-               long ldc, bool accumulate) {
+template <int KW>
+void packed(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+            long ldc, bool accumulate) {
   if (M <= 0 || N <= 0) return;
   if (K <= 0) {
     if (!accumulate)
       for (long j = 0; j < N; ++j) std::fill(C + j * ldc, C + j * ldc + M, 0.f);
     return;
   }
+  constexpr long kc_max = KC<KW>, kp_max = KC<KW> / KW;
   thread_local std::vector<uint32_t> ap, bp;  // the packs, kept between calls
   const long mcap = std::min(MC, (M + MR - 1) / MR * MR), ncap = std::min(NC, N);
-  ap.resize(size_t(mcap * (KC / 2)));
-  bp.resize(size_t((ncap + 16) * (KC / 2) + 16));
+  if (ap.size() < size_t(mcap * kp_max)) ap.resize(size_t(mcap * kp_max));
+  if (bp.size() < size_t((ncap + 16) * kp_max + 16)) bp.resize(size_t((ncap + 16) * kp_max + 16));
   for (long j0 = 0; j0 < N; j0 += NC) {
     const long nc = std::min(NC, N - j0);
-    for (long k0 = 0; k0 < K; k0 += KC) {
-      const long kc = std::min(KC, K - k0), kp = (kc + 1) / 2;
+    for (long k0 = 0; k0 < K; k0 += kc_max) {
+      const long kc = std::min(kc_max, K - k0), kp = (kc + KW - 1) / KW;
       const bool store = k0 == 0 && !accumulate;
-      pack_b(opb, B, ldb, j0, nc, k0, kc, bp.data());
+      pack_b<KW>(opb, B, ldb, j0, nc, k0, kc, bp.data());
       for (long i0 = 0; i0 < M; i0 += MC) {
         const long mc = std::min(MC, M - i0);
-        pack_a(opa, A, lda, i0, mc, k0, kc, ap.data());
+        pack_a<KW>(opa, A, lda, i0, mc, k0, kc, ap.data());
         for (long jr = 0; jr < nc; jr += NR) {
           const long nr = std::min(NR, nc - jr);
           const uint32_t* bj[NR];
@@ -249,11 +292,9 @@ void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda,
             __m512 acc[2 * NR];
 #pragma GCC unroll 24
             for (int v = 0; v < 2 * NR; ++v) acc[v] = _mm512_setzero_ps();
-            tile(ap.data() + (ir / MR) * kp * MR, bj, kp, acc);
+            tile<KW>(ap.data() + (ir / MR) * kp * MR, bj, kp, acc);
             const long rows = std::min(MR, mc - ir);
-            const __mmask16 m0 = rows >= 16 ? __mmask16(0xffff) : __mmask16((1u << rows) - 1);
-            const long r1 = std::max(0L, rows - 16);
-            const __mmask16 m1 = r1 >= 16 ? __mmask16(0xffff) : __mmask16((1u << r1) - 1);
+            const __mmask16 m0 = first(rows), m1 = first(rows - 16);
 #pragma GCC unroll 12
             for (int j = 0; j < NR; ++j) {  // a constant bound keeps acc in registers
               if (j >= nr) break;
@@ -273,6 +314,20 @@ void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda,
   }
 }
 
+}  // namespace
+
+void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+               long ldc, bool accumulate) {
+  packed<2>(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+}
+
+void gemm_fp32(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+               long ldc, bool accumulate) {
+  packed<1>(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+}
+
+bool gemm_fp32_is_packed() { return true; }
+
 #else  // no AVX-512: the rounded operands through the FP32 GEMM
 
 void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
@@ -285,6 +340,13 @@ void gemm_bf16(Op opa, Op opb, long M, long N, long K, const float* A, long lda,
     for (long r = 0; r < rb; ++r) b[size_t(r + c * rb)] = from_bf16(to_bf16(B[r + c * ldb]));
   gemm<float>(opa, opb, M, N, K, a.data(), ra, b.data(), rb, C, ldc, accumulate);
 }
+
+void gemm_fp32(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
+               long ldc, bool accumulate) {
+  gemm<float>(opa, opb, M, N, K, A, lda, B, ldb, C, ldc, accumulate);
+}
+
+bool gemm_fp32_is_packed() { return false; }
 
 #endif
 
