@@ -23,7 +23,7 @@ namespace {
 struct TrainCaeOptions {
   std::string data, out, conv_channels = "32,64,128", init = "he", conv, precision = "fp32";
   std::vector<std::string> extra;  // more frames, e.g. play.h5
-  int epochs = 90, lr_step_epoch = 60, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
+  int epochs = 90, lr_step_epoch = 60, lr_cosine_epochs = 0, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
   long buffer_frames = 65536;
@@ -63,6 +63,8 @@ nn::CaeCheckpoint resumed_checkpoint(const CLI::App& app, const TrainCaeOptions&
   if (app.count("--lr")) ck.lr = o.lr;
   if (app.count("--lr-step-epoch")) ck.lr_step_epoch = o.lr_step_epoch;
   if (app.count("--lr-step-factor")) ck.lr_step_factor = o.lr_step_factor;
+  if (app.count("--lr-cosine-epochs")) ck.lr_cosine_epochs = o.lr_cosine_epochs;
+  if (app.count("--lr-step-epoch") && !app.count("--lr-cosine-epochs")) ck.lr_cosine_epochs = 0;  // the step again
   return ck;
 }
 
@@ -85,6 +87,7 @@ nn::CaeCheckpoint fresh_checkpoint(const TrainCaeOptions& o) {
   ck.lr = o.lr;
   ck.lr_step_epoch = o.lr_step_epoch;
   ck.lr_step_factor = o.lr_step_factor;
+  ck.lr_cosine_epochs = o.lr_cosine_epochs;
   ck.batch = o.batch;
   ck.seed = o.seed;
   ck.holdout = o.holdout;
@@ -109,7 +112,9 @@ void set_window(const CLI::App& app, const TrainCaeOptions& o, bool resuming, lo
 void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, bool resuming) {
   const nn::CaeConfig& c = ck.config;
   char step[80] = "";
-  if (ck.lr_step_epoch > 0)
+  if (ck.lr_cosine_epochs > 0)
+    std::snprintf(step, sizeof step, " (cosine decay over %d epochs)", ck.lr_cosine_epochs);
+  else if (ck.lr_step_epoch > 0)
     std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
   std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s%s\n",
                resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels,
@@ -209,6 +214,11 @@ void add_train_cae(CLI::App& app) {
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   c->add_option("--lr-step-factor", o->lr_step_factor, "factor of the learning rate after --lr-step-epoch")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  c->add_option("--lr-cosine-epochs", o->lr_cosine_epochs,
+                "instead of the step: a cosine decay of the rate from --lr to zero over this many epochs, each epoch "
+                "at the rate of its middle (PyTorch's CosineAnnealingLR, eta_min 0, per epoch); later epochs keep "
+                "the last rate (0: the step)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   c->add_option("--seed", o->seed, "seed of the initial weights, the split and the shuffles")->capture_default_str();
   c->add_option("--threads", o->threads, "threads (per MPI rank) computing the parts side by side (the same model for any count)")
       ->capture_default_str()->check(CLI::Range(1, 256));

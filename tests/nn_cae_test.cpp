@@ -294,6 +294,26 @@ TEST(Training, LearningRateStepsAfterItsEpochAndSurvivesTheCheckpoint) {
   EXPECT_NE(ck.params, after2);
 }
 
+TEST(Training, CosineRateDecaysToZeroOverItsEpochsAndSurvivesTheCheckpoint) {
+  const CaeConfig c = tiny_config();
+  CaeCheckpoint ck = fresh(c, 11, 3, 1e-3);
+  ck.lr_step_epoch = 2;  // ignored while the cosine is on
+  ck.lr_step_factor = 0.2;
+  ck.lr_cosine_epochs = 4;
+  const double pi = std::acos(-1.0);
+  for (int e = 0; e < 4; ++e) EXPECT_DOUBLE_EQ(learning_rate(ck, e), 1e-3 * 0.5 * (1 + std::cos(pi * (e + 0.5) / 4)));
+  EXPECT_GT(learning_rate(ck, 0), 0.95e-3);
+  for (int e = 1; e < 4; ++e) EXPECT_LT(learning_rate(ck, e), learning_rate(ck, e - 1));
+  EXPECT_EQ(learning_rate(ck, 4), learning_rate(ck, 3));  // past the decay: the last epoch's rate
+  EXPECT_EQ(learning_rate(ck, 40), learning_rate(ck, 3));
+  EXPECT_GT(learning_rate(ck, 3), 0.0);
+  save_checkpoint(tmp("cosine.h5"), ck);
+  EXPECT_EQ(load_checkpoint(tmp("cosine.h5")).lr_cosine_epochs, 4);
+  ck.lr_cosine_epochs = 0;  // the step again
+  EXPECT_EQ(learning_rate(ck, 1), 1e-3);
+  EXPECT_EQ(learning_rate(ck, 2), 1e-3 * ck.lr_step_factor);
+}
+
 TEST(Training, NonFiniteLossStopsAndKeepsTheLastGoodState) {
   const CaeConfig c = tiny_config();
   auto d = nntest::synthetic_dataset(2, 6, c.height, c.width);

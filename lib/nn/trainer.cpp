@@ -101,6 +101,10 @@ void split_frames(long M, double holdout, uint64_t seed, std::vector<long>& trai
 }
 
 double learning_rate(const CaeCheckpoint& ck, int e) {
+  if (ck.lr_cosine_epochs > 0) {
+    const double N = ck.lr_cosine_epochs, t = (std::min(double(e), N - 1) + 0.5) / N;
+    return ck.lr * 0.5 * (1 + std::cos(M_PI * t));
+  }
   return ck.lr_step_epoch > 0 && e >= ck.lr_step_epoch ? ck.lr * ck.lr_step_factor : ck.lr;
 }
 

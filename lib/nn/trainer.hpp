@@ -18,7 +18,10 @@
 //              frame is visited); minibatches of B in that order, the last one of each window
 //              smaller when B does not divide the number
 //   rate     : Adam's learning rate in epoch e (0-based) is ck.lr, times ck.lr_step_factor from
-//              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none)
+//              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none);
+//              with ck.lr_cosine_epochs = N > 0 instead a cosine decay to zero over N epochs, taken at
+//              each epoch's middle: ck.lr (1 + cos(pi (min(e, N - 1) + 1/2) / N)) / 2 (epochs past N
+//              keep the last one's rate)
 //   augment  : the j-th frame of epoch e (counted over the windows) gets its hues rotated (augment.hpp) with probability
 //              ck.augment_hue, angle uniform in [0, 2 pi), from mt19937_64(seed ^ (e << 32) ^ j)
 //   held-out : MSE over the held-out frames in chunks of 128, added in chunk order, window by
