@@ -2,6 +2,7 @@
 // convolution and transposed convolution against the formula loops, and finite-difference
 // gradient checks (core check_gradient, in double) of every layer, activation and the loss, with
 // odd shapes and strides / paddings that do not divide the image evenly.
+#include <array>
 #include <gtest/gtest.h>
 
 #include <random>
@@ -102,45 +103,65 @@ void check_gemm(double tol) {
 TEST(Gemm, FloatMatchesNaiveLoop) { check_gemm<float>(2e-4); }
 TEST(Gemm, DoubleMatchesNaiveLoop) { check_gemm<double>(1e-12); }
 
+// One product case of the packed kernels' tests: column-major operands with padded leading
+// dimensions, and C's starting values (accumulate adds to them).
+struct GemmCase {
+  long M, N, K, lda, ldb, ldc;
+  Op oa, ob;
+  bool acc;
+  std::vector<float> A, B, C;
+  float a(long i, long k) const { return oa == Op::N ? A[i + k * lda] : A[k + i * lda]; }  // op(A)[i, k]
+  float b(long k, long j) const { return ob == Op::N ? B[k + j * ldb] : B[j + k * ldb]; }  // op(B)[k, j]
+  // sum_k |op(A)[i, k] op(B)[k, j]| (+ |C0| when accumulating): the scale of a sum's rounding
+  double scale(long i, long j) const {
+    double s = acc ? std::abs(double(C[i + j * ldc])) : 0;
+    for (long k = 0; k < K; ++k) s += std::abs(double(a(i, k)) * double(b(k, j)));
+    return s + 1e-30;
+  }
+  std::string str() const {
+    return "M " + std::to_string(M) + " N " + std::to_string(N) + " K " + std::to_string(K) + " op " +
+           std::to_string(int(oa)) + std::to_string(int(ob)) + " acc " + std::to_string(acc);
+  }
+};
+
+// fn(case) for every op and accumulate combination of each shape {M, N, K}.
+template <class Fn>
+void for_each_gemm_case(std::initializer_list<std::array<long, 3>> shapes, const Fn& fn) {
+  for (const auto& [M, N, K] : shapes)
+    for (Op oa : {Op::N, Op::T})
+      for (Op ob : {Op::N, Op::T})
+        for (bool acc : {false, true}) {
+          GemmCase c{M, N, K, (oa == Op::N ? M : K) + 3, (ob == Op::N ? K : N) + 2, M + 1, oa, ob, acc, {}, {}, {}};
+          c.A = random_vec<float>(size_t(c.lda * (oa == Op::N ? K : M)), 4);
+          c.B = random_vec<float>(size_t(c.ldb * (ob == Op::N ? N : K)), 5);
+          c.C = random_vec<float>(size_t(c.ldc * N), 6);
+          fn(c);
+        }
+}
+
 // gemm_fp32 (the packed AVX-512 kernel where the CPU has it) against the products summed in double:
 // only the FP32 sums differ, at most a few ulps of sum_k |a b| (bound 1e-5 of it; K up to 601 in
 // 128-k blocks). The shapes cover partial row groups (M % 32), partial column tiles (N % 12), odd K,
 // K past several blocks, M past one block (256), N past one block (1152), and every op and
-// accumulate combination; a second call gives the same bits.
+// accumulate combination; a second call gives the same bits, and nothing past row M is written.
 TEST(Gemm, Fp32MatchesADoubleReferenceWithinItsSums) {
-  struct Shape { long M, N, K; };
-  for (Shape sh : {Shape{37, 29, 53}, Shape{64, 24, 128}, Shape{300, 13, 601}, Shape{5, 1, 1}, Shape{32, 1200, 3}}) {
-    const long M = sh.M, N = sh.N, K = sh.K;
-    for (Op oa : {Op::N, Op::T})
-      for (Op ob : {Op::N, Op::T})
-        for (bool acc : {false, true}) {
-          const long lda = (oa == Op::N ? M : K) + 3, ldb = (ob == Op::N ? K : N) + 2, ldc = M + 1;
-          auto A = random_vec<float>(size_t(lda * (oa == Op::N ? K : M)), 4);
-          auto B = random_vec<float>(size_t(ldb * (ob == Op::N ? N : K)), 5);
-          auto C = random_vec<float>(size_t(ldc * N), 6), C0 = C, again = C;
-          gemm_fp32(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, C.data(), ldc, acc);
-          gemm_fp32(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, again.data(), ldc, acc);
-          double worst = 0;
-          for (long j = 0; j < N; ++j)
-            for (long i = 0; i < M; ++i) {
-              double ref = acc ? double(C0[i + j * ldc]) : 0, scale = std::abs(ref) + 1e-30;
-              for (long k = 0; k < K; ++k) {
-                const double ab = double(oa == Op::N ? A[i + k * lda] : A[k + i * lda]) *
-                                  double(ob == Op::N ? B[k + j * ldb] : B[j + k * ldb]);
-                ref += ab;
-                scale += std::abs(ab);
-              }
-              worst = std::max(worst, std::abs(double(C[i + j * ldc]) - ref) / scale);
-            }
-          const std::string what = "M " + std::to_string(M) + " N " + std::to_string(N) + " K " + std::to_string(K) +
-                                   " op " + std::to_string(int(oa)) + std::to_string(int(ob)) + " acc " +
-                                   std::to_string(acc) + (gemm_fp32_is_packed() ? " (packed)" : " (Eigen)");
-          EXPECT_LT(worst, 1e-5) << what;
-          EXPECT_EQ(C, again) << what;
-          for (long j = 0; j < N; ++j)  // nothing written past row M of a column
-            for (long i = M; i < ldc; ++i) EXPECT_EQ(C[i + j * ldc], C0[i + j * ldc]) << what;
-        }
-  }
+  for_each_gemm_case({{37, 29, 53}, {64, 24, 128}, {300, 13, 601}, {5, 1, 1}, {32, 1200, 3}}, [](const GemmCase& c) {
+    std::vector<float> C = c.C, again = c.C;
+    gemm_fp32(c.oa, c.ob, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, C.data(), c.ldc, c.acc);
+    gemm_fp32(c.oa, c.ob, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, again.data(), c.ldc, c.acc);
+    double worst = 0;
+    for (long j = 0; j < c.N; ++j)
+      for (long i = 0; i < c.M; ++i) {
+        double ref = c.acc ? double(c.C[i + j * c.ldc]) : 0;
+        for (long k = 0; k < c.K; ++k) ref += double(c.a(i, k)) * double(c.b(k, j));
+        worst = std::max(worst, std::abs(double(C[i + j * c.ldc]) - ref) / c.scale(i, j));
+      }
+    const std::string what = c.str() + (gemm_fp32_is_packed() ? " (packed)" : " (Eigen)");
+    EXPECT_LT(worst, 1e-5) << what;
+    EXPECT_EQ(C, again) << what;
+    for (long j = 0; j < c.N; ++j)
+      for (long i = c.M; i < c.ldc; ++i) EXPECT_EQ(C[i + j * c.ldc], c.C[i + j * c.ldc]) << what;
+  });
 }
 
 // gemm_bf16 against its reference (the BF16-rounded operands, products summed in double): only the
@@ -150,38 +171,22 @@ TEST(Gemm, Fp32MatchesADoubleReferenceWithinItsSums) {
 // The shapes cover partial row groups (M % 32), partial column tiles (N % 12), an odd K, K past one
 // block (256), M past one block (256), and every op and accumulate combination.
 TEST(Gemm, Bf16MatchesItsReferenceAndFp32WithinRounding) {
-  struct Shape { long M, N, K; };
-  for (Shape sh : {Shape{37, 29, 53}, Shape{64, 24, 128}, Shape{300, 13, 601}, Shape{5, 1, 1}, Shape{32, 40, 2}}) {
-    const long M = sh.M, N = sh.N, K = sh.K;
-    for (Op oa : {Op::N, Op::T})
-      for (Op ob : {Op::N, Op::T})
-        for (bool acc : {false, true}) {
-          const long lda = (oa == Op::N ? M : K) + 3, ldb = (ob == Op::N ? K : N) + 2, ldc = M + 1;
-          auto A = random_vec<float>(size_t(lda * (oa == Op::N ? K : M)), 4);
-          auto B = random_vec<float>(size_t(ldb * (ob == Op::N ? N : K)), 5);
-          auto C = random_vec<float>(size_t(ldc * N), 6), R = C, F = C, C0 = C;
-          gemm_bf16(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, C.data(), ldc, acc);
-          gemm_bf16_naive(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, R.data(), ldc, acc);
-          gemm_naive(oa, ob, M, N, K, A.data(), lda, B.data(), ldb, F.data(), ldc, acc);
-          double worst_ref = 0, worst_fp32 = 0;
-          for (long j = 0; j < N; ++j)
-            for (long i = 0; i < M; ++i) {
-              double scale = acc ? std::abs(double(C0[i + j * ldc])) : 0;
-              for (long k = 0; k < K; ++k)
-                scale += std::abs(double(oa == Op::N ? A[i + k * lda] : A[k + i * lda]) *
-                                  double(ob == Op::N ? B[k + j * ldb] : B[j + k * ldb]));
-              scale += 1e-30;
-              worst_ref = std::max(worst_ref, std::abs(double(C[i + j * ldc]) - double(R[i + j * ldc])) / scale);
-              worst_fp32 = std::max(worst_fp32, std::abs(double(C[i + j * ldc]) - double(F[i + j * ldc])) / scale);
-            }
-          const std::string what = "M " + std::to_string(M) + " N " + std::to_string(N) + " K " + std::to_string(K) +
-                                   " op " + std::to_string(int(oa)) + std::to_string(int(ob)) + " acc " +
-                                   std::to_string(acc);
-          EXPECT_LT(worst_ref, 1e-5) << what;
-          EXPECT_LT(worst_fp32, 1.0 / 128) << what;
-          EXPECT_GT(worst_fp32, 0.0) << what << ": the operands were not rounded";
-        }
-  }
+  for_each_gemm_case({{37, 29, 53}, {64, 24, 128}, {300, 13, 601}, {5, 1, 1}, {32, 40, 2}}, [](const GemmCase& c) {
+    std::vector<float> C = c.C, R = c.C, F = c.C;
+    gemm_bf16(c.oa, c.ob, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, C.data(), c.ldc, c.acc);
+    gemm_bf16_naive(c.oa, c.ob, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, R.data(), c.ldc, c.acc);
+    gemm_naive(c.oa, c.ob, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, F.data(), c.ldc, c.acc);
+    double worst_ref = 0, worst_fp32 = 0;
+    for (long j = 0; j < c.N; ++j)
+      for (long i = 0; i < c.M; ++i) {
+        const double scale = c.scale(i, j), x = C[i + j * c.ldc];
+        worst_ref = std::max(worst_ref, std::abs(x - double(R[i + j * c.ldc])) / scale);
+        worst_fp32 = std::max(worst_fp32, std::abs(x - double(F[i + j * c.ldc])) / scale);
+      }
+    EXPECT_LT(worst_ref, 1e-5) << c.str();
+    EXPECT_LT(worst_fp32, 1.0 / 128) << c.str();
+    EXPECT_GT(worst_fp32, 0.0) << c.str() << ": the operands were not rounded";
+  });
 }
 
 TEST(Gemm, Bf16RoundsToNearestEven) {
