@@ -38,8 +38,9 @@ void gemm_naive(Op opa, Op opb, long M, long N, long K, const Scalar* A, long ld
 bool gemm_is_native();  // whether gemm.cpp was compiled with CSLENS_NN_NATIVE
 
 // The CAE's FP32 product (gemm_packed.cpp): a packed AVX-512 kernel of our own where the build's CPU
-// has AVX-512 (Eigen's kernel reaches about 60 % of this CPU's FMA peak on the CAE's shapes, this one
-// about 85 %), gemm<float> elsewhere. Its references are gemm<float> and gemm_naive.
+// has AVX-512 (on the Winograd layers' shapes 77 to 95 % of one Zen 5 core's measured FMA peak, where
+// Eigen's kernel reaches 63 to 69 %; bench/RESULTS.md), gemm<float> elsewhere. It is tested against
+// the products summed in double.
 void gemm_fp32(Op opa, Op opb, long M, long N, long K, const float* A, long lda, const float* B, long ldb, float* C,
                long ldc, bool accumulate);
 bool gemm_fp32_is_packed();  // whether gemm_fp32 runs the packed AVX-512 kernel (else gemm<float>)
