@@ -118,8 +118,7 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
       xs.leftCols(IO) = sa * teacher.middleRows((s - 1) * B, B) + sb * yp.leftCols(IO);
     }
     if constexpr (fast) {                              // Z = b + x W^T
-      Z.rowwise() = b;
-      kernel::gemm_nn_acc(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, Z.data(), N);
+      kernel::gemm_nn_set(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, b.data(), Z.data(), N);
     } else {
       Z.noalias() = xs * W.transpose();                // Z = x W^T
       Z.rowwise() += b;                                //     + b
@@ -192,6 +191,7 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     MatR<S> fb_rows = MatR<S>::Ones(B, N);
     fb_rows.leftCols(IO).setConstant(feedback);
     const MatR<S> decay_rows = decay.replicate(B, 1), inv_rows = inv.replicate(B, 1);
+    ws.dX.setZero();  // the IO columns stay zero where they are not fed back (below)
     for (int s = T - 1; s >= 1; --s) {
       const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
       auto dZs = ws.dZ.middleRows((s - 1) * B, B);
@@ -200,9 +200,11 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
                         spec.uniform ? nullptr : spec.weight.row(s).data(), s == T - 1 ? nullptr : ws.dX.data(),
                         ws.dU.data(), dZs.data());
       // dE/dx(s) = dE/dZ(s) W; only the inputs that are fed back: the IO columns only when a < 1.
+      // The columns below `first` are not written: zero from the start when a = 1 (feedback 0, so
+      // never read as non-zero), and at s = 1, the last step, only the context columns are used.
       const long first = (s >= 2 && feedback != S(0)) ? 0 : IO;
-      ws.dX.setZero();
-      kernel::gemm_nn_acc(int(B), int(N - first), int(N), dZs.data(), N, W.data() + first, N, ws.dX.data() + first, N);
+      kernel::gemm_nn_set(int(B), int(N - first), int(N), dZs.data(), N, W.data() + first, N, nullptr,
+                          ws.dX.data() + first, N);
     }
     ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);  // x_ctx(1) = y_ctx(0); x_io(1) = T(0) is given
     ws.dY.leftCols(IO).setZero();
@@ -241,7 +243,10 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
   } else {
     weight_gradient_acc(ws.dZ, tr.X, g.dW.data());  // dE/dW += sum_s dZ(s)^T x(s)
   }
-  g.db += ws.dZ.colwise().sum().transpose();     // dE/db = sum_s sum_n dZ(s)
+  if constexpr (std::is_same_v<S, float>)       // dE/db = sum_s sum_n dZ(s)
+    kernel::column_sums_acc(int(ws.dZ.rows()), int(N), ws.dZ.data(), N, g.db.data());
+  else
+    g.db += ws.dZ.colwise().sum().transpose();
 }
 
 #define CSLENS_MTRNN_INSTANTIATE(S)                                                                      \

@@ -16,20 +16,23 @@ inline v16 load16(const float* p) {
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
-inline void add16(float* c, int j, int keep, v16 v) {  // C(j .. j+15) += v, columns < keep untouched
+// C(j .. j+15) = base(j .. j+15) + v, columns < keep untouched; base null reads as zeros (0 + v, so
+// that a stored -0 becomes +0 exactly as it would when added to a zeroed C).
+inline void put16(float* c, const float* base, int j, int keep, v16 v) {
   if (keep <= j) {
-    v16 x = load16(c + j) + v;
+    v16 x = (base ? load16(base + j) : v16{}) + v;
     __builtin_memcpy(c + j, &x, sizeof x);
   } else {
-    for (int l = keep - j; l < 16; ++l) c[j + l] += v[l];
+    for (int l = keep - j; l < 16; ++l) c[j + l] = (base ? base[j + l] : 0.0f) + v[l];
   }
 }
 
-// C(r, j[c]..j[c]+15) += sum_p A(r, p) B(p, j[c]..) for r < R and the NC column blocks c, the
-// columns below keep[c] untouched; A(r, p) = A[r*ar + p*ap].
+// C(r, j[c]..j[c]+15) = Base(r, j[c]..) + sum_p A(r, p) B(p, j[c]..) for r < R and the NC column
+// blocks c, the columns below keep[c] untouched; A(r, p) = A[r*ar + p*ap], Base(r, j) =
+// base[r*ldbase + j] (base == C for C +=, ldbase 0 for a bias row, null for zeros).
 template <int R, int NC>
 void tile(int k, const float* A, long ar, long ap, const float* B, long ldb, const int* j, const int* keep, float* C,
-          long ldc) {
+          long ldc, const float* base, long ldbase) {
   v16 acc[NC][R];
   for (int c = 0; c < NC; ++c)
     for (int r = 0; r < R; ++r) acc[c][r] = v16{};
@@ -44,26 +47,29 @@ void tile(int k, const float* A, long ar, long ap, const float* B, long ldb, con
     }
   }
   for (int r = 0; r < R; ++r)
-    for (int c = 0; c < NC; ++c) add16(C + r * ldc, j[c], keep[c], acc[c][r]);
+    for (int c = 0; c < NC; ++c) put16(C + r * ldc, base ? base + r * ldbase : nullptr, j[c], keep[c], acc[c][r]);
 }
 
 // Column blocks 16 wide at 0, 16, 32, ..., the last one at n - 16 when n % 16 != 0 (its columns
-// below 16 * (n / 16) kept as the block before wrote them), NC blocks per tile: three when R <= 9
-// (27 accumulators), else two, within AVX-512's 32 registers. A slot past the last block repeats
-// it and writes nothing.
+// below 16 * (n / 16) kept as the block before wrote them), up to NC blocks per tile: three when
+// R <= 9 (27 accumulators), else two, within AVX-512's 32 registers; the last tile takes only the
+// blocks that are left.
 template <int R>
-void row_block(int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc) {
+void row_block(int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc,
+               const float* base, long ldbase) {
   constexpr int NC = R <= 9 ? 3 : 2;
   const int nb = (n + 15) / 16;
   auto start = [&](int q) { return q < n / 16 ? 16 * q : n - 16; };
   for (int q0 = 0; q0 < nb; q0 += NC) {
     int j[NC], keep[NC];
-    for (int c = 0; c < NC; ++c) {
-      const int q = q0 + c;
-      j[c] = start(q < nb ? q : nb - 1);
-      keep[c] = q < nb ? 16 * q : j[c] + 16;
+    const int cols = nb - q0 < NC ? nb - q0 : NC;
+    for (int c = 0; c < cols; ++c) {
+      j[c] = start(q0 + c);
+      keep[c] = 16 * (q0 + c);
     }
-    tile<R, NC>(k, A, ar, ap, B, ldb, j, keep, C, ldc);
+    if (cols == NC) tile<R, NC>(k, A, ar, ap, B, ldb, j, keep, C, ldc, base, ldbase);
+    else if (cols == 1) tile<R, 1>(k, A, ar, ap, B, ldb, j, keep, C, ldc, base, ldbase);
+    else tile<R, 2>(k, A, ar, ap, B, ldb, j, keep, C, ldc, base, ldbase);
   }
 }
 
@@ -73,16 +79,20 @@ void row_block(int n, int k, const float* A, long ar, long ap, const float* B, l
 // bound by reading B from L2, and a batch of 9 is one pass over B, not two. Every element is summed
 // over p in the same order in any block, so the block sizes do not change a bit of C.
 // A(i, p) = A[i*ar + p*ap].
-void gemm(int m, int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc) {
-  constexpr int kMaxRows = 11;
+void gemm(int m, int n, int k, const float* A, long ar, long ap, const float* B, long ldb, float* C, long ldc,
+          const float* base, long ldbase) {
+  // An odd number of 16-wide column blocks leaves a lone block per row block when the tiles are two
+  // blocks wide; with at most 9 rows the tiles are three wide and none is alone (80 columns: 3 + 2).
+  const int kMaxRows = (n + 15) / 16 % 2 == 1 && n > 16 ? 9 : 11;
   const int blocks = (m + kMaxRows - 1) / kMaxRows;
   for (int q = 0, i = 0; q < blocks; ++q) {
     const int rows = m / blocks + (q < m % blocks ? 1 : 0);
     const float* Ai = A + i * ar;
     float* Ci = C + long(i) * ldc;
+    const float* base_i = base ? base + long(i) * ldbase : nullptr;
     switch (rows) {
 #define CSLENS_ROWS(R) \
-  case R: row_block<R>(n, k, Ai, ar, ap, B, ldb, Ci, ldc); break;
+  case R: row_block<R>(n, k, Ai, ar, ap, B, ldb, Ci, ldc, base_i, ldbase); break;
       CSLENS_ROWS(1) CSLENS_ROWS(2) CSLENS_ROWS(3) CSLENS_ROWS(4) CSLENS_ROWS(5) CSLENS_ROWS(6)
       CSLENS_ROWS(7) CSLENS_ROWS(8) CSLENS_ROWS(9) CSLENS_ROWS(10) CSLENS_ROWS(11)
 #undef CSLENS_ROWS
@@ -96,12 +106,54 @@ void gemm(int m, int n, int k, const float* A, long ar, long ap, const float* B,
 
 void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc) {
   if (n < 16) return gemm_nn_acc_reference(m, n, k, A, lda, B, ldb, C, ldc);
-  gemm(m, n, k, A, lda, 1, B, ldb, C, ldc);  // A(i, p) = A[i*lda + p]
+  gemm(m, n, k, A, lda, 1, B, ldb, C, ldc, C, ldc);  // A(i, p) = A[i*lda + p]
 }
 
+void gemm_nn_set(int m, int n, int k, const float* A, long lda, const float* B, long ldb, const float* bias, float* C,
+                 long ldc) {
+  if (n < 16) {
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) C[long(i) * ldc + j] = bias ? bias[j] : 0.0f;
+    return gemm_nn_acc_reference(m, n, k, A, lda, B, ldb, C, ldc);
+  }
+  gemm(m, n, k, A, lda, 1, B, ldb, C, ldc, bias, 0);  // Base(i, j) = bias[j], or zeros
+}
+
+// When n is not a multiple of 16, the last r = n % 16 columns of C would cost a whole 16-wide block
+// for every row. Transposed, they are r rows of C^T = B^T A, whose m columns are contiguous in A:
+// (r x 16) FMAs per 16 rows of C instead of 16 x 16. Each element is still summed over p in order
+// and then added to C, so the split does not change a bit of the result (beyond the sign of a zero).
 void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc) {
   if (n < 16) return gemm_tn_acc_reference(m, n, k, A, lda, B, ldb, C, ldc);
-  gemm(m, n, k, A, 1, lda, B, ldb, C, ldc);  // (A^T)(i, p) = A[p*lda + i]
+  const int r = n % 16, n0 = n - r;
+  if (r == 0 || m < 16 || r * ((m + 15) / 16) >= m) return gemm(m, n, k, A, 1, lda, B, ldb, C, ldc, C, ldc);
+  gemm(m, n0, k, A, 1, lda, B, ldb, C, ldc, C, ldc);  // columns below n0: (A^T)(i, p) = A[p*lda + i]
+  constexpr int kCols = 256;                          // columns of C^T per pass, in a buffer on the stack
+  float t[15 * kCols];
+  for (int i0 = 0; i0 < m; i0 += kCols) {
+    const int w = m - i0 < kCols ? m - i0 : kCols;
+    if (w < 16) {  // a last sliver: the plain loops
+      gemm_tn_acc_reference(w, r, k, A + i0, lda, B + n0, ldb, C + long(i0) * ldc + n0, ldc);
+      continue;
+    }
+    // t(c, i) = sum_p B(p, n0 + c) A(p, i0 + i): (B^T)(c, p) = B[p*ldb + n0 + c], A's rows as B's
+    gemm(r, w, k, B + n0, 1, ldb, A + i0, lda, t, w, nullptr, 0);
+    for (int i = 0; i < w; ++i)
+      for (int c = 0; c < r; ++c) C[long(i0 + i) * ldc + n0 + c] += t[c * w + i];
+  }
+}
+
+void column_sums_acc(int m, int n, const float* A, long lda, float* out) {
+  constexpr int kChunk = 256;  // columns summed in one pass over the rows, in registers and L1
+  for (int j0 = 0; j0 < n; j0 += kChunk) {
+    const int w = n - j0 < kChunk ? n - j0 : kChunk;
+    float s[kChunk] = {};
+    for (int i = 0; i < m; ++i) {
+      const float* __restrict a = A + long(i) * lda + j0;
+      for (int j = 0; j < w; ++j) s[j] += a[j];  // rows in order, one running sum per column
+    }
+    for (int j = 0; j < w; ++j) out[j0 + j] += s[j];
+  }
 }
 
 float tanh_approx(float a) {

@@ -15,6 +15,10 @@ inline constexpr int kRowBlock = 6;
 
 // C += A B          A (m, k) row-major, B (k, n) row-major
 void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
+// C = bias + A B    (bias a row of n, added to every row of C; null: C = A B) A (m, k), B (k, n).
+// Bit for bit what C = bias (or 0) followed by gemm_nn_acc gives, without the pass that sets C.
+void gemm_nn_set(int m, int n, int k, const float* A, long lda, const float* B, long ldb, const float* bias, float* C,
+                 long ldc);
 // C += A^T B        A (k, m) row-major, B (k, n) row-major
 void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
 
@@ -38,6 +42,9 @@ void bptt_step(int m, int n, int n_io, const float* fb, const float* decay, cons
 // sum over rows i < m, columns j < n of w_j (Y_ij - R_ij)^2 (w null: all ones), each row summed in
 // float, the rows in double. Y has leading dimension ldy, R ldr.
 double squared_error(int m, int n, const float* Y, long ldy, const float* R, long ldr, const float* w);
+
+// out(j) += sum over rows i < m of A(i, j), j < n: the rows added in order, in float.
+void column_sums_acc(int m, int n, const float* A, long lda, float* out);
 
 // Naive references (triple loops) of the two kernels above.
 void gemm_nn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
