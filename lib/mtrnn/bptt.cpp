@@ -107,7 +107,8 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
     auto xs = out.X.middleRows((s - 1) * B, B);        // (B, N) x(s)
     auto yp = out.Y.middleRows(long(s - 1) * B, B);    // (B, N) y(s-1)
     // x_ctx(s) = y_ctx(s-1), and x_io = y_io(s-1) for a start: one copy of the whole (B, N) block
-    std::copy(yp.data(), yp.data() + B * N, xs.data());
+    // (the float path's step s-1 wrote y(s-1) there already)
+    if (!fast || s == 1) std::copy(yp.data(), yp.data() + B * N, xs.data());
     if (s == 1 || a == 1.0) {  // x_io = T(s-1)
       const long first = a == 1.0 ? (s - 1) * B : 0, pitch = teacher.outerStride();  // a Ref may be strided
       for (long r = 0; r < B; ++r) {
@@ -125,7 +126,7 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
     }
     if constexpr (fast) {  // u(s) = (1 - 1/tau) u(s-1) + (1/tau) Z;  y(s) = tanh(u(s))
       kernel::leaky_tanh_forward(B * N, decay_rows.data(), inv_rows.data(), Z.data(), out.U.data(),
-                                 out.Y.data() + long(s) * B * N);
+                                 out.Y.data() + long(s) * B * N, s + 1 < T ? out.X.data() + long(s) * B * N : nullptr);
     } else {
       out.U.array() = out.U.array().rowwise() * decay.array() + Z.array().rowwise() * inv.array();
       out.Y.middleRows(long(s) * B, B) = out.U.array().tanh();
@@ -169,7 +170,8 @@ double loss(const Trajectory<S>& tr, const LossSpec<S>& spec, int n_io, Vec<doub
 
 template <class S>
 void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory<S>& tr,
-              const LossSpec<S>& spec, S* dparams, Eigen::Ref<MatR<S>> dcs0, BackwardWorkspace<S>& ws) {
+              const LossSpec<S>& spec, S* dparams, Eigen::Ref<MatR<S>> dcs0, BackwardWorkspace<S>& ws,
+              double* E_out) {
   const long N = arch.N(), IO = arch.n_io, B = tr.B;
   const int T = tr.T;
   if (dcs0.rows() != B || dcs0.cols() != arch.n_cs)
@@ -192,13 +194,14 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     fb_rows.leftCols(IO).setConstant(feedback);
     const MatR<S> decay_rows = decay.replicate(B, 1), inv_rows = inv.replicate(B, 1);
     ws.dX.setZero();  // the IO columns stay zero where they are not fed back (below)
+    double E = 0.0;
     for (int s = T - 1; s >= 1; --s) {
       const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
       auto dZs = ws.dZ.middleRows((s - 1) * B, B);
       kernel::bptt_step(int(B), int(N), int(IO), fb_rows.data(), decay_rows.data(), inv_rows.data(), tr.y(s).data(),
                         has_loss ? spec.target.data() + long(s) * B * IO : nullptr, IO,
                         spec.uniform ? nullptr : spec.weight.row(s).data(), s == T - 1 ? nullptr : ws.dX.data(),
-                        ws.dU.data(), dZs.data());
+                        ws.dU.data(), dZs.data(), E_out ? &E : nullptr);
       // dE/dx(s) = dE/dZ(s) W; only the inputs that are fed back: the IO columns only when a < 1.
       // The columns below `first` are not written: zero from the start when a = 1 (feedback 0, so
       // never read as non-zero), and at s = 1, the last step, only the context columns are used.
@@ -208,7 +211,9 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     }
     ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);  // x_ctx(1) = y_ctx(0); x_io(1) = T(0) is given
     ws.dY.leftCols(IO).setZero();
+    if (E_out) *E_out = E;
   } else {  // the reference path (double): the same step in Eigen expressions
+    if (E_out) *E_out = loss<S>(tr, spec, int(IO));
     for (int s = T - 1; s >= 1; --s) {
       auto ys = tr.y(s);  // (B, N)
       if (spec.uniform)   // dE/dy_io(s) += 2 (y_io(s) - R(s))
@@ -255,7 +260,7 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
                            const Eigen::Ref<const MatR<S>>&, double, int, Trajectory<S>&);               \
   template double loss<S>(const Trajectory<S>&, const LossSpec<S>&, int, Vec<double>*);                  \
   template void backward<S>(const Architecture&, const ParamsView<S>&, const Trajectory<S>&,             \
-                            const LossSpec<S>&, S*, Eigen::Ref<MatR<S>>, BackwardWorkspace<S>&);
+                            const LossSpec<S>&, S*, Eigen::Ref<MatR<S>>, BackwardWorkspace<S>&, double*);
 CSLENS_MTRNN_INSTANTIATE(float)
 CSLENS_MTRNN_INSTANTIATE(double)
 

@@ -80,9 +80,12 @@ double loss(const Trajectory<S>& tr, const LossSpec<S>& spec, int n_io, Vec<doub
 
 // Accumulates dE/dW, dE/db into `dparams` (when not null, length param_count) and dE/dCs(0)
 // into dcs0 (B, Cs). Gradients flow through the feedback path x_io(s) <- (1 - a) y_io(s-1).
+// E_out, when not null, receives E as loss() gives it (in float, summed in another order: equal to
+// within rounding), computed on the way from the terms the gradient needs anyway.
 template <class S>
 void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory<S>& tr,
-              const LossSpec<S>& spec, S* dparams, Eigen::Ref<MatR<S>> dcs0, BackwardWorkspace<S>& ws);
+              const LossSpec<S>& spec, S* dparams, Eigen::Ref<MatR<S>> dcs0, BackwardWorkspace<S>& ws,
+              double* E_out = nullptr);
 
 // Step-major (T*B, n) from sequence-major data: src[(n*T + s)*d + i] -> out(s*B + n, i).
 template <class S, class Src>

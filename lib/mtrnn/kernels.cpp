@@ -174,17 +174,24 @@ float tanh_approx(float a) {
   return (a < 0.0004f && a > -0.0004f) ? a : t;  // tanh(x) = x to float precision near 0
 }
 
-void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y) {
-  float* __restrict u = U;
-  float* __restrict y = Y;
-  const float* __restrict z = Z;
-  const float* __restrict dec = decay;
-  const float* __restrict inv = inv_tau;
+namespace {
+template <bool Copy>
+void leaky_tanh_pass(long count, const float* __restrict dec, const float* __restrict inv, const float* __restrict z,
+                     float* __restrict u, float* __restrict y, float* __restrict y2) {
   for (long q = 0; q < count; ++q) {
     const float v = dec[q] * u[q] + inv[q] * z[q];  // u = (1 - 1/tau) u + (1/tau) z
     u[q] = v;
-    y[q] = tanh_approx(v);                          // y = tanh(u)
+    const float t = tanh_approx(v);                 // y = tanh(u)
+    y[q] = t;
+    if constexpr (Copy) y2[q] = t;
   }
+}
+}  // namespace
+
+void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y,
+                        float* Y2) {
+  if (Y2) leaky_tanh_pass<true>(count, decay, inv_tau, Z, U, Y, Y2);
+  else leaky_tanh_pass<false>(count, decay, inv_tau, Z, U, Y, nullptr);
 }
 
 namespace {
@@ -205,17 +212,41 @@ void bptt_pass(long count, const float* __restrict fb, const float* __restrict d
 }
 
 // bptt_step with the optional inputs resolved at compile time, so that every loop vectorises.
+// The loss term of one row on its n_io columns: d = 2 w (y - R) (dE/dy_io), and the row's
+// sum_j w_j (y_j - R_j)^2 in 16 float lanes, then the lanes in order.
+template <bool HasW>
+float loss_row(int n_io, const float* y, const float* r, const float* w, float* d) {
+  v16 acc{};
+  int j = 0;
+  for (; j + 16 <= n_io; j += 16) {
+    const v16 e = load16(y + j) - load16(r + j);
+    const v16 we = HasW ? load16(w + j) * e : e;
+    const v16 g = 2.0f * we;
+    __builtin_memcpy(d + j, &g, sizeof g);
+    acc += we * e;
+  }
+  float tail = 0.0f;
+  for (; j < n_io; ++j) {
+    const float e = y[j] - r[j], we = HasW ? w[j] * e : e;
+    d[j] = 2.0f * we;
+    tail += we * e;
+  }
+  float sum = 0.0f;
+  for (int l = 0; l < 16; ++l) sum += acc[l];
+  return sum + tail;
+}
+
 template <bool HasDx, bool HasR, bool HasW>
 void bptt_block(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
-                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
+                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ, double* loss) {
   if constexpr (HasR) {  // the loss term first, on the IO columns: dY = 2 w (y - R), 0 elsewhere
+    double E = 0.0;
     for (int i = 0; i < m; ++i) {
       float* __restrict d = dZ + long(i) * n;
-      const float* __restrict yi = Y + long(i) * n;
-      const float* __restrict r = R + long(i) * ldr;
-      for (int j = 0; j < n_io; ++j) d[j] = 2.0f * (HasW ? w[j] : 1.0f) * (yi[j] - r[j]);  // dE/dy_io = 2 w (y - R)
+      E += double(loss_row<HasW>(n_io, Y + long(i) * n, R + long(i) * ldr, w, d));  // dE/dy_io = 2 w (y - R)
       for (int j = n_io; j < n; ++j) d[j] = 0.0f;
     }
+    if (loss) *loss += E;
   }
   bptt_pass<HasDx, HasR>(long(m) * n, fb, dX_next, Y, decay, inv_tau, dU, dZ);
 }
@@ -223,11 +254,11 @@ void bptt_block(int m, int n, int n_io, const float* fb, const float* decay, con
 }  // namespace
 
 void bptt_step(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
-               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ) {
+               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ, double* loss) {
   const int key = (dX_next ? 4 : 0) | (R ? 2 : 0) | (w ? 1 : 0);
   switch (key) {
 #define CSLENS_BPTT_CASE(K, A, B, C) \
-  case K: return bptt_block<A, B, C>(m, n, n_io, fb, decay, inv_tau, Y, R, ldr, w, dX_next, dU, dZ);
+  case K: return bptt_block<A, B, C>(m, n, n_io, fb, decay, inv_tau, Y, R, ldr, w, dX_next, dU, dZ, loss);
     CSLENS_BPTT_CASE(0, false, false, false)
     CSLENS_BPTT_CASE(1, false, false, true)
     CSLENS_BPTT_CASE(2, false, true, false)

@@ -27,7 +27,9 @@ void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, 
 //   U = decay * U + inv_tau * Z;  Y = tanh(U)      (decay = 1 - 1/tau of the element's column)
 // tanh is a rational approximation (max error a few float ulps; Eigen's float tanh uses the same
 // published coefficients), written so that the compiler vectorises it.
-void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y);
+// Y2, when not null, receives a second copy of Y (the next step's input block).
+void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y,
+                        float* Y2 = nullptr);
 float tanh_approx(float x);
 // One BPTT step of the leaky-tanh units over a (m, n) block (leading dimension n), with the
 // gradient that reaches y(s) through x(s+1) (dX_next, null at the last step) and the loss:
@@ -35,9 +37,11 @@ float tanh_approx(float x);
 //   dU = dY * (1 - Y^2) + decay * dU;  dZ = inv_tau * dU
 // fb, decay and inv_tau are given per element of the block (m * n; fb = io_feedback on the first
 // n_io columns of each row, 1 on the others), so that the two elementwise passes run over the
-// whole block at once.
+// whole block at once. With R and `loss` given, *loss += sum_i sum_j<n_io w_j (Y_ij - R_ij)^2, each
+// row summed in float (16 lanes, then the lanes), the rows in double: the frame's share of eq. (4).
 void bptt_step(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
-               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ);
+               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ,
+               double* loss = nullptr);
 
 // sum over rows i < m, columns j < n of w_j (Y_ij - R_ij)^2 (w null: all ones), each row summed in
 // float, the rows in double. Y has leading dimension ldy, R ldr.

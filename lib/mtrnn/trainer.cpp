@@ -128,10 +128,9 @@ void Trainer::draw_io0_noise() {
 void Trainer::run_part(Part& q, const ParamsView<S>& p, double a, S* dcs0) {
   const Eigen::Map<const MatR<S>> cs0(theta_.data() + param_count(arch_) + long(q.b0) * arch_.n_cs, q.B, arch_.n_cs);
   forward<S>(arch_, p, cs0, cfg_.io0_noise > 0 ? q.input : q.teacher, a, T_, q.traj);
-  q.loss = mtrnn::loss<S>(q.traj, q.spec, arch_.n_io);
   q.grad.setZero();
   Eigen::Map<MatR<S>> d(dcs0 + long(q.b0) * arch_.n_cs, q.B, arch_.n_cs);
-  backward<S>(arch_, p, q.traj, q.spec, q.grad.data(), d, q.ws);
+  backward<S>(arch_, p, q.traj, q.spec, q.grad.data(), d, q.ws, &q.loss);  // eq. (4) on the way
 }
 
 StepResult Trainer::step() {
