@@ -265,9 +265,19 @@ TEST(MtrnnKernels, ElementwiseStepsMatchTheirFormulas) {
              dU0 = random(count, u);
   for (int key = 0; key < 8; ++key) {
     const bool has_dx = key & 4, has_r = key & 2, has_w = key & 1;
-    std::vector<float> dU = dU0, dZ(cells, 123.f);
-    kernel::bptt_step(m, n, n_io, fb.data(), decay.data(), inv.data(), Y.data(), has_r ? R.data() : nullptr, n_io,
-                      has_w ? w.data() : nullptr, has_dx ? dX.data() : nullptr, dU.data(), dZ.data());
+    std::vector<float> dU = dU0, dZ(cells, 123.f), R_rows(cells, 0.f), w_rows(cells, 0.f);
+    double E = 0.0, E_ref = 0.0;
+    for (int i = 0; i < m; ++i)  // the targets and weights per element: the IO columns, w = 0 elsewhere
+      for (int j = 0; j < n_io; ++j) {
+        R_rows[size_t(i) * n + j] = R[size_t(i) * n_io + j];
+        w_rows[size_t(i) * n + j] = has_w ? w[size_t(j)] : 1.f;
+        const double e = double(Y[size_t(i) * n + j]) - R[size_t(i) * n_io + j];
+        E_ref += (has_w ? w[size_t(j)] : 1.0) * e * e;
+      }
+    kernel::bptt_step(count, fb.data(), decay.data(), inv.data(), Y.data(), has_r ? R_rows.data() : nullptr,
+                      has_r ? w_rows.data() : nullptr, has_dx ? dX.data() : nullptr, dU.data(), dZ.data(), &E);
+    if (has_r) EXPECT_NEAR(E, E_ref, 1e-5 * E_ref) << "case " << key;
+    else EXPECT_EQ(E, 0.0) << "case " << key;
     for (int i = 0; i < m; ++i)
       for (int j = 0; j < n; ++j) {
         const size_t q = size_t(i) * n + j;

@@ -193,15 +193,24 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     MatR<S> fb_rows = MatR<S>::Ones(B, N);
     fb_rows.leftCols(IO).setConstant(feedback);
     const MatR<S> decay_rows = decay.replicate(B, 1), inv_rows = inv.replicate(B, 1);
+    // The loss's targets and weights as (B, N) blocks too: R(s) and w(s) on the IO columns, w = 0
+    // (and R = 0) on the others.
+    MatR<S> R_rows = MatR<S>::Zero(B, N), w_rows = MatR<S>::Zero(B, N);
+    if (spec.uniform) w_rows.leftCols(IO).setOnes();
     ws.dX.setZero();  // the IO columns stay zero where they are not fed back (below)
     double E = 0.0;
     for (int s = T - 1; s >= 1; --s) {
       const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
+      if (has_loss)
+        for (long r = 0; r < B; ++r) {  // row by row: IO floats each
+          const S* t = spec.target.data() + (long(s) * B + r) * IO;
+          std::copy(t, t + IO, R_rows.data() + r * N);
+          if (!spec.uniform) std::copy(spec.weight.row(s).data(), spec.weight.row(s).data() + IO, w_rows.data() + r * N);
+        }
       auto dZs = ws.dZ.middleRows((s - 1) * B, B);
-      kernel::bptt_step(int(B), int(N), int(IO), fb_rows.data(), decay_rows.data(), inv_rows.data(), tr.y(s).data(),
-                        has_loss ? spec.target.data() + long(s) * B * IO : nullptr, IO,
-                        spec.uniform ? nullptr : spec.weight.row(s).data(), s == T - 1 ? nullptr : ws.dX.data(),
-                        ws.dU.data(), dZs.data(), E_out ? &E : nullptr);
+      kernel::bptt_step(B * N, fb_rows.data(), decay_rows.data(), inv_rows.data(), tr.y(s).data(),
+                        has_loss ? R_rows.data() : nullptr, has_loss ? w_rows.data() : nullptr,
+                        s == T - 1 ? nullptr : ws.dX.data(), ws.dU.data(), dZs.data(), E_out ? &E : nullptr);
       // dE/dx(s) = dE/dZ(s) W; only the inputs that are fed back: the IO columns only when a < 1.
       // The columns below `first` are not written: zero from the start when a = 1 (feedback 0, so
       // never read as non-zero), and at s = 1, the last step, only the context columns are used.

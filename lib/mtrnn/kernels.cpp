@@ -196,79 +196,59 @@ void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, co
 
 namespace {
 
-// The elementwise pass of bptt_step over the whole block; dz holds the loss term (HasR) on entry.
+// One element of the BPTT step, on scalars (the tail) or on 16 lanes at once (v16).
+template <bool HasDx, bool HasR, class V>
+inline void bptt_element(V fb, V dx, V y, V r, V w, V decay, V inv_tau, V& du, V& dz, V& e2) {
+  V dy = y - y;                                           // zero of the type
+  if constexpr (HasR) {
+    const V we = w * (y - r);
+    dy = 2.0f * we;                                       // dE/dy_io = 2 w (y - R); w = 0 off the IO columns
+    e2 = we * (y - r);                                    // w (y - R)^2
+  }
+  if constexpr (HasDx) dy = fb * dx + dy;                 // fed back through x(s+1)
+  const V g = dy * (1.0f - y * y) + decay * du;          // dE/du(s)
+  du = g;
+  dz = inv_tau * g;                                       // dE/dZ(s)
+}
+
 template <bool HasDx, bool HasR>
-void bptt_pass(long count, const float* __restrict fb, const float* __restrict dx, const float* __restrict y,
-               const float* __restrict decay, const float* __restrict inv_tau, float* __restrict du,
-               float* __restrict dz) {
-  for (long q = 0; q < count; ++q) {
-    float dy = 0.0f;
-    if constexpr (HasR) dy = dz[q];
-    if constexpr (HasDx) dy = fb[q] * dx[q] + dy;                 // fed back through x(s+1)
-    const float g = dy * (1.0f - y[q] * y[q]) + decay[q] * du[q];  // dE/du(s)
-    du[q] = g;
-    dz[q] = inv_tau[q] * g;                                       // dE/dZ(s)
-  }
-}
-
-// bptt_step with the optional inputs resolved at compile time, so that every loop vectorises.
-// The loss term of one row on its n_io columns: d = 2 w (y - R) (dE/dy_io), and the row's
-// sum_j w_j (y_j - R_j)^2 in 16 float lanes, then the lanes in order.
-template <bool HasW>
-float loss_row(int n_io, const float* y, const float* r, const float* w, float* d) {
+void bptt_block(long count, const float* fb, const float* decay, const float* inv_tau, const float* Y, const float* R,
+                const float* w, const float* dX_next, float* dU, float* dZ, double* loss) {
   v16 acc{};
-  int j = 0;
-  for (; j + 16 <= n_io; j += 16) {
-    const v16 e = load16(y + j) - load16(r + j);
-    const v16 we = HasW ? load16(w + j) * e : e;
-    const v16 g = 2.0f * we;
-    __builtin_memcpy(d + j, &g, sizeof g);
-    acc += we * e;
+  long q = 0;
+  for (; q + 16 <= count; q += 16) {
+    const v16 none{};
+    v16 du = load16(dU + q), dz, e2{};
+    bptt_element<HasDx, HasR, v16>(load16(fb + q), HasDx ? load16(dX_next + q) : none, load16(Y + q),
+                                   HasR ? load16(R + q) : none, HasR ? load16(w + q) : none, load16(decay + q),
+                                   load16(inv_tau + q), du, dz, e2);
+    __builtin_memcpy(dU + q, &du, sizeof du);
+    __builtin_memcpy(dZ + q, &dz, sizeof dz);
+    acc += e2;
   }
-  float tail = 0.0f;
-  for (; j < n_io; ++j) {
-    const float e = y[j] - r[j], we = HasW ? w[j] * e : e;
-    d[j] = 2.0f * we;
-    tail += we * e;
+  double E = 0.0;
+  for (; q < count; ++q) {
+    float du = dU[q], dz, e2 = 0.0f;
+    bptt_element<HasDx, HasR, float>(fb[q], HasDx ? dX_next[q] : 0.0f, Y[q], HasR ? R[q] : 0.0f, HasR ? w[q] : 0.0f,
+                                     decay[q], inv_tau[q], du, dz, e2);
+    dU[q] = du;
+    dZ[q] = dz;
+    E += double(e2);
   }
-  float sum = 0.0f;
-  for (int l = 0; l < 16; ++l) sum += acc[l];
-  return sum + tail;
-}
-
-template <bool HasDx, bool HasR, bool HasW>
-void bptt_block(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
-                const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ, double* loss) {
-  if constexpr (HasR) {  // the loss term first, on the IO columns: dY = 2 w (y - R), 0 elsewhere
-    double E = 0.0;
-    for (int i = 0; i < m; ++i) {
-      float* __restrict d = dZ + long(i) * n;
-      E += double(loss_row<HasW>(n_io, Y + long(i) * n, R + long(i) * ldr, w, d));  // dE/dy_io = 2 w (y - R)
-      for (int j = n_io; j < n; ++j) d[j] = 0.0f;
-    }
-    if (loss) *loss += E;
+  if (HasR && loss) {
+    for (int l = 0; l < 16; ++l) E += double(acc[l]);
+    *loss += E;
   }
-  bptt_pass<HasDx, HasR>(long(m) * n, fb, dX_next, Y, decay, inv_tau, dU, dZ);
 }
 
 }  // namespace
 
-void bptt_step(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
-               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ, double* loss) {
-  const int key = (dX_next ? 4 : 0) | (R ? 2 : 0) | (w ? 1 : 0);
-  switch (key) {
-#define CSLENS_BPTT_CASE(K, A, B, C) \
-  case K: return bptt_block<A, B, C>(m, n, n_io, fb, decay, inv_tau, Y, R, ldr, w, dX_next, dU, dZ, loss);
-    CSLENS_BPTT_CASE(0, false, false, false)
-    CSLENS_BPTT_CASE(1, false, false, true)
-    CSLENS_BPTT_CASE(2, false, true, false)
-    CSLENS_BPTT_CASE(3, false, true, true)
-    CSLENS_BPTT_CASE(4, true, false, false)
-    CSLENS_BPTT_CASE(5, true, false, true)
-    CSLENS_BPTT_CASE(6, true, true, false)
-    CSLENS_BPTT_CASE(7, true, true, true)
-#undef CSLENS_BPTT_CASE
-  }
+void bptt_step(long count, const float* fb, const float* decay, const float* inv_tau, const float* Y, const float* R,
+               const float* w, const float* dX_next, float* dU, float* dZ, double* loss) {
+  if (dX_next && R) return bptt_block<true, true>(count, fb, decay, inv_tau, Y, R, w, dX_next, dU, dZ, loss);
+  if (dX_next) return bptt_block<true, false>(count, fb, decay, inv_tau, Y, R, w, dX_next, dU, dZ, loss);
+  if (R) return bptt_block<false, true>(count, fb, decay, inv_tau, Y, R, w, dX_next, dU, dZ, loss);
+  bptt_block<false, false>(count, fb, decay, inv_tau, Y, R, w, dX_next, dU, dZ, loss);
 }
 
 double squared_error(int m, int n, const float* Y, long ldy, const float* R, long ldr, const float* w) {

@@ -31,17 +31,17 @@ void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, 
 void leaky_tanh_forward(long count, const float* decay, const float* inv_tau, const float* Z, float* U, float* Y,
                         float* Y2 = nullptr);
 float tanh_approx(float x);
-// One BPTT step of the leaky-tanh units over a (m, n) block (leading dimension n), with the
-// gradient that reaches y(s) through x(s+1) (dX_next, null at the last step) and the loss:
-//   dY = fb * dX_next + 2 w (Y - R)   (loss term on the first n_io columns; R, w may be null)
+// One BPTT step of the leaky-tanh units over `count` contiguous elements (a whole (m, n) block),
+// with the gradient that reaches y(s) through x(s+1) (dX_next, null at the last step) and the loss:
+//   dY = fb * dX_next + 2 w (Y - R)
 //   dU = dY * (1 - Y^2) + decay * dU;  dZ = inv_tau * dU
-// fb, decay and inv_tau are given per element of the block (m * n; fb = io_feedback on the first
-// n_io columns of each row, 1 on the others), so that the two elementwise passes run over the
-// whole block at once. With R and `loss` given, *loss += sum_i sum_j<n_io w_j (Y_ij - R_ij)^2, each
-// row summed in float (16 lanes, then the lanes), the rows in double: the frame's share of eq. (4).
-void bptt_step(int m, int n, int n_io, const float* fb, const float* decay, const float* inv_tau, const float* Y,
-               const float* R, long ldr, const float* w, const float* dX_next, float* dU, float* dZ,
-               double* loss = nullptr);
+// Every input is given per element of the block, so that the pass runs over it at once with one
+// tail: fb = io_feedback on the IO columns and 1 on the others; R the targets and w the loss
+// weights on the IO columns, w = 0 on the others (R and w both null: no loss at this frame).
+// With R and `loss` given, *loss += sum w (Y - R)^2, in 16 float lanes, the lanes added in double:
+// the frame's share of eq. (4).
+void bptt_step(long count, const float* fb, const float* decay, const float* inv_tau, const float* Y, const float* R,
+               const float* w, const float* dX_next, float* dU, float* dZ, double* loss = nullptr);
 
 // sum over rows i < m, columns j < n of w_j (Y_ij - R_ij)^2 (w null: all ones), each row summed in
 // float, the rows in double. Y has leading dimension ldy, R ldr.
