@@ -119,7 +119,7 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
       xs.leftCols(IO) = sa * teacher.middleRows((s - 1) * B, B) + sb * yp.leftCols(IO);
     }
     if constexpr (fast) {                              // Z = b + x W^T
-      kernel::gemm_nn_set(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, b.data(), Z.data(), N);
+      kernel::gemm_nn_set(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, b.data(), Z.data(), N, W.data(), N);
     } else {
       Z.noalias() = xs * W.transpose();                // Z = x W^T
       Z.rowwise() += b;                                //     + b

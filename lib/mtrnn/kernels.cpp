@@ -109,14 +109,38 @@ void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, 
   gemm(m, n, k, A, lda, 1, B, ldb, C, ldc, C, ldc);  // A(i, p) = A[i*lda + p]
 }
 
+namespace {
+// sum_p a[p] b[p] over p < k: 16 lanes over p in steps of 16, the lanes added as a tree, then the
+// last k % 16 products in order.
+float dot(int k, const float* a, const float* b) {
+  v16 acc{};
+  int p = 0;
+  for (; p + 16 <= k; p += 16) acc += load16(a + p) * load16(b + p);
+  typedef int i16 __attribute__((vector_size(64)));
+  acc += __builtin_shuffle(acc, i16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7});
+  acc += __builtin_shuffle(acc, i16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11});
+  acc += __builtin_shuffle(acc, i16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13});
+  float sum = acc[0] + acc[1];
+  for (; p < k; ++p) sum += a[p] * b[p];
+  return sum;
+}
+}  // namespace
+
 void gemm_nn_set(int m, int n, int k, const float* A, long lda, const float* B, long ldb, const float* bias, float* C,
-                 long ldc) {
+                 long ldc, const float* Bt, long ldbt) {
   if (n < 16) {
     for (int i = 0; i < m; ++i)
       for (int j = 0; j < n; ++j) C[long(i) * ldc + j] = bias ? bias[j] : 0.0f;
     return gemm_nn_acc_reference(m, n, k, A, lda, B, ldb, C, ldc);
   }
-  gemm(m, n, k, A, lda, 1, B, ldb, C, ldc, bias, 0);  // Base(i, j) = bias[j], or zeros
+  // The last r = n % 16 columns as dot products of A's rows with Bt's rows when that is cheaper
+  // than a whole 16-wide block per row: about r (k / 16 + 8) vector operations against k FMAs.
+  const int r = n % 16, n0 = n - r;
+  if (!Bt || r == 0 || r * ((k + 15) / 16 + 8) >= k) return gemm(m, n, k, A, lda, 1, B, ldb, C, ldc, bias, 0);
+  gemm(m, n0, k, A, lda, 1, B, ldb, C, ldc, bias, 0);  // Base(i, j) = bias[j], or zeros
+  for (int i = 0; i < m; ++i)
+    for (int j = n0; j < n; ++j)
+      C[long(i) * ldc + j] = (bias ? bias[j] : 0.0f) + dot(k, A + long(i) * lda, Bt + long(j) * ldbt);
 }
 
 // When n is not a multiple of 16, the last r = n % 16 columns of C would cost a whole 16-wide block

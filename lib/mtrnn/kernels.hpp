@@ -16,9 +16,11 @@ inline constexpr int kRowBlock = 6;
 // C += A B          A (m, k) row-major, B (k, n) row-major
 void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
 // C = bias + A B    (bias a row of n, added to every row of C; null: C = A B) A (m, k), B (k, n).
-// Bit for bit what C = bias (or 0) followed by gemm_nn_acc gives, without the pass that sets C.
+// Without Bt: bit for bit what C = bias (or 0) followed by gemm_nn_acc gives, without the pass
+// that sets C. With Bt = B^T ((n, k), leading dimension ldbt), the last n % 16 columns may be
+// summed as dot products instead (in another order; the same whatever the rows of the batch).
 void gemm_nn_set(int m, int n, int k, const float* A, long lda, const float* B, long ldb, const float* bias, float* C,
-                 long ldc);
+                 long ldc, const float* Bt = nullptr, long ldbt = 0);
 // C += A^T B        A (k, m) row-major, B (k, n) row-major
 void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
 
