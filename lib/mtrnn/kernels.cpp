@@ -110,19 +110,47 @@ void gemm_nn_acc(int m, int n, int k, const float* A, long lda, const float* B, 
 }
 
 namespace {
-// sum_p a[p] b[p] over p < k: 16 lanes over p in steps of 16, the lanes added as a tree, then the
-// last k % 16 products in order.
-float dot(int k, const float* a, const float* b) {
-  v16 acc{};
-  int p = 0;
-  for (; p + 16 <= k; p += 16) acc += load16(a + p) * load16(b + p);
+// The 16 lanes of v added as a tree (8 + 8, 4 + 4, 2 + 2, 1 + 1).
+inline float lane_sum(v16 v) {
   typedef int i16 __attribute__((vector_size(64)));
-  acc += __builtin_shuffle(acc, i16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7});
-  acc += __builtin_shuffle(acc, i16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11});
-  acc += __builtin_shuffle(acc, i16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13});
-  float sum = acc[0] + acc[1];
-  for (; p < k; ++p) sum += a[p] * b[p];
-  return sum;
+  v += __builtin_shuffle(v, i16{8, 9, 10, 11, 12, 13, 14, 15, 0, 1, 2, 3, 4, 5, 6, 7});
+  v += __builtin_shuffle(v, i16{4, 5, 6, 7, 0, 1, 2, 3, 12, 13, 14, 15, 8, 9, 10, 11});
+  v += __builtin_shuffle(v, i16{2, 3, 0, 1, 6, 7, 4, 5, 10, 11, 8, 9, 14, 15, 12, 13});
+  return v[0] + v[1];
+}
+
+// C(i, c) = base_c + sum_p A(i, p) Bt(c, p) for RR rows i and RC columns c: RR x RC dot products
+// side by side, each summed in 16 lanes over p in steps of 16, the lanes added as a tree, then the
+// last k % 16 products in order.
+template <int RR, int RC>
+void dots(int k, const float* A, long lda, const float* Bt, long ldbt, const float* bias, float* C, long ldc) {
+  v16 acc[RR][RC];
+  for (int i = 0; i < RR; ++i)
+    for (int c = 0; c < RC; ++c) acc[i][c] = v16{};
+  int p = 0;
+  for (; p + 16 <= k; p += 16) {
+    v16 b[RC];
+    for (int c = 0; c < RC; ++c) b[c] = load16(Bt + c * ldbt + p);
+    for (int i = 0; i < RR; ++i) {
+      const v16 a = load16(A + i * lda + p);
+      for (int c = 0; c < RC; ++c) acc[i][c] += a * b[c];
+    }
+  }
+  for (int i = 0; i < RR; ++i)
+    for (int c = 0; c < RC; ++c) {
+      float sum = lane_sum(acc[i][c]);
+      for (int q = p; q < k; ++q) sum += A[i * lda + q] * Bt[c * ldbt + q];
+      C[i * ldc + c] = (bias ? bias[c] : 0.0f) + sum;
+    }
+}
+
+template <int RC>
+void dot_columns(int m, int k, const float* A, long lda, const float* Bt, long ldbt, const float* bias, float* C,
+                 long ldc) {
+  int i = 0;
+  for (; i + 3 <= m; i += 3) dots<3, RC>(k, A + i * lda, lda, Bt, ldbt, bias, C + i * ldc, ldc);
+  if (m - i == 2) dots<2, RC>(k, A + i * lda, lda, Bt, ldbt, bias, C + i * ldc, ldc);
+  if (m - i == 1) dots<1, RC>(k, A + i * lda, lda, Bt, ldbt, bias, C + i * ldc, ldc);
 }
 }  // namespace
 
@@ -136,11 +164,17 @@ void gemm_nn_set(int m, int n, int k, const float* A, long lda, const float* B, 
   // The last r = n % 16 columns as dot products of A's rows with Bt's rows when that is cheaper
   // than a whole 16-wide block per row: about r (k / 16 + 8) vector operations against k FMAs.
   const int r = n % 16, n0 = n - r;
-  if (!Bt || r == 0 || r * ((k + 15) / 16 + 8) >= k) return gemm(m, n, k, A, lda, 1, B, ldb, C, ldc, bias, 0);
+  if (!Bt || r == 0 || r > 4 || r * ((k + 15) / 16 + 8) >= k)
+    return gemm(m, n, k, A, lda, 1, B, ldb, C, ldc, bias, 0);
   gemm(m, n0, k, A, lda, 1, B, ldb, C, ldc, bias, 0);  // Base(i, j) = bias[j], or zeros
-  for (int i = 0; i < m; ++i)
-    for (int j = n0; j < n; ++j)
-      C[long(i) * ldc + j] = (bias ? bias[j] : 0.0f) + dot(k, A + long(i) * lda, Bt + long(j) * ldbt);
+  const float* bias0 = bias ? bias + n0 : nullptr;
+  const float* Bt0 = Bt + long(n0) * ldbt;
+  switch (r) {
+    case 1: return dot_columns<1>(m, k, A, lda, Bt0, ldbt, bias0, C + n0, ldc);
+    case 2: return dot_columns<2>(m, k, A, lda, Bt0, ldbt, bias0, C + n0, ldc);
+    case 3: return dot_columns<3>(m, k, A, lda, Bt0, ldbt, bias0, C + n0, ldc);
+    default: return dot_columns<4>(m, k, A, lda, Bt0, ldbt, bias0, C + n0, ldc);
+  }
 }
 
 // When n is not a multiple of 16, the last r = n % 16 columns of C would cost a whole 16-wide block
