@@ -111,9 +111,13 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
     if (!fast || s == 1) std::copy(yp.data(), yp.data() + B * N, xs.data());
     if (s == 1 || a == 1.0) {  // x_io = T(s-1)
       const long first = a == 1.0 ? (s - 1) * B : 0, pitch = teacher.outerStride();  // a Ref may be strided
-      for (long r = 0; r < B; ++r) {
-        const S* t = teacher.data() + (first + r) * pitch;
-        std::copy(t, t + IO, xs.data() + r * N);
+      if constexpr (fast) {
+        kernel::copy_rows(int(B), int(IO), teacher.data() + first * pitch, pitch, xs.data(), N);
+      } else {
+        for (long r = 0; r < B; ++r) {
+          const S* t = teacher.data() + (first + r) * pitch;
+          std::copy(t, t + IO, xs.data() + r * N);
+        }
       }
     } else if (a != 0.0) {     // x_io = a T(s-1) + (1 - a) y_io(s-1)
       xs.leftCols(IO) = sa * teacher.middleRows((s - 1) * B, B) + sb * yp.leftCols(IO);
@@ -201,12 +205,10 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     double E = 0.0;
     for (int s = T - 1; s >= 1; --s) {
       const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
-      if (has_loss)
-        for (long r = 0; r < B; ++r) {  // row by row: IO floats each
-          const S* t = spec.target.data() + (long(s) * B + r) * IO;
-          std::copy(t, t + IO, R_rows.data() + r * N);
-          if (!spec.uniform) std::copy(spec.weight.row(s).data(), spec.weight.row(s).data() + IO, w_rows.data() + r * N);
-        }
+      if (has_loss) {  // row by row: IO floats each
+        kernel::copy_rows(int(B), int(IO), spec.target.data() + long(s) * B * IO, IO, R_rows.data(), N);
+        if (!spec.uniform) kernel::copy_rows(int(B), int(IO), spec.weight.row(s).data(), 0, w_rows.data(), N);
+      }
       auto dZs = ws.dZ.middleRows((s - 1) * B, B);
       kernel::bptt_step(B * N, fb_rows.data(), decay_rows.data(), inv_rows.data(), tr.y(s).data(),
                         has_loss ? R_rows.data() : nullptr, has_loss ? w_rows.data() : nullptr,

@@ -214,6 +214,19 @@ void column_sums_acc(int m, int n, const float* A, long lda, float* out) {
   }
 }
 
+void copy_rows(int m, int n, const float* src, long lds, float* dst, long ldd) {
+  for (int i = 0; i < m; ++i) {
+    const float* s = src + long(i) * lds;
+    float* d = dst + long(i) * ldd;
+    if (n < 16) {
+      for (int j = 0; j < n; ++j) d[j] = s[j];
+      continue;
+    }
+    for (int j = 0; j + 16 <= n; j += 16) __builtin_memcpy(d + j, s + j, 64);
+    if (n % 16) __builtin_memcpy(d + n - 16, s + n - 16, 64);  // the last 16, overlapping: the same values
+  }
+}
+
 float tanh_approx(float a) {
   const float x = a > 7.99881172180175781f ? 7.99881172180175781f : (a < -7.99881172180175781f ? -7.99881172180175781f : a);
   const float x2 = x * x;

@@ -24,6 +24,10 @@ void gemm_nn_set(int m, int n, int k, const float* A, long lda, const float* B, 
 // C += A^T B        A (k, m) row-major, B (k, n) row-major
 void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
 
+// dst(i, j) = src(i, j) for i < m, j < n (row-major, leading dimensions lds, ldd; not overlapping):
+// the small strided copies of the forward pass (n = IO), without a library call per row.
+void copy_rows(int m, int n, const float* src, long lds, float* dst, long ldd);
+
 // One leaky-integrator step over `count` contiguous elements (a whole (m, n) block at once, so
 // that the vector loop has one tail, not one per row), decay and inv_tau given per element:
 //   U = decay * U + inv_tau * Z;  Y = tanh(U)      (decay = 1 - 1/tau of the element's column)
