@@ -206,9 +206,14 @@ void column_sums_acc(int m, int n, const float* A, long lda, float* out) {
   for (int j0 = 0; j0 < n; j0 += kChunk) {
     const int w = n - j0 < kChunk ? n - j0 : kChunk;
     float s[kChunk] = {};
-    for (int i = 0; i < m; ++i) {
+    int i = 0;
+    for (; i + 4 <= m; i += 4) {  // four rows at a time: a quarter of the running sums' round trips
       const float* __restrict a = A + long(i) * lda + j0;
-      for (int j = 0; j < w; ++j) s[j] += a[j];  // rows in order, one running sum per column
+      for (int j = 0; j < w; ++j) s[j] += (a[j] + a[lda + j]) + (a[2 * lda + j] + a[3 * lda + j]);
+    }
+    for (; i < m; ++i) {
+      const float* __restrict a = A + long(i) * lda + j0;
+      for (int j = 0; j < w; ++j) s[j] += a[j];
     }
     for (int j = 0; j < w; ++j) out[j0 + j] += s[j];
   }

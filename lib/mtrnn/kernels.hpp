@@ -53,7 +53,8 @@ void bptt_step(long count, const float* fb, const float* decay, const float* inv
 // float, the rows in double. Y has leading dimension ldy, R ldr.
 double squared_error(int m, int n, const float* Y, long ldy, const float* R, long ldr, const float* w);
 
-// out(j) += sum over rows i < m of A(i, j), j < n: the rows added in order, in float.
+// out(j) += sum over rows i < m of A(i, j), j < n, in float: groups of four rows summed as
+// (a0 + a1) + (a2 + a3), the groups (and the last rows) added in order.
 void column_sums_acc(int m, int n, const float* A, long lda, float* out);
 
 // Naive references (triple loops) of the two kernels above.
