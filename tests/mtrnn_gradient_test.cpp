@@ -196,6 +196,57 @@ TEST(MtrnnKernels, FastEqualsNaiveReference) {
       ASSERT_NEAR(C3[q], C2[q], 1e-4f * k) << "tn " << m << "x" << n << "x" << k << " at " << q;
     }
   }
+  // gemm_tn_acc's last n % 16 columns go transposed when m >= 16 (m past 256: in passes of 256, the
+  // last sliver by the plain loops); gemm_nn_set's as dot products with B^T when it is given.
+  const int more[][3] = {{82, 82, 1287}, {16, 17, 30}, {300, 35, 21}, {261, 50, 9}, {40, 19, 64}, {9, 82, 82},
+                         {9, 81, 82}, {4, 20, 17}, {7, 35, 200}, {10, 16, 3}};
+  for (const auto& sh : more) {
+    const int m = sh[0], n = sh[1], k = sh[2];
+    std::vector<float> A(size_t(m) * k), At(size_t(k) * m), B(size_t(k) * n), Bt(size_t(n) * k), bias(static_cast<size_t>(n));
+    for (auto& x : A) x = u(rng);
+    for (int i = 0; i < m; ++i)
+      for (int p = 0; p < k; ++p) At[size_t(p) * m + i] = A[size_t(i) * k + p];
+    for (auto& x : B) x = u(rng);
+    for (int p = 0; p < k; ++p)
+      for (int j = 0; j < n; ++j) Bt[size_t(j) * k + p] = B[size_t(p) * n + j];
+    for (auto& x : bias) x = u(rng);
+    std::vector<float> C0(size_t(m) * n);
+    for (auto& x : C0) x = u(rng);
+    std::vector<float> ref = C0, tn = C0, ref_set(size_t(m) * n, 0.f), plain(size_t(m) * n, 7.f), dots = plain,
+                       biased = plain, ref_bias(size_t(m) * n);
+    kernel::gemm_nn_acc_reference(m, n, k, A.data(), k, B.data(), n, ref.data(), n);
+    kernel::gemm_tn_acc(m, n, k, At.data(), m, B.data(), n, tn.data(), n);
+    kernel::gemm_nn_acc_reference(m, n, k, A.data(), k, B.data(), n, ref_set.data(), n);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < n; ++j) ref_bias[size_t(i) * n + j] = bias[size_t(j)] + ref_set[size_t(i) * n + j];
+    kernel::gemm_nn_set(m, n, k, A.data(), k, B.data(), n, nullptr, plain.data(), n);
+    kernel::gemm_nn_set(m, n, k, A.data(), k, B.data(), n, nullptr, dots.data(), n, Bt.data(), k);
+    kernel::gemm_nn_set(m, n, k, A.data(), k, B.data(), n, bias.data(), biased.data(), n, Bt.data(), k);
+    for (size_t q = 0; q < C0.size(); ++q) {
+      ASSERT_NEAR(tn[q], ref[q], 1e-4f * k) << "tn " << m << "x" << n << "x" << k << " at " << q;
+      ASSERT_NEAR(plain[q], ref_set[q], 1e-4f * k) << "nn set " << m << "x" << n << "x" << k << " at " << q;
+      ASSERT_NEAR(dots[q], ref_set[q], 1e-4f * k) << "nn set, B^T " << m << "x" << n << "x" << k << " at " << q;
+      ASSERT_NEAR(biased[q], ref_bias[q], 1e-4f * k) << "nn bias, B^T " << m << "x" << n << "x" << k << " at " << q;
+    }
+    // without B^T, C = A B is bit for bit C = 0 followed by C += A B
+    std::vector<float> zero_acc(size_t(m) * n, 0.f);
+    kernel::gemm_nn_acc(m, n, k, A.data(), k, B.data(), n, zero_acc.data(), n);
+    for (size_t q = 0; q < C0.size(); ++q) ASSERT_EQ(plain[q], zero_acc[q]) << m << "x" << n << "x" << k << " at " << q;
+  }
+  {  // the two small helpers
+    const int m = 11, n = 37;
+    std::vector<float> src(size_t(m) * 50), dst(size_t(m) * 40, -1.f), sums(size_t(n), 0.5f);
+    for (auto& x : src) x = u(rng);
+    kernel::copy_rows(m, n, src.data(), 50, dst.data(), 40);
+    kernel::column_sums_acc(m, n, src.data(), 50, sums.data());
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < 40; ++j) ASSERT_EQ(dst[size_t(i) * 40 + j], j < n ? src[size_t(i) * 50 + j] : -1.f) << i << ", " << j;
+    for (int j = 0; j < n; ++j) {
+      double s = 0.5;
+      for (int i = 0; i < m; ++i) s += src[size_t(i) * 50 + j];
+      ASSERT_NEAR(sums[size_t(j)], s, 1e-5) << j;
+    }
+  }
   for (float x : {-9.f, -3.f, -0.5f, -1e-5f, 0.f, 2e-4f, 0.1f, 1.f, 4.f, 20.f})
     EXPECT_NEAR(kernel::tanh_approx(x), std::tanh(x), 2e-7f * std::max(1.f, std::abs(x))) << x;
 }
@@ -206,24 +257,30 @@ TEST(MtrnnKernels, RowsDoNotDependOnTheBatch) {
   std::mt19937 rng(13);
   std::uniform_real_distribution<float> u(-1.f, 1.f);
   const int n = 82, k = 82;
-  std::vector<float> B(size_t(k) * n);
+  std::vector<float> B(size_t(k) * n), Bt(size_t(n) * k), bias(static_cast<size_t>(n));
   for (auto& x : B) x = u(rng);
+  for (int p = 0; p < k; ++p)
+    for (int j = 0; j < n; ++j) Bt[size_t(j) * k + p] = B[size_t(p) * n + j];
+  for (auto& x : bias) x = u(rng);
   for (int m : {1, 2, 3, 5, 6, 7, 9, 10, 11, 12, 13, 17, 22, 23, 32, 36, 82}) {
     std::vector<float> A(size_t(m) * k), At(size_t(k) * m), C0(size_t(m) * n);
     for (auto& x : A) x = u(rng);
     for (int i = 0; i < m; ++i)
       for (int p = 0; p < k; ++p) At[size_t(p) * m + i] = A[size_t(i) * k + p];
     for (auto& x : C0) x = u(rng);
-    std::vector<float> whole = C0, whole_t = C0;
+    std::vector<float> whole = C0, whole_t = C0, whole_d(size_t(m) * n);
     kernel::gemm_nn_acc(m, n, k, A.data(), k, B.data(), n, whole.data(), n);
     kernel::gemm_tn_acc(m, n, k, At.data(), m, B.data(), n, whole_t.data(), n);
+    kernel::gemm_nn_set(m, n, k, A.data(), k, B.data(), n, bias.data(), whole_d.data(), n, Bt.data(), k);
     for (int i = 0; i < m; ++i) {  // row i alone
-      std::vector<float> row(C0.begin() + long(i) * n, C0.begin() + long(i + 1) * n), row_t = row;
+      std::vector<float> row(C0.begin() + long(i) * n, C0.begin() + long(i + 1) * n), row_t = row, row_d(static_cast<size_t>(n));
       kernel::gemm_nn_acc(1, n, k, A.data() + long(i) * k, k, B.data(), n, row.data(), n);
       kernel::gemm_tn_acc(1, n, k, At.data() + i, m, B.data(), n, row_t.data(), n);
+      kernel::gemm_nn_set(1, n, k, A.data() + long(i) * k, k, B.data(), n, bias.data(), row_d.data(), n, Bt.data(), k);
       for (int j = 0; j < n; ++j) {
         ASSERT_EQ(row[size_t(j)], whole[size_t(i) * n + j]) << "nn, m " << m << ", row " << i << ", column " << j;
         ASSERT_EQ(row_t[size_t(j)], whole_t[size_t(i) * n + j]) << "tn, m " << m << ", row " << i << ", column " << j;
+        ASSERT_EQ(row_d[size_t(j)], whole_d[size_t(i) * n + j]) << "nn B^T, m " << m << ", row " << i << ", column " << j;
       }
     }
   }
