@@ -211,7 +211,8 @@ TEST(MtrnnSchedule, Io0NoisePerturbsTheStepNotLossAndRepeatsForASeed) {
   EXPECT_EQ(a.loss(), before);  // loss() reports the clean IO(0)
   const StepResult rc = clean.step(), ra = a.step();
   EXPECT_NE(ra.loss, rc.loss);  // the step saw a perturbed IO(0) ...
-  EXPECT_EQ(rc.loss, before);   // ... where the clean run sees exactly what loss() does
+  EXPECT_NEAR(rc.loss, before, 1e-6 * before);  // ... where the clean run sees what loss() does (the
+                                                // step sums it in the BPTT pass, in another order)
   for (int k = 0; k < 4; ++k) b.step();
   for (int k = 0; k < 3; ++k) a.step();
   EXPECT_TRUE(bit_equal(a.theta(), b.theta()));  // same seed and iterations: same noise (that it comes
