@@ -133,6 +133,27 @@ TEST(Cae, WeightedLossGradientMatchesFiniteDifferences) {
   EXPECT_LT(r.max_rel_error, 1e-6) << "parameter " << r.worst << ": " << r.analytic << " vs " << r.numeric;
 }
 
+// loss_grad writes the whole gradient: the layers that add are zeroed first, the linear layers
+// write theirs; so what the buffer held before does not matter, to the bit.
+TEST(Cae, GradientIsWrittenWholeWhateverTheBufferHeld) {
+  const CaeConfig c = tiny_config();
+  Cae<float> m(c);
+  auto d = nntest::synthetic_dataset(3, 4, c.height, c.width);
+  auto x = frames_float(d);
+  const auto p = m.init_params(6);
+  const long N = 4 * m.frame_size();
+  Cae<float>::Workspace ws;
+  std::vector<float> clean(p.size(), 0.0f), dirty(p.size(), 0.0f);
+  for (size_t i = 0; i < dirty.size(); ++i) dirty[i] = float(i % 13) - 6.5f;
+  const double s0 = m.loss_grad(p.data(), x.data(), 4, N, ws, clean.data());
+  const double s1 = m.loss_grad(p.data(), x.data(), 4, N, ws, dirty.data());
+  EXPECT_EQ(s0, s1);
+  bool some_linear = false;
+  for (int i = 0; i < m.num_layers(); ++i) some_linear |= m.layer(i).writes_gradient();
+  EXPECT_TRUE(some_linear);
+  for (size_t i = 0; i < clean.size(); ++i) ASSERT_EQ(clean[i], dirty[i]) << "parameter " << i;
+}
+
 TEST(Runner, ThreadSplitSumsToTheSameGradient) {
   const CaeConfig c = tiny_config();
   Cae<float> m(c);

@@ -253,7 +253,8 @@ void gradcheck_layer(const Layer<double>& l, int B, unsigned seed) {
   std::vector<double> scratch;
   l.forward(p0.data(), x0.data(), B, y.data(), cache, scratch);
   l.backward(p0.data(), x0.data(), r.data(), B, cache, dx.data(), dp.data(), scratch);
-  for (auto& v : dp) v -= 0.25;  // backward accumulates onto what was there
+  if (!l.writes_gradient())
+    for (auto& v : dp) v -= 0.25;  // backward accumulates onto what was there (or overwrote it)
   Eigen::VectorXd pv = Eigen::Map<Eigen::VectorXd>(p0.data(), P), xv = Eigen::Map<Eigen::VectorXd>(x0.data(), nin);
   auto rp = check_gradient([&](const Eigen::VectorXd& q) { return loss(q.data(), x0.data()); }, pv,
                            Eigen::Map<Eigen::VectorXd>(dp.data(), P), 1e-6, 300);

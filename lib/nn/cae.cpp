@@ -1,5 +1,6 @@
 #include "nn/cae.hpp"
 
+#include <algorithm>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -142,6 +143,9 @@ double Cae<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, long N, W
   const double sse = mse_backward(ws.out[L - 1].data(), x, n_out, N, ws.grad_a.data(), weight);
   Scalar* g = ws.grad_a.data();      // dL/d(out_i)
   Scalar* gin = ws.grad_b.data();    // dL/d(in_i) = dL/d(out_{i-1})
+  for (int i = 0; i < L; ++i)        // zero the slices of the layers that add into theirs
+    if (!layers_[i]->writes_gradient())
+      std::fill(grad + offsets_[i], grad + offsets_[i] + layers_[i]->num_params(), Scalar(0));
   for (int i = L - 1; i >= 0; --i) {
     const long n = B * layers_[i]->out_shape().size();
     activation_backward(acts_[i], ws.out[i].data(), g, g, n);  // dL/dz = dL/dout * act'(z)

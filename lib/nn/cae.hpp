@@ -74,7 +74,8 @@ class Cae {
   // Runs layers [first, last) on x (B, in_first); the result is ws.out[last - 1].
   void forward(const Scalar* p, const Scalar* x, int B, Workspace& ws, int first, int last) const;
   // Auto-encoding loss of x (B, H, W, C) in [0, 1] against itself; N = element count of the whole
-  // minibatch (see loss.hpp). Returns the sum of squared errors of these B frames; grad (P) += dL/dp.
+  // minibatch (see loss.hpp). Returns the sum of squared errors of these B frames; grad (P) = dL/dp
+  // (written whole: what was there does not matter).
   // weight (B, H, W, C) or nullptr: the weighted loss of loss.hpp, and the weighted sum is returned.
   double loss_grad(const Scalar* p, const Scalar* x, int B, long N, Workspace& ws, Scalar* grad,
                    const Scalar* weight = nullptr) const;

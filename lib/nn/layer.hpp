@@ -2,7 +2,9 @@
 //
 // A layer owns no numbers. Its parameters live in the model's one flat vector and it reads them
 // through named views at `p` (its slice); its gradient is the matching slice `dp` of the flat
-// gradient, into which backward ACCUMULATES (+=) so that the caller zeroes it once per step.
+// gradient, into which backward ACCUMULATES (+=) so that the caller zeroes it once per step, unless
+// the layer says it writes (=) its slice instead (writes_gradient(): the model then skips zeroing
+// it, which for the linear layers, 90 % of the CAE's parameters, is most of the zeroing).
 // Per-run state (a convolution's transformed input) lives in a LayerCache the caller owns;
 // backward reads that cache as const and writes only dx and dp.
 //
@@ -58,10 +60,12 @@ class Layer {
   // not allocated, zeroed and faulted in on every minibatch.
   virtual void forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>& cache,
                        std::vector<Scalar>& scratch) const = 0;
-  // Given dy = dL/dy (B, out): dp += dL/dp; dx = dL/dx (B, in) unless dx is null.
+  // Given dy = dL/dy (B, out): dp += dL/dp (dp = dL/dp when writes_gradient()); dx = dL/dx (B, in)
+  // unless dx is null.
   virtual void backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
                         const LayerCache<Scalar>& cache, Scalar* dx, Scalar* dp,
                         std::vector<Scalar>& scratch) const = 0;
+  virtual bool writes_gradient() const { return false; }
 };
 
 }  // namespace cslens::nn

@@ -39,8 +39,8 @@ void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
   const Scalar* Wt = p;                           // [n, m]
   Eigen::Map<const Mat<Scalar>> dY(dy, m_, B);    // [m, B]
   Eigen::Map<Vec<Scalar>> dbias(dp + n * m_, m_); // [m]
-  gemm(prec_, Op::N, Op::T, n, m_, B, x, n, dy, m_, dp, n, true);  // dL/dW' += x dy'
-  dbias += dY.rowwise().sum();                               // dL/db += sum_b dy
+  gemm(prec_, Op::N, Op::T, n, m_, B, x, n, dy, m_, dp, n, false);  // dL/dW' = x dy' (writes_gradient)
+  dbias = dY.rowwise().sum();                                         // dL/db = sum_b dy
   if (!dx) return;
   gemm(prec_, Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);  // dL/dx = W' dy
 }

@@ -25,6 +25,7 @@ class Linear final : public Layer<Scalar> {
                std::vector<Scalar>& scratch) const override;
   void backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B, const LayerCache<Scalar>& cache,
                 Scalar* dx, Scalar* dp, std::vector<Scalar>& scratch) const override;
+  bool writes_gradient() const override { return true; }  // dp = dL/dp: the products write it
 
  private:
   Shape3 in_;

@@ -56,10 +56,11 @@ double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec
   run(mine.size(), [&](int t, long k0, long k1) {  // this process's parts, contiguous runs of them per thread
     for (long k = mine.begin + k0; k < mine.begin + k1; ++k) {
       Scalar* g = (k == 0 && !over_ranks_ ? grad : grads_[size_t(k)]).data();
-      std::fill(g, g + P, Scalar(0));
       const long b0 = long(B) * k / K, b1 = long(B) * (k + 1) / K;
-      if (b1 > b0)
+      if (b1 > b0)  // the model writes the whole of g
         sse[size_t(k)] = model_.loss_grad(p, x + b0 * fs, int(b1 - b0), N, ws_[t], g, weight ? weight + b0 * fs : nullptr);
+      else
+        std::fill(g, g + P, Scalar(0));
     }
   });
   if (over_ranks_) {
