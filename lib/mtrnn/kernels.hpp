@@ -24,8 +24,13 @@ void gemm_nn_set(int m, int n, int k, const float* A, long lda, const float* B, 
 // C += A^T B        A (k, m) row-major, B (k, n) row-major
 void gemm_tn_acc(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C, long ldc);
 
+// out(j) += sum over rows i < m of A(i, j), j < n, in float: groups of four rows summed as
+// (a0 + a1) + (a2 + a3), the groups (and the last rows) added in order.
+void column_sums_acc(int m, int n, const float* A, long lda, float* out);
+
 // dst(i, j) = src(i, j) for i < m, j < n (row-major, leading dimensions lds, ldd; not overlapping):
-// the small strided copies of the forward pass (n = IO), without a library call per row.
+// the small strided copies of the forward and backward passes (n = IO), without a library call
+// per row.
 void copy_rows(int m, int n, const float* src, long lds, float* dst, long ldd);
 
 // One leaky-integrator step over `count` contiguous elements (a whole (m, n) block at once, so
@@ -53,11 +58,7 @@ void bptt_step(long count, const float* fb, const float* decay, const float* inv
 // float, the rows in double. Y has leading dimension ldy, R ldr.
 double squared_error(int m, int n, const float* Y, long ldy, const float* R, long ldr, const float* w);
 
-// out(j) += sum over rows i < m of A(i, j), j < n, in float: groups of four rows summed as
-// (a0 + a1) + (a2 + a3), the groups (and the last rows) added in order.
-void column_sums_acc(int m, int n, const float* A, long lda, float* out);
-
-// Naive references (triple loops) of the two kernels above.
+// Naive references (triple loops) of gemm_nn_acc and gemm_tn_acc.
 void gemm_nn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
                            long ldc);
 void gemm_tn_acc_reference(int m, int n, int k, const float* A, long lda, const float* B, long ldb, float* C,
