@@ -1,12 +1,16 @@
 // Tests of lib/core: .npy and HDF5 round trips, the dataset file, Adam against a hand computation,
-// the gradient checker itself, atomic writes.
+// the gradient checker itself, atomic writes, the thread team.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <set>
+#include <thread>
 
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
@@ -17,6 +21,7 @@
 #include "core/optim.hpp"
 #include "core/paths.hpp"
 #include "core/run_layout.hpp"
+#include "core/thread_team.hpp"
 
 namespace fs = std::filesystem;
 using namespace cslens;
@@ -344,4 +349,47 @@ TEST(RunLayout, StagesReadOnlyWhatEarlierStagesWrote) {
             "cslens report --model runs/r/model.h5 --purity --out runs/r/report.json > runs/r/report.md");
   EXPECT_EQ(cslens::command_for("world.h5", "r"), "cslens simulate --out r --preview r/preview");
   EXPECT_EQ(cslens::command_for("nothing.h5", "r"), "cslens reproduce --out r");
+}
+
+TEST(ThreadTeam, RunsEveryIndexOnceOnItsOwnThreadCallAfterCall) {
+  cslens::ThreadTeam team(3);
+  ASSERT_EQ(team.size(), 3);
+  for (int call = 0; call < 2000; ++call) {  // many short calls: the spinning and the sleeping hand-overs
+    const int n = 1 + call % 4;                // 4 is clamped to the team's 3
+    std::vector<int> hits(4, 0);
+    std::vector<std::thread::id> ids(4);
+    team.run(n, [&](int t) {
+      ++hits[size_t(t)];
+      ids[size_t(t)] = std::this_thread::get_id();
+    });
+    const int m = std::min(n, 3);
+    for (int t = 0; t < 4; ++t) ASSERT_EQ(hits[size_t(t)], t < m ? 1 : 0) << "call " << call << ", index " << t;
+    EXPECT_EQ(ids[0], std::this_thread::get_id());  // index 0 on the caller
+    for (int t = 1; t < m; ++t) EXPECT_NE(ids[size_t(t)], ids[0]);
+    if (call % 500 == 499) std::this_thread::sleep_for(std::chrono::milliseconds(5));  // past the spin: asleep
+  }
+}
+
+TEST(ThreadTeam, RethrowsTheLowestIndexsErrorAfterAllHaveReturnedAndStaysUsable) {
+  cslens::ThreadTeam team(2);
+  std::atomic<int> returned{0};
+  try {
+    team.run(2, [&](int t) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(t == 1 ? 20 : 0));
+      ++returned;
+      throw std::runtime_error("index " + std::to_string(t));
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "index 0");
+  }
+  EXPECT_EQ(returned.load(), 2);
+  int sum = 0;
+  std::mutex m;
+  team.run(2, [&](int t) {
+    std::lock_guard<std::mutex> lock(m);
+    sum += t + 1;
+  });
+  EXPECT_EQ(sum, 3);
+  EXPECT_THROW(cslens::ThreadTeam(0), std::invalid_argument);
 }

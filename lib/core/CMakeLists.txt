@@ -10,10 +10,12 @@ add_library(cslens_core
   ranks.cpp
   run_layout.cpp
   text_file.cpp
+  thread_team.cpp
 )
 target_include_directories(cslens_core PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(cslens_core PUBLIC Eigen3::Eigen cslens_hdf5 nlohmann_json::nlohmann_json
                       PRIVATE cslens_warnings)
+target_link_libraries(cslens_core PUBLIC Threads::Threads)
 # std::sqrt without errno: the exact square root inlines and vectorises (Adam's update, optim.hpp).
 # No rounding changes: only errno is no longer set for sqrt of a negative number.
 target_compile_options(cslens_core PUBLIC -fno-math-errno)

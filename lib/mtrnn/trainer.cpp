@@ -3,7 +3,6 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 #include "core/ranks.hpp"
 
@@ -62,6 +61,7 @@ Trainer::Trainer(Architecture arch, TrainConfig cfg, MatR<S> teacher, int B, int
     throw std::invalid_argument("the batch of " + std::to_string(B) + " sequences cannot be split into " +
                                 std::to_string(cfg_.parts) + " parts");
   if (threads < 1) throw std::invalid_argument("training needs at least 1 thread");
+  team_ = std::make_unique<ThreadTeam>(threads);
   if (over_ranks_ && cfg_.parts < ranks::size())
     throw std::invalid_argument("the batch is split into " + std::to_string(cfg_.parts) + " parts, fewer than the " +
                                 std::to_string(ranks::size()) + " MPI ranks; give --parts " +
@@ -149,10 +149,7 @@ StepResult Trainer::step() {
   auto work = [&](int t) {
     for (long k = mine.begin + t; k < mine.end; k += nt) run_part(parts_[size_t(k)], p, a, dcs0_ptr);
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < nt; ++t) pool.emplace_back(work, t);
-  work(0);
-  for (auto& th : pool) th.join();
+  team_->run(nt, work);
   r.loss = 0;
   if (over_ranks_) {  // exchange: the parts' gradients (summed in part order), losses and dE/dCs(0) rows
     std::vector<const S*> own;

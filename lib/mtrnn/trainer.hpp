@@ -6,10 +6,12 @@
 // Parameters (theta, optimiser state) are apart from the per-iteration state (trajectory, workspace).
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/optim.hpp"
+#include "core/thread_team.hpp"
 #include "mtrnn/bptt.hpp"
 
 namespace cslens::mtrnn {
@@ -118,6 +120,7 @@ class Trainer {
   Sgd<S> sgd_;
   long iteration_ = 0;
   std::vector<Part> parts_;
+  std::unique_ptr<ThreadTeam> team_;  // (threads) kept alive between steps
 };
 
 }  // namespace cslens::mtrnn

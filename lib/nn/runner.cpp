@@ -1,9 +1,7 @@
 #include "nn/runner.hpp"
 
 #include <algorithm>
-#include <exception>
 #include <stdexcept>
-#include <thread>
 
 #include "core/ranks.hpp"
 #include "nn/loss.hpp"
@@ -20,26 +18,14 @@ CaeRunner<Scalar>::CaeRunner(const Cae<Scalar>& model, int threads, int parts, b
                                 std::to_string(ranks::size()) + " MPI ranks; give --parts " +
                                 std::to_string(ranks::size()) + " or more (the model depends on the parts, not the ranks)");
   ws_.resize(threads);
+  team_ = std::make_unique<ThreadTeam>(threads);
 }
 
 template <class Scalar>
 template <class Fn>
 void CaeRunner<Scalar>::run(long n, const Fn& fn) {
   const int T = int(std::min<long>(threads_, std::max<long>(n, 1)));
-  std::vector<std::thread> pool;
-  std::vector<std::exception_ptr> errors(T);
-  auto part = [&](int t) {
-    try {
-      fn(t, n * t / T, n * (t + 1) / T);
-    } catch (...) {
-      errors[t] = std::current_exception();
-    }
-  };
-  for (int t = 1; t < T; ++t) pool.emplace_back(part, t);
-  part(0);
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  team_->run(T, [&](int t) { fn(t, n * t / T, n * (t + 1) / T); });  // rethrows the lowest thread's error
 }
 
 template <class Scalar>

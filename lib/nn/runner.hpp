@@ -7,8 +7,10 @@
 // (rank r computes the parts ranks::share(K, r, P), core/ranks.hpp). With parts = 0 there is one
 // part per thread (K = T), as the benchmarks use it. Thread 0 is the calling thread.
 #pragma once
+#include <memory>
 #include <vector>
 
+#include "core/thread_team.hpp"
 #include "nn/cae.hpp"
 
 namespace cslens::nn {
@@ -20,6 +22,7 @@ class CaeRunner {
   // Throws std::invalid_argument if threads < 1, or over_ranks without enough parts for the ranks.
   CaeRunner(const Cae<Scalar>& model, int threads, int parts = 0, bool over_ranks = false);
   int threads() const { return threads_; }
+  ThreadTeam& team() { return *team_; }  // the threads the runner computes on, for the caller's own passes
 
   // grad (P, resized) = dL/dp of the minibatch MSE of x (B, H, W, C); returns the sum of squared errors.
   // Over ranks only this rank's slice ranks::my_share(P) of grad is summed: the caller updates that
@@ -42,6 +45,7 @@ class CaeRunner {
   const Cae<Scalar>& model_;
   int threads_, parts_;
   bool over_ranks_;
+  std::unique_ptr<ThreadTeam> team_;                 // (T) kept alive between steps
   std::vector<typename Cae<Scalar>::Workspace> ws_;  // (T)
   std::vector<Vec> grads_;                           // (K) of (P) this process's parts; part 0 writes grad directly (one rank)
 };

@@ -2,10 +2,10 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
 #include "core/frame_source.hpp"
 #include "core/optim.hpp"
@@ -22,15 +22,12 @@ void shuffle(std::vector<long>& v, uint64_t seed) {  // Fisher-Yates, platform i
   for (size_t i = v.size(); i > 1; --i) std::swap(v[i - 1], v[rng() % i]);
 }
 
-// fn(begin, end) on `threads` contiguous ranges of s, side by side; each range has at least `grain`
-// elements (small ranges: one thread).
-void parallel(ranks::Span s, int threads, const std::function<void(long, long)>& fn, long grain = 65536) {
+// fn(begin, end) on up to team.size() contiguous ranges of s, side by side; each range has at least
+// `grain` elements (small ranges: one thread).
+void parallel(ThreadTeam& team, ranks::Span s, const std::function<void(long, long)>& fn, long grain = 65536) {
   const long n = s.size();
-  const int T = int(std::max<long>(1, std::min<long>(threads, n / grain)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < T; ++t) pool.emplace_back(fn, s.begin + n * t / T, s.begin + n * (t + 1) / T);
-  fn(s.begin, s.begin + n / T);
-  for (auto& th : pool) th.join();
+  const int T = int(std::max<long>(1, std::min<long>(team.size(), n / grain)));
+  team.run(T, [&](int t) { fn(s.begin + n * t / T, s.begin + n * (t + 1) / T); });
 }
 
 // The windows of an epoch: the sequences whose frames are in memory together, in loading order.
@@ -269,7 +266,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
         // the images it computes; a frame's augmentation depends on its place j in the epoch alone.
         // Split over the threads: the hue rotation and the object weights are computed per frame, and
         // on one thread alone they would leave the others idle.
-        parallel({B * my_parts.begin / ck.parts, B * my_parts.end / ck.parts}, threads, [&](long i0, long i1) {
+        parallel(runner.team(), {B * my_parts.begin / ck.parts, B * my_parts.end / ck.parts}, [&](long i0, long i1) {
           for (long i = i0; i < i1; ++i)
             prepare_frame(ck, window.frame(ow[size_t(b0 + i)]), fs, e, uint64_t(seen + i), x.data() + i * fs,
                           weighted ? weight.data() + i * fs : nullptr);
@@ -287,7 +284,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
         // Adam on this process's share of the parameters (all of them in one process), split over the
         // threads; under MPI every rank then has the others' updated shares.
         const Adam<float>::Step st = adam.begin_step(P);
-        parallel(slice, threads, [&](long i0, long i1) { adam.update(st, p.data(), g.data(), i0, i1); });
+        parallel(runner.team(), slice, [&](long i0, long i1) { adam.update(st, p.data(), g.data(), i0, i1); });
         ranks::all_gather_slices(params.data(), P);
         sse += s;
         seen += B;
