@@ -67,6 +67,12 @@ int main(int argc, char** argv) {
       {"linear 6144->254 forward", Op::T, Op::N, 254, 32, 6144},
       {"linear 6144->254 weight grad", Op::N, Op::T, 6144, 254, 32},
       {"linear 6144->254 input grad", Op::N, Op::N, 6144, 32, 254},
+      {"linear forward, transposed (y' = x' W')", Op::T, Op::N, 32, 254, 6144},
+      {"linear input grad, transposed (dx' = dy' W)", Op::T, Op::T, 32, 6144, 254},
+      {"decoder linear forward (254 -> 6144)", Op::T, Op::N, 6144, 32, 254},
+      {"decoder linear forward, transposed", Op::T, Op::N, 32, 6144, 254},
+      {"decoder linear input grad (dx = W' dy, 6144 -> 254)", Op::N, Op::N, 254, 32, 6144},
+      {"decoder linear input grad, transposed", Op::T, Op::T, 32, 254, 6144},
       {"conv0 im2col forward (4 frames)", Op::T, Op::N, 32, 3072, 48},
   };
   std::mt19937 rng(1);

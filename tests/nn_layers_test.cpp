@@ -199,6 +199,10 @@ TEST(Gemm, Bf16RoundsToNearestEven) {
   EXPECT_EQ(parse_precision("bf16"), Precision::Bf16);
   EXPECT_EQ(parse_precision("fp32"), Precision::Fp32);
   EXPECT_THROW(parse_precision("fp16"), std::invalid_argument);
+  EXPECT_THROW(parse_precision("auto"), std::invalid_argument);  // a checkpoint records what it ran
+  EXPECT_EQ(precision_from_option("auto"), gemm_bf16_is_native() ? Precision::Bf16 : Precision::Fp32);
+  EXPECT_EQ(precision_from_option("fp32"), Precision::Fp32);
+  EXPECT_THROW(precision_from_option("fp16"), std::invalid_argument);
 }
 
 TEST(Conv2d, ForwardMatchesFormulaLoops) {
@@ -274,6 +278,29 @@ TEST(GradCheck, Deconv2dOddShapes) {
   gradcheck_layer(Deconv2d<double>({3, 4, 2}, 3, 4, 2, 1), 2, 40);
   gradcheck_layer(Deconv2d<double>({5, 3, 3}, 2, 3, 3, 2), 2, 43);
   gradcheck_layer(Deconv2d<double>({4, 5, 1}, 4, 3, 2, 0), 3, 46);
+}
+
+// A layer that reduces computes Y' = X' Wt: the same sums in the same order as Y = Wt' X, so on the
+// packed kernel the same bits at either precision (Eigen's kernel elsewhere: the same to rounding).
+TEST(Linear, ReducingForwardEqualsTheDirectProduct) {
+  for (Precision prec : {Precision::Fp32, Precision::Bf16}) {
+    const int n = 613, m = 37, B = 19;  // odd sizes: partial tiles and k blocks, an odd k at BF16
+    Linear<float> layer({1, 1, n}, m, prec);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1, 1);
+    std::vector<float> p(size_t(layer.num_params())), x(size_t(n) * B), y(size_t(m) * B), ref(y.size()), scratch;
+    for (float& v : p) v = u(rng);
+    for (float& v : x) v = u(rng);
+    LayerCache<float> cache;
+    layer.forward(p.data(), x.data(), B, y.data(), cache, scratch);
+    gemm(prec, Op::T, Op::N, m, B, n, p.data(), n, x.data(), n, ref.data(), m, false);  // Wt' X
+    for (int b = 0; b < B; ++b)
+      for (int o = 0; o < m; ++o) {
+        const float r = ref[size_t(o + b * m)] + p[size_t(n * m + o)];
+        if (gemm_fp32_is_packed()) ASSERT_EQ(y[size_t(o + b * m)], r) << precision_name(prec) << " at " << o << ", " << b;
+        else ASSERT_NEAR(y[size_t(o + b * m)], r, 1e-4f * n);
+      }
+  }
 }
 
 TEST(GradCheck, Linear) {

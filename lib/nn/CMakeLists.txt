@@ -35,3 +35,5 @@ if(CSLENS_NN_NATIVE)
     COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized"
     COMPILE_DEFINITIONS CSLENS_NN_NATIVE_GEMM)
 endif()
+# winograd.cpp copies runs of a few channels in its own loops; GCC would make each a memcpy call.
+set_property(SOURCE winograd.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-loop-distribute-patterns>)

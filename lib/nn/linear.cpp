@@ -23,12 +23,21 @@ std::vector<ParamView> Linear<Scalar>::params() const {
 
 template <class Scalar>
 void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y, LayerCache<Scalar>&,
-                             std::vector<Scalar>&) const {
+                             std::vector<Scalar>& scratch) const {
   const long n = in_.size();
   const Scalar* Wt = p;                                 // [n, m]
   Eigen::Map<const Vec<Scalar>> bias(p + n * m_, m_);   // [m]
-  gemm(prec_, Op::T, Op::N, m_, B, n, Wt, n, x, n, y, m_, false);  // y = W x
   Eigen::Map<Mat<Scalar>> Y(y, m_, B);                  // [m, B]
+  if (m_ < n) {
+    // A layer that reduces (6144 -> 254): Y' = X' Wt, whose packed operand is the weight's columns
+    // as they lie, 1.5 to 1.7 times as fast as packing the weight's transpose (bench_gemm). Each
+    // element is the same sum in the same order, so the same bits as Y = Wt' X on the packed kernel.
+    if (scratch.size() < size_t(long(B) * m_)) scratch.resize(size_t(long(B) * m_));
+    gemm(prec_, Op::T, Op::N, B, m_, n, x, n, Wt, n, scratch.data(), B, false);  // Y' [B, m] = X' Wt
+    Y = Eigen::Map<const Mat<Scalar>>(scratch.data(), B, m_).transpose();
+  } else {
+    gemm(prec_, Op::T, Op::N, m_, B, n, Wt, n, x, n, y, m_, false);  // y = W x
+  }
   Y.colwise() += bias;                                  // y += b
 }
 

@@ -43,6 +43,17 @@ bool winograd_fits(const PatchGeometry& g) {
 
 namespace {
 
+// A run of n channels copied or zeroed (n = 3 to 128 here) in the loop itself: a library call per
+// run cost more than the run (CMake keeps GCC from turning these loops back into such calls).
+template <class Scalar>
+inline void copy_run(const Scalar* src, long n, Scalar* dst) {
+  for (long i = 0; i < n; ++i) dst[i] = src[i];
+}
+template <class Scalar>
+inline void zero_run(long n, Scalar* dst) {
+  for (long i = 0; i < n; ++i) dst[i] = Scalar(0);
+}
+
 // Toom-Cook for the correlation y_i = sum_k g_k d_{i+k} (i < m, k < 2) from a = m + 1 points
 // p_0 .. p_{a-2} and infinity. With E_n the evaluation of a polynomial of degree < n at the points
 // (row of infinity: its leading coefficient) and C = E_a^{-1} the interpolation, the product
@@ -191,7 +202,7 @@ void StridedWinograd<Scalar>::filter(const Scalar* w, Scalar* U) const {
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) {
         const Scalar* src = w + ((o * 4 + i) * 4 + j) * C;
-        std::copy(src, src + C, w2.data() + ((i / 2) * 2 + j / 2) * C4 + ((i % 2) * 2 + j % 2) * C);
+        copy_run(src, C, w2.data() + ((i / 2) * 2 + j / 2) * C4 + ((i % 2) * 2 + j % 2) * C);
       }
     mix(G_.data(), a, 2, w2.data(), 2 * C4, t1.data(), 2 * C4, 2 * C4);  // t1[xi1, kb] = sum_ka G[xi1, ka] w2[ka, kb]
     for (int k = 0; k < a; ++k)  // U[k a + xi2, o] = sum_kb G[xi2, kb] t1[k, kb]
@@ -236,8 +247,8 @@ void StridedWinograd<Scalar>::input(const Scalar* x, int B, Scalar* V) const {
               for (int s = 0; s < 2; ++s) {
                 const int w = 2 * (tx * m_ + v) + s - 1;
                 Scalar* dst = d.data() + (u * a + v) * C4 + (2 * r + s) * C;
-                if (h < 0 || h >= H || w < 0 || w >= W) std::fill(dst, dst + C, Scalar(0));
-                else std::copy(xb + (long(h) * W + w) * C, xb + (long(h) * W + w + 1) * C, dst);
+                if (h < 0 || h >= H || w < 0 || w >= W) zero_run(C, dst);
+                else copy_run(xb + (long(h) * W + w) * C, C, dst);
               }
           }
         mix(BT_.data(), a, a, d.data(), row, t1.data(), row, row);  // t1[xi1, v] = sum_u BT[xi1, u] d[u, v]
@@ -302,7 +313,7 @@ void StridedWinograd<Scalar>::output(const Scalar* M, int B, const Scalar* bias,
             if (bias)
               for (long o = 0; o < Co; ++o) dst[o] = src[o] + bias[o];
             else
-              std::copy(src, src + Co, dst);
+              copy_run(src, Co, dst);
           }
       }
 }
@@ -320,8 +331,8 @@ void StridedWinograd<Scalar>::output_adjoint(const Scalar* dy, int B, Scalar* dM
           for (int j = 0; j < m; ++j) {
             Scalar* dst = dyt.data() + (i * m + j) * Co;
             const int oh = ty * m + i, ow = tx * m + j;
-            if (oh >= ho_ || ow >= wo_) std::fill(dst, dst + Co, Scalar(0));
-            else std::copy(dy + ((long(b) * ho_ + oh) * wo_ + ow) * Co, dy + ((long(b) * ho_ + oh) * wo_ + ow + 1) * Co, dst);
+            if (oh >= ho_ || ow >= wo_) zero_run(Co, dst);
+            else copy_run(dy + ((long(b) * ho_ + oh) * wo_ + ow) * Co, Co, dst);
           }
         mix(A_.data(), a, m, dyt.data(), m * Co, t1.data(), m * Co, m * Co);  // t1[xi1, j] = sum_i A[xi1, i] dyt[i, j]
         for (int k = 0; k < a; ++k)  // dM[k a + xi2, t] = sum_j A[xi2, j] t1[k, j]
