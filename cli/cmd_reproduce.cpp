@@ -138,8 +138,9 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's); the rate steps down after two thirds");
   c->add_option("--cae-epoch-fraction", o->cae_epoch_fraction, "share of the frames each CAE epoch visits (default: train-cae's)");
   c->add_option("--cae-precision", o->cae_precision,
-                "CAE products: fp32, or bf16 (BF16 operands, FP32 sums; default: train-cae's, fp32)")
-      ->check(CLI::IsMember({"fp32", "bf16"}));
+                "CAE products: fp32, bf16 (BF16 operands, FP32 sums) or auto (bf16 where the CPU has AVX-512 BF16, "
+                "else fp32); default: train-cae's, fp32")
+      ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");

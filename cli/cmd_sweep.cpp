@@ -212,8 +212,8 @@ void add_sweep(CLI::App& app) {
   c->add_option("--preset", o->preset, "reproduce's preset: default or quick")->check(CLI::IsMember({"default", "quick"}));
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's)");
   c->add_option("--cae-epoch-fraction", o->cae_epoch_fraction, "share of the frames each CAE epoch visits (default: train-cae's)");
-  c->add_option("--cae-precision", o->cae_precision, "CAE products: fp32 or bf16 (default: train-cae's, fp32)")
-      ->check(CLI::IsMember({"fp32", "bf16"}));
+  c->add_option("--cae-precision", o->cae_precision, "CAE products: fp32, bf16 or auto (bf16 where the CPU has AVX-512 BF16); default: train-cae's, fp32")
+      ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
   c->add_option("--recognition-iterations", o->recognition_iterations, "recognition iterations (default: recognize's)");
   c->add_option("--play", o->play, "play episodes (default: simulate's)")->check(CLI::Range(0, 100000));

@@ -53,7 +53,8 @@ nn::CaeCheckpoint resumed_checkpoint(const CLI::App& app, const TrainCaeOptions&
   check_same(app, "--object-weight", std::to_string(o.object_weight), std::to_string(ck.object_weight), o.out);
   check_same(app, "--epoch-fraction", std::to_string(o.epoch_fraction), std::to_string(ck.epoch_fraction), o.out);
   check_same(app, "--parts", std::to_string(o.parts), std::to_string(ck.parts), o.out);
-  check_same(app, "--precision", o.precision, nn::precision_name(c.precision), o.out);
+  check_same(app, "--precision", nn::precision_name(nn::precision_from_option(o.precision)),
+             nn::precision_name(c.precision), o.out);
   check_same(app, "--conv-channels", o.conv_channels, c.conv_channels_str(), o.out);
   for (auto [opt, v, s] : {std::tuple{"--height", o.height, c.height}, {"--width", o.width, c.width},
                            {"--kernel", o.kernel, c.kernel}, {"--stride", o.stride, c.stride},
@@ -80,7 +81,7 @@ nn::CaeCheckpoint fresh_checkpoint(const TrainCaeOptions& o) {
   c.padding = o.padding;
   c.hidden = o.hidden;
   c.features = o.features;
-  c.precision = nn::parse_precision(o.precision);
+  c.precision = nn::precision_from_option(o.precision);
   nn::Cae<float> model(c);  // validates the architecture
   if (o.init != "he" && o.init != "torch") throw std::invalid_argument("--init must be 'he' or 'torch', got '" + o.init + "'");
   ck.params = model.init_params(o.seed, o.init == "he" ? nn::Cae<float>::Init::He : nn::Cae<float>::Init::Torch);
@@ -252,9 +253,11 @@ void add_train_cae(CLI::App& app) {
       ->capture_default_str();
   add_conv_option(c, &o->conv);
   c->add_option("--precision", o->precision,
-                "CAE products: fp32, or bf16 (BF16 operands, FP32 sums, FP32 weights and Adam; fastest on a CPU "
-                "with AVX-512 BF16). Recorded in the checkpoint; a resumed run keeps it")
-      ->capture_default_str()->check(CLI::IsMember({"fp32", "bf16"}));
+                "CAE products: fp32, bf16 (BF16 operands, FP32 sums, FP32 weights and Adam; fastest on a CPU with "
+                "AVX-512 BF16), or auto: bf16 where the CPU has AVX-512 BF16 (this one: " +
+                    nn::precision_name(nn::auto_precision()) +
+                "), else fp32. Recorded in the checkpoint; a resumed run keeps it")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   c->add_flag("--resume", o->resume, "continue the checkpoint at --out if it exists");
   c->add_flag("--quiet", o->quiet, "no progress output");
   c->add_flag("--json", o->json, "print a JSON summary on stdout");

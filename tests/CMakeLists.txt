@@ -40,7 +40,7 @@ cslens_test(test_mtrnn_cli SOURCES mtrnn_cli_test.cpp LIBS cslens_mtrnn cslens_n
 cslens_test(test_nn_layers SOURCES nn_layers_test.cpp LIBS cslens_nn)
 cslens_test(test_nn_cae SOURCES nn_cae_test.cpp LIBS cslens_nn)
 cslens_test(test_nn_winograd SOURCES nn_winograd_test.cpp LIBS cslens_nn)
-cslens_test(test_nn_cli SOURCES nn_cli_test.cpp LIBS cslens_core)
+cslens_test(test_nn_cli SOURCES nn_cli_test.cpp LIBS cslens_core cslens_nn)
 cslens_test(test_render_plot SOURCES render_plot_test.cpp LIBS cslens_render cslens_figures)
 cslens_test(test_render_overlay SOURCES render_overlay_test.cpp LIBS cslens_figures)
 cslens_test(test_figures SOURCES figures_test.cpp LIBS cslens_figures)

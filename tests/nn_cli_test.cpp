@@ -11,6 +11,7 @@
 
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
+#include "nn/gemm.hpp"
 #include "nn_synthetic.hpp"
 
 namespace fs = std::filesystem;
@@ -101,6 +102,10 @@ TEST_F(CaeCli, Bf16PrecisionIsRecordedKeptOnResumeAndChecked) {
     H5::H5File f(path("cae.h5"), H5F_ACC_RDONLY);  // the default run
     EXPECT_EQ(h5::attr_string(h5::open_group(f, "training"), "precision"), "fp32");
   }
+  // --precision auto on resume means what auto picks on this CPU: the checkpoint's bf16 where it has AVX-512 BF16
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + out + " --epochs 3 --resume --precision auto --quiet");
+  if (nn::auto_precision() == nn::Precision::Bf16) EXPECT_EQ(r.code, 0) << r.out;
+  else EXPECT_NE(r.out.find("--precision fp32 differs from the checkpoint's bf16"), std::string::npos) << r.out;
   r = sh(cli() + " encode --cae " + out + " --dataset " + path("world.h5") + " --out " + path("bf16-features.h5"));
   EXPECT_EQ(r.code, 0) << r.out;
 }

@@ -67,6 +67,14 @@ Precision parse_precision(const std::string& s) {
 
 std::string precision_name(Precision p) { return p == Precision::Bf16 ? "bf16" : "fp32"; }
 
+Precision auto_precision() { return gemm_bf16_is_native() ? Precision::Bf16 : Precision::Fp32; }
+
+Precision precision_from_option(const std::string& s) {
+  if (s == "auto") return auto_precision();
+  if (s == "fp32" || s == "bf16") return parse_precision(s);
+  throw std::invalid_argument("precision '" + s + "': expected auto, fp32 or bf16");
+}
+
 bool gemm_is_native() {
 #ifdef CSLENS_NN_NATIVE_GEMM
   return true;

@@ -25,6 +25,12 @@ enum class Op { N, T };
 enum class Precision { Fp32, Bf16 };
 Precision parse_precision(const std::string& s);  // fp32 | bf16; throws std::invalid_argument naming s
 std::string precision_name(Precision p);          // "fp32", "bf16"
+// What --precision auto picks: Bf16 where gemm_bf16 runs VDPBF16PS (the build's CPU has AVX-512 BF16:
+// the CAE trains about 1.2 times faster), else Fp32, where BF16 products would be emulated and slower.
+// Not the default: over the same seeds the verdict's detection grid was lower at BF16 (bench/RESULTS.md).
+Precision auto_precision();
+// parse_precision, and "auto" for auto_precision(): the command line's --precision.
+Precision precision_from_option(const std::string& s);
 
 template <class Scalar>
 void gemm(Op opa, Op opb, long M, long N, long K, const Scalar* A, long lda, const Scalar* B, long ldb, Scalar* C,
