@@ -59,18 +59,19 @@ std::vector<T> array(const std::string& file, const std::string& name) {
 
 }  // namespace
 
+// 20,000 iterations: about a second on two threads, long enough for the kills at 0.05 to 0.6 s to land.
 TEST(KillAndResume, MtrnnTrainingIsBitIdenticalToAnUninterruptedRun) {
   mtrnn_test::SyntheticFeatures sf;
   const std::string features = tmp("kill_features.h5"), ref = tmp("kill_ref.h5"), out = tmp("kill_model.h5");
   sf.write(features);
   fs::remove(out);
   const std::string train = cli() + " train-mtrnn --features " + features +
-                            " --cf 12 --cs 3 --iterations 3000 --checkpoint-every 100 --quiet --threads 2 --out ";
+                            " --cf 12 --cs 3 --iterations 20000 --checkpoint-every 200 --quiet --threads 2 --out ";
   ASSERT_EQ(run(train + ref).code, 0);
   const int kills = run_with_kills(train + out + " --resume", 0.05, 0.6, 17, 6);
   EXPECT_GE(kills, 2) << "the run ended before it could be killed twice; lengthen it";
   EXPECT_EQ(slurp(out), slurp(ref)) << "a killed and resumed model differs from the uninterrupted one (" << kills << " kills)";
-  EXPECT_EQ(cslens::mtrnn::load_checkpoint(out).iteration, 3000);
+  EXPECT_EQ(cslens::mtrnn::load_checkpoint(out).iteration, 20000);
 }
 
 TEST(KillAndResume, CaeTrainingIsBitIdenticalToAnUninterruptedRun) {

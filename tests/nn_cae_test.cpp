@@ -172,6 +172,36 @@ TEST(Runner, ThreadSplitSumsToTheSameGradient) {
   for (size_t i = 0; i < f1.size(); ++i) EXPECT_NEAR(f1[i], f3[i], 1e-6);
 }
 
+// `then` sees each element of the summed gradient once, already summed, and the gradient is the same
+// bits as without it, for 1 and 3 parts on 1 and 2 threads (blocks of 8192 elements: P spans several).
+TEST(Runner, ThenSeesEveryBlockOnceAlreadySummed) {
+  CaeConfig c = tiny_config();
+  c.hidden = 256;
+  Cae<float> m(c);
+  const long P = m.num_params();
+  ASSERT_GT(P, 3 * 8192);
+  auto d = nntest::synthetic_dataset(1, 7, c.height, c.width);
+  auto x = frames_float(d);
+  auto p = m.init_params(5);
+  for (int parts : {1, 3})
+    for (int threads : {1, 2}) {
+      CaeRunner<float> plain(m, threads, parts), with(m, threads, parts);
+      std::vector<float> g0, g1, seen(size_t(P), -1.0f);
+      std::vector<int> calls(size_t(P), 0);
+      const double s0 = plain.loss_grad(p.data(), x.data(), 7, g0);
+      const CaeRunner<float>::Then then = [&](long i0, long i1) {
+        for (long i = i0; i < i1; ++i) ++calls[size_t(i)], seen[size_t(i)] = g1[size_t(i)];
+      };
+      const double s1 = with.loss_grad(p.data(), x.data(), 7, g1, nullptr, &then);
+      EXPECT_EQ(s0, s1);
+      for (long i = 0; i < P; ++i) {
+        ASSERT_EQ(calls[size_t(i)], 1) << "element " << i << ", " << parts << " parts, " << threads << " threads";
+        ASSERT_EQ(g0[size_t(i)], g1[size_t(i)]) << i;
+        ASSERT_EQ(seen[size_t(i)], g1[size_t(i)]) << i;
+      }
+    }
+}
+
 // The tiny CAE with channels enough for Winograd in its middle layers (conv 8->16, deconv 16->8).
 static CaeConfig few_frames_config() {
   CaeConfig c = tiny_config();

@@ -5,10 +5,14 @@
 #include <array>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
 #include <random>
 
 #include "core/gradcheck.hpp"
+#include "core/optim.hpp"
 #include "nn/activation.hpp"
+#include "nn/adam_kernel.hpp"
 #include "nn/conv2d.hpp"
 #include "nn/deconv2d.hpp"
 #include "nn/gemm.hpp"
@@ -377,4 +381,40 @@ TEST(Layers, FloatMatchesDouble) {
   cf.forward(pf.data(), xf.data(), 2, yf.data(), c1, s1);
   cd.forward(pd.data(), xd.data(), 2, yd.data(), c2, s2);
   for (size_t i = 0; i < yf.size(); ++i) EXPECT_NEAR(yf[i], yd[i], 1e-5);
+}
+
+// The CAE's Adam kernel, compiled for this CPU without fused multiply-adds, against core/optim.hpp's
+// loop: the same bits over ranges that start and end off the vector lanes, and the finite flag.
+TEST(AdamKernel, EqualsTheReferenceLoopBitForBitAndFlagsNonFiniteGradients) {
+  const long n = 1000;
+  std::mt19937 rng(3);
+  std::normal_distribution<float> nd(0.0f, 1.0f);
+  std::vector<float> p(n), g(n);
+  for (long i = 0; i < n; ++i) p[size_t(i)] = nd(rng), g[size_t(i)] = 1e-3f * nd(rng);
+  Adam<float> ref, fast;
+  std::vector<float> pr = p, pf = p;
+  for (int t = 0; t < 3; ++t) {
+    const Adam<float>::Step sr = ref.begin_step(n), sf = fast.begin_step(n);
+    const AdamConstants k{sf.b1, sf.b2, sf.step, sf.inv_sqrt_c2, sf.e};
+    for (long i0 : {0L, 5L, 37L, 517L}) {
+      const long i1 = std::min(n, i0 + 1 + 97 * (i0 % 7));
+      ref.update(sr, pr.data(), g.data(), i0, i1);
+      EXPECT_TRUE(adam_update(k, pf.data(), g.data(), fast.state.m.data(), fast.state.v.data(), i0, i1));
+    }
+    ref.update(sr, pr.data(), g.data(), 0, n);
+    EXPECT_TRUE(adam_update(k, pf.data(), g.data(), fast.state.m.data(), fast.state.v.data(), 0, n));
+    for (long i = 0; i < n; ++i) {
+      ASSERT_EQ(pr[size_t(i)], pf[size_t(i)]) << "step " << t << ", element " << i;
+      ASSERT_EQ(ref.state.m[i], fast.state.m[i]) << i;
+      ASSERT_EQ(ref.state.v[i], fast.state.v[i]) << i;
+    }
+  }
+  const Adam<float>::Step s = fast.begin_step(n);
+  const AdamConstants k{s.b1, s.b2, s.step, s.inv_sqrt_c2, s.e};
+  for (float bad : {std::nanf(""), std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()}) {
+    std::vector<float> gb = g;
+    gb[613] = bad;
+    EXPECT_TRUE(adam_update(k, pf.data(), gb.data(), fast.state.m.data(), fast.state.v.data(), 0, 613));
+    EXPECT_FALSE(adam_update(k, pf.data(), gb.data(), fast.state.m.data(), fast.state.v.data(), 600, 620)) << bad;
+  }
 }

@@ -10,6 +10,7 @@ option(CSLENS_NN_NATIVE "Compile the CAE's GEMM and Winograd kernels (lib/nn/gem
 
 add_library(cslens_nn
   activation.cpp
+  adam_kernel.cpp
   augment.cpp
   cae.cpp
   checkpoint.cpp
@@ -34,6 +35,11 @@ if(CSLENS_NN_NATIVE)
   set_source_files_properties(gemm.cpp gemm_packed.cpp winograd.cpp PROPERTIES
     COMPILE_OPTIONS "-march=native;-Wno-maybe-uninitialized"
     COMPILE_DEFINITIONS CSLENS_NN_NATIVE_GEMM)
+endif()
+# adam_kernel.cpp: Adam's update at the CPU's vector width and without fused multiply-adds, so that
+# it rounds as core/optim.hpp's loop does (the same bits; test AdamKernel.*).
+if(CSLENS_NN_NATIVE)
+  set_source_files_properties(adam_kernel.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-ffp-contract=off")
 endif()
 # winograd.cpp copies runs of a few channels in its own loops; GCC would make each a memcpy call.
 set_property(SOURCE winograd.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-loop-distribute-patterns>)

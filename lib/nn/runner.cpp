@@ -29,7 +29,8 @@ void CaeRunner<Scalar>::run(long n, const Fn& fn) {
 }
 
 template <class Scalar>
-double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight) {
+double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight,
+                                    const Then* then) {
   const long P = model_.num_params(), fs = model_.frame_size(), N = long(B) * fs;
   const int K = parts_ > 0 ? parts_ : std::min(threads_, B);
   const ranks::Span mine = over_ranks_ ? ranks::my_share(K) : ranks::Span{0, K};
@@ -49,18 +50,29 @@ double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec
         std::fill(g, g + P, Scalar(0));
     }
   });
+  constexpr long block = 8192;  // elements summed and handed to `then` at a time (32 KB of floats)
   if (over_ranks_) {
     std::vector<const Scalar*> own;
     for (long k = mine.begin; k < mine.end; ++k) own.push_back(grads_[size_t(k)].data());
     ranks::reduce_scatter_in_order(own.data(), P, K, grad.data());  // this rank's slice of g_0 + g_1 + ... in part order
     ranks::gather(sse.data(), long(K));
-  } else if (K > 1) {
+    if (then) {
+      const ranks::Span slice = ranks::my_share(P);
+      run(slice.size(), [&](int, long i0, long i1) {
+        for (long b = slice.begin + i0; b < slice.begin + i1; b += block) (*then)(b, std::min(b + block, slice.begin + i1));
+      });
+    }
+  } else if (K > 1 || then) {
     // dL/dp = sum over parts in part order; each thread adds up one slice of the parameters, so
     // every element sees the same additions in the same order for any scheduling
     run(P, [&](int, long i0, long i1) {
-      for (int k = 1; k < K; ++k) {
-        const Scalar* gk = grads_[size_t(k)].data();
-        for (long i = i0; i < i1; ++i) grad[i] += gk[i];
+      for (long b = i0; b < i1; b += block) {
+        const long e = std::min(b + block, i1);
+        for (int k = 1; k < K; ++k) {
+          const Scalar* gk = grads_[size_t(k)].data();
+          for (long i = b; i < e; ++i) grad[i] += gk[i];
+        }
+        if (then) (*then)(b, e);
       }
     });
   }

@@ -7,6 +7,7 @@
 // (rank r computes the parts ranks::share(K, r, P), core/ranks.hpp). With parts = 0 there is one
 // part per thread (K = T), as the benchmarks use it. Thread 0 is the calling thread.
 #pragma once
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -28,7 +29,12 @@ class CaeRunner {
   // Over ranks only this rank's slice ranks::my_share(P) of grad is summed: the caller updates that
   // share of the parameters and shares it (ranks::all_gather_slices).
   // weight (B, H, W, C) or nullptr: the weighted MSE of loss.hpp (and its weighted sum).
-  double loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight = nullptr);
+  // then (or nullptr): then(i0, i1) as soon as grad's elements [i0, i1) are summed, on the thread
+  // that summed them, over blocks that cover grad (this rank's slice) once; the optimiser's pass
+  // there reads the block from cache instead of the whole gradient from memory again.
+  using Then = std::function<void(long, long)>;
+  double loss_grad(const Scalar* p, const Scalar* x, int B, Vec& grad, const Scalar* weight = nullptr,
+                   const Then* then = nullptr);
   // Sum of squared reconstruction errors of x (n, H, W, C): each chunk of `chunk` frames summed on
   // its own, the chunks added in order (the same for any thread count; with over_ranks the chunks
   // are shared over the ranks too, and every rank gets the total).

@@ -1,5 +1,6 @@
 #include "nn/trainer.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -10,6 +11,7 @@
 #include "core/frame_source.hpp"
 #include "core/optim.hpp"
 #include "core/ranks.hpp"
+#include "nn/adam_kernel.hpp"
 #include "nn/augment.hpp"
 #include "nn/runner.hpp"
 
@@ -239,7 +241,6 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   const long P = model.num_params();
   restore_adam(ck, P, adam);
   std::vector<float> grad(static_cast<size_t>(P));                           // (P)
-  const ranks::Span slice = ranks::my_share(P);                  // the parameters this process updates
   const ranks::Span my_parts = ranks::my_share(ck.parts);        // the parts of each minibatch it computes
   std::vector<float> x(size_t(ck.batch) * fs);                    // (B, H, W, C)
   const bool weighted = ck.object_weight > 0 && ck.config.channels == 3;
@@ -271,9 +272,20 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
             prepare_frame(ck, window.frame(ow[size_t(b0 + i)]), fs, e, uint64_t(seen + i), x.data() + i * fs,
                           weighted ? weight.data() + i * fs : nullptr);
         }, 8);
-        const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr);
+        // Adam on this process's share of the parameters (all of them in one process), block by
+        // block as the runner sums the parts' gradients, on the threads that summed them; under MPI
+        // every rank then has the others' updated shares. A step whose loss or gradient is not finite
+        // is thrown away with `params` (ck and Adam's committed state are the last good epoch's).
+        const Adam<float>::Step st = adam.begin_step(P);
+        const AdamConstants k{st.b1, st.b2, st.step, st.inv_sqrt_c2, st.e};
+        std::atomic<bool> finite{true};
+        const CaeRunner<float>::Then update = [&](long i0, long i1) {
+          if (!adam_update(k, p.data(), g.data(), adam.state.m.data(), adam.state.v.data(), i0, i1))
+            finite.store(false, std::memory_order_relaxed);
+        };
+        const double s = runner.loss_grad(params.data(), x.data(), int(B), grad, weighted ? weight.data() : nullptr, &update);
         ++done;
-        if (!ranks::every(std::isfinite(s) && g.segment(slice.begin, slice.size()).allFinite())) {
+        if (!ranks::every(std::isfinite(s) && finite.load())) {
           result.status = TrainStatus::NonFiniteLoss;
           result.epoch = e + 1;
           result.batch = done;
@@ -281,10 +293,6 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
                            " at epoch " + std::to_string(e + 1) + ", minibatch " + std::to_string(done) + stopped_at(ck);
           return result;
         }
-        // Adam on this process's share of the parameters (all of them in one process), split over the
-        // threads; under MPI every rank then has the others' updated shares.
-        const Adam<float>::Step st = adam.begin_step(P);
-        parallel(runner.team(), slice, [&](long i0, long i1) { adam.update(st, p.data(), g.data(), i0, i1); });
         ranks::all_gather_slices(params.data(), P);
         sse += s;
         seen += B;
