@@ -1,6 +1,6 @@
 // CAE training and encoding throughput, the counterpart of ../shared/bench/torch_cae.py:
 // the same architecture, image count, minibatch and thread count; uniform random images in [0, 1];
-// Adam at lr 1e-3, split over the threads as train-cae splits it; one warm-up of 4 minibatches, then
+// Adam at lr 1e-3 on each block of the gradient as it is summed, as train-cae runs it; one warm-up of 4 minibatches, then
 // one timed epoch. Prints one JSON object last.
 // With --torch SCRIPT it then runs that PyTorch reference with the same arguments (OPENBLAS_CORETYPE
 // and OPENBLAS_L2_SIZE unset, as its README asks) and prints both figures and their ratio.
@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "core/optim.hpp"
+#include "nn/adam_kernel.hpp"
 #include "nn/augment.hpp"
 #include "nn/cae.hpp"
 #include "nn/conv2d.hpp"
@@ -92,15 +93,13 @@ int main(int argc, char** argv) {
     for (long i = 0; i < n; i += batch) {
       const int B = int(std::min<long>(batch, n - i));
       if (object_weight > 0) object_weights(X.data() + i * fs, B * fs / 3, object_weight, weight.data());
-      runner.loss_grad(p.data(), X.data() + i * fs, B, grad, object_weight > 0 ? weight.data() : nullptr);
-      // Adam split over the threads, as train-cae does (each element's update is its own)
+      // Adam on each block of the summed gradient as the runner sums it, as train-cae does
       const Adam<float>::Step st = adam.begin_step(p.size());
-      const long P = p.size();
-      std::vector<std::thread> pool;
-      for (int t = 1; t < threads; ++t)
-        pool.emplace_back([&, t] { adam.update(st, p.data(), grad.data(), P * t / threads, P * (t + 1) / threads); });
-      adam.update(st, p.data(), grad.data(), 0, P / threads);
-      for (auto& th : pool) th.join();
+      const AdamConstants k{st.b1, st.b2, st.step, st.inv_sqrt_c2, st.e};
+      const CaeRunner<float>::Then update = [&](long i0, long i1) {
+        adam_update(k, p.data(), grad.data(), adam.state.m.data(), adam.state.v.data(), i0, i1);
+      };
+      runner.loss_grad(p.data(), X.data() + i * fs, B, grad, object_weight > 0 ? weight.data() : nullptr, &update);
     }
   };
   using clock = std::chrono::steady_clock;
