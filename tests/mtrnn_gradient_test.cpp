@@ -144,6 +144,37 @@ TEST(MtrnnGradient, FloatKernelMatchesDouble) {
   EXPECT_LT((gf.cast<double>() - gd).norm(), 1e-4 * std::max(1.0, gd.norm()));
 }
 
+// Weights made once (prepare_weights, as the trainer and recognition share them) give the same bits
+// as each call making its own, masked or not.
+TEST(MtrnnGradient, PreparedWeightsGiveTheSameBits) {
+  for (bool masked : {false, true}) {
+    Problem pr(9);
+    if (masked) {
+      pr.arch.mask.assign(size_t(pr.arch.N()) * pr.arch.N(), 1);
+      for (int i = 0; i < pr.arch.N(); ++i) pr.arch.mask[size_t(i) * pr.arch.N() + (i * 5 + 2) % pr.arch.N()] = 0;
+    }
+    Vec<float> theta_f = pr.theta.cast<float>();
+    MatR<float> teacher_f = pr.teacher.cast<float>();
+    ParamsView<float> p(theta_f.data(), pr.arch.N());
+    Eigen::Map<const MatR<float>> cs0(theta_f.data() + pr.P(), pr.B, pr.arch.n_cs);
+    Weights<float> w;
+    prepare_weights(pr.arch, p, w);
+    const auto spec = LossSpec<float>::training(teacher_f, pr.T, pr.arch.n_io);
+    Trajectory<float> t_own, t_given;
+    forward<float>(pr.arch, p, cs0, teacher_f, 0.3, pr.T, t_own);
+    forward<float>(pr.arch, p, cs0, teacher_f, 0.3, pr.T, t_given, &w);
+    EXPECT_EQ(t_own.Y, t_given.Y) << "masked " << masked;
+    Vec<float> g_own = Vec<float>::Zero(theta_f.size()), g_given = g_own;
+    Eigen::Map<MatR<float>> d_own(g_own.data() + pr.P(), pr.B, pr.arch.n_cs), d_given(g_given.data() + pr.P(), pr.B, pr.arch.n_cs);
+    BackwardWorkspace<float> ws;
+    double e_own = 0, e_given = 0;
+    backward<float>(pr.arch, p, t_own, spec, g_own.data(), d_own, ws, &e_own);
+    backward<float>(pr.arch, p, t_given, spec, g_given.data(), d_given, ws, &e_given, &w);
+    EXPECT_EQ(g_own, g_given) << "masked " << masked;
+    EXPECT_EQ(e_own, e_given);
+  }
+}
+
 TEST(MtrnnGradient, GenerationIsClosedLoopForward) {
   Problem pr(8);
   ParamsView<double> p(pr.theta.data(), pr.arch.N());

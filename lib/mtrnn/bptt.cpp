@@ -26,14 +26,13 @@ RowVec<S> inv_tau_of(const Architecture& arch) {  // (N) 1/tau
   return d;
 }
 
-// W (masked when the architecture has a mask): the weights the network actually uses.
+// The given weights, or `own` made from p when none were given.
 template <class S>
-const MatR<S>& effective_weights(const Architecture& arch, const ParamsView<S>& p, MatR<S>& buf) {
-  buf = p.W;
-  if (arch.masked())
-    for (long k = 0; k < buf.size(); ++k)
-      if (!arch.mask[k]) buf.data()[k] = S(0);
-  return buf;
+const Weights<S>& weights_or_own(const Architecture& arch, const ParamsView<S>& p, const Weights<S>* given,
+                                 Weights<S>& own) {
+  if (given) return *given;
+  prepare_weights(arch, p, own);
+  return own;
 }
 
 // dW (N, N) += dZ^T X over all steps and sequences: dZ, X are ((T-1)*B, N).
@@ -48,6 +47,15 @@ void weight_gradient_acc(const MatR<S>& dZ, const MatR<S>& X, S* dW) {
 }
 
 }  // namespace
+
+template <class S>
+void prepare_weights(const Architecture& arch, const ParamsView<S>& p, Weights<S>& w) {
+  w.W = p.W;  // W (masked when the architecture has a mask): the weights the network actually uses
+  if (arch.masked())
+    for (long k = 0; k < w.W.size(); ++k)
+      if (!arch.mask[k]) w.W.data()[k] = S(0);
+  if constexpr (std::is_same_v<S, float>) w.Wt = w.W.transpose();  // rows contiguous for the float kernel
+}
 
 template <class S>
 LossSpec<S> LossSpec<S>::training(const MatR<S>& teacher, int T, int n_io) {
@@ -72,7 +80,8 @@ LossSpec<S> LossSpec<S>::recognition(const MatR<S>& target, int T, int n_io, int
 
 template <class S>
 void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<const MatR<S>>& cs0,
-             const Eigen::Ref<const MatR<S>>& teacher, double a, int T, Trajectory<S>& out) {
+             const Eigen::Ref<const MatR<S>>& teacher, double a, int T, Trajectory<S>& out,
+             const Weights<S>* weights) {
   const long N = arch.N(), IO = arch.n_io, B = cs0.rows();
   if (T < 2) throw std::invalid_argument("MTRNN forward needs T >= 2 frames, got " + std::to_string(T));
   if (!(a >= 0.0 && a <= 1.0)) throw std::invalid_argument("input mixing a must lie in [0, 1]");
@@ -83,8 +92,9 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
   if (teacher.cols() != IO || teacher.rows() < need_rows)
     throw std::invalid_argument("MTRNN teacher is " + dims(teacher.rows(), teacher.cols()) + ", expected (" +
                                 std::to_string(need_rows) + ", " + std::to_string(IO) + ") = (T*B, IO)");
-  MatR<S> Wbuf;
-  const MatR<S>& W = effective_weights(arch, p, Wbuf);  // (N, N)
+  Weights<S> own;
+  const Weights<S>& wts = weights_or_own(arch, p, weights, own);
+  const MatR<S>& W = wts.W;                     // (N, N)
   const RowVec<S> decay = decay_of<S>(arch), inv = inv_tau_of<S>(arch), b = p.b.transpose();
   const S sa = S(a), sb = S(1.0 - a);
   out.B = int(B);
@@ -96,7 +106,7 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
   out.U.rightCols(arch.n_cs) = cs0;             // u(0) = [0 | 0 | Cs(0)]
   out.Y.topRows(B) = out.U.array().tanh();      // y(0) = tanh(u(0))
   MatR<S> Z(B, N);                              // (B, N) W x(s) + b
-  const MatR<S> Wt = W.transpose();             // (N, N) W^T, rows contiguous for the float kernel
+  const MatR<S>& Wt = wts.Wt;                   // (N, N) W^T, rows contiguous for the float kernel
   constexpr bool fast = std::is_same_v<S, float>;
   MatR<S> decay_rows, inv_rows;                 // (B, N) each row decay, 1/tau: per element for the kernel
   if constexpr (fast) {
@@ -175,15 +185,15 @@ double loss(const Trajectory<S>& tr, const LossSpec<S>& spec, int n_io, Vec<doub
 template <class S>
 void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory<S>& tr,
               const LossSpec<S>& spec, S* dparams, Eigen::Ref<MatR<S>> dcs0, BackwardWorkspace<S>& ws,
-              double* E_out) {
+              double* E_out, const Weights<S>* weights) {
   const long N = arch.N(), IO = arch.n_io, B = tr.B;
   const int T = tr.T;
   if (dcs0.rows() != B || dcs0.cols() != arch.n_cs)
     throw std::invalid_argument("dCs(0) is " + dims(dcs0.rows(), dcs0.cols()) + ", expected " + dims(B, arch.n_cs));
   if (spec.target.rows() < long(T) * B || spec.target.cols() != IO || spec.weight.rows() != T)
     throw std::invalid_argument("MTRNN backward: loss spec does not match the trajectory");
-  MatR<S> Wbuf;
-  const MatR<S>& W = effective_weights(arch, p, Wbuf);
+  Weights<S> own;
+  const MatR<S>& W = weights_or_own(arch, p, weights, own).W;
   const RowVec<S> decay = decay_of<S>(arch), inv = inv_tau_of<S>(arch);
   const S feedback = S(1.0 - tr.a);
   ws.dZ.resize((T - 1) * B, N);
@@ -268,10 +278,13 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
 #define CSLENS_MTRNN_INSTANTIATE(S)                                                                      \
   template struct LossSpec<S>;                                                                           \
   template void forward<S>(const Architecture&, const ParamsView<S>&, const Eigen::Ref<const MatR<S>>&,  \
-                           const Eigen::Ref<const MatR<S>>&, double, int, Trajectory<S>&);               \
+                           const Eigen::Ref<const MatR<S>>&, double, int, Trajectory<S>&,                \
+                           const Weights<S>*);                                                            \
+  template void prepare_weights<S>(const Architecture&, const ParamsView<S>&, Weights<S>&);              \
   template double loss<S>(const Trajectory<S>&, const LossSpec<S>&, int, Vec<double>*);                  \
   template void backward<S>(const Architecture&, const ParamsView<S>&, const Trajectory<S>&,             \
-                            const LossSpec<S>&, S*, Eigen::Ref<MatR<S>>, BackwardWorkspace<S>&, double*);
+                            const LossSpec<S>&, S*, Eigen::Ref<MatR<S>>, BackwardWorkspace<S>&, double*, \
+                            const Weights<S>*);
 CSLENS_MTRNN_INSTANTIATE(float)
 CSLENS_MTRNN_INSTANTIATE(double)
 

@@ -68,11 +68,24 @@ struct BackwardWorkspace {
   MatR<S> dX;      // (B, N) dE/dx(s)
 };
 
+// The weights of one parameter vector as forward() and backward() use them: W (masked when the
+// architecture has a mask) and, for the float path's products, W^T. prepare_weights makes them once
+// per parameter update for every part and iteration that shares them; a call given none makes its
+// own (the same values, so the same bits).
+template <class S>
+struct Weights {
+  MatR<S> W;   // (N, N)
+  MatR<S> Wt;  // (N, N) W^T; empty for double, whose products are Eigen expressions
+};
+template <class S>
+void prepare_weights(const Architecture& arch, const ParamsView<S>& p, Weights<S>& w);
+
 // Runs eq. (1)-(3) from u(0) = [0 | 0 | cs0] for T frames. `teacher` is (T*B, IO) when a > 0,
 // at least (B, IO) when a == 0 (only frame 0 is read). Throws std::invalid_argument on shapes.
 template <class S>
 void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<const MatR<S>>& cs0,
-             const Eigen::Ref<const MatR<S>>& teacher, double a, int T, Trajectory<S>& out);
+             const Eigen::Ref<const MatR<S>>& teacher, double a, int T, Trajectory<S>& out,
+             const Weights<S>* weights = nullptr);
 
 // E of the trajectory; per_sequence (B), when given, receives each sequence's share.
 template <class S>
@@ -85,7 +98,7 @@ double loss(const Trajectory<S>& tr, const LossSpec<S>& spec, int n_io, Vec<doub
 template <class S>
 void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory<S>& tr,
               const LossSpec<S>& spec, S* dparams, Eigen::Ref<MatR<S>> dcs0, BackwardWorkspace<S>& ws,
-              double* E_out = nullptr);
+              double* E_out = nullptr, const Weights<S>* weights = nullptr);
 
 // Step-major (T*B, n) from sequence-major data: src[(n*T + s)*d + i] -> out(s*B + n, i).
 template <class S, class Src>

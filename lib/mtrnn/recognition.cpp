@@ -193,10 +193,12 @@ struct Descent {
     Adam<S> adam;
     Trajectory<S> tr;
     BackwardWorkspace<S> ws;
+    Weights<S> w;  // frozen: made once for every iteration
+    prepare_weights(arch, p, w);
     const int every = std::max(1, cfg.iterations / 100);
     for (int it = 0; it <= cfg.iterations; ++it) {
       Eigen::Map<const MatR<S>> csm(cs.data(), Bc, Cs);
-      forward<S>(arch, p, csm, io0, 0.0, T, tr);     // closed loop from IO(0), Cs(0)
+      forward<S>(arch, p, csm, io0, 0.0, T, tr, &w);  // closed loop from IO(0), Cs(0)
       loss<S>(tr, spec, arch.n_io, &per);            // eq. (7) per row
       grad.setZero();
       Eigen::Map<MatR<S>> dcs(grad.data(), Bc, Cs);
@@ -213,7 +215,7 @@ struct Descent {
       }
       if (report && progress && (it % every == 0 || last)) progress(it, best7.segment(g0, Bc).mean());
       if (last) break;
-      backward<S>(arch, p, tr, spec, nullptr, dcs, ws);  // += dE/dCs(0) only; weights frozen
+      backward<S>(arch, p, tr, spec, nullptr, dcs, ws, nullptr, &w);  // += dE/dCs(0) only; weights frozen
       for (long k = 0; k < grad.size(); ++k)
         if (!std::isfinite(grad[k])) grad[k] = 0;        // a diverged restart stops moving
       const double q = cfg.iterations > 1 ? double(it) / double(cfg.iterations - 1) : 0.0;

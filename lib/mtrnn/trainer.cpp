@@ -125,12 +125,12 @@ void Trainer::draw_io0_noise() {
 }
 
 // Forward, loss and BPTT of one part; dcs0 (B, Cs) receives its rows [b0, b0 + B).
-void Trainer::run_part(Part& q, const ParamsView<S>& p, double a, S* dcs0) {
+void Trainer::run_part(Part& q, const ParamsView<S>& p, const Weights<S>& w, double a, S* dcs0) {
   const Eigen::Map<const MatR<S>> cs0(theta_.data() + param_count(arch_) + long(q.b0) * arch_.n_cs, q.B, arch_.n_cs);
-  forward<S>(arch_, p, cs0, cfg_.io0_noise > 0 ? q.input : q.teacher, a, T_, q.traj);
+  forward<S>(arch_, p, cs0, cfg_.io0_noise > 0 ? q.input : q.teacher, a, T_, q.traj, &w);
   q.grad.setZero();
   Eigen::Map<MatR<S>> d(dcs0 + long(q.b0) * arch_.n_cs, q.B, arch_.n_cs);
-  backward<S>(arch_, p, q.traj, q.spec, q.grad.data(), d, q.ws, &q.loss);  // eq. (4) on the way
+  backward<S>(arch_, p, q.traj, q.spec, q.grad.data(), d, q.ws, &q.loss, &w);  // eq. (4) on the way
 }
 
 StepResult Trainer::step() {
@@ -146,8 +146,9 @@ StepResult Trainer::step() {
   const int K = int(parts_.size());
   const ranks::Span mine = over_ranks_ ? ranks::my_share(K) : ranks::Span{0, K};
   const int nt = std::max(1, std::min<int>(threads_, int(mine.size())));
+  prepare_weights(arch_, p, weights_);  // once for every part
   auto work = [&](int t) {
-    for (long k = mine.begin + t; k < mine.end; k += nt) run_part(parts_[size_t(k)], p, a, dcs0_ptr);
+    for (long k = mine.begin + t; k < mine.end; k += nt) run_part(parts_[size_t(k)], p, weights_, a, dcs0_ptr);
   };
   team_->run(nt, work);
   r.loss = 0;

@@ -108,7 +108,7 @@ class Trainer {
     Vec<S> grad;                // (P) dE/d[W | b] of this part
     double loss = 0;
   };
-  void run_part(Part& q, const ParamsView<S>& p, double a, S* dcs0);
+  void run_part(Part& q, const ParamsView<S>& p, const Weights<S>& w, double a, S* dcs0);
   Architecture arch_;
   TrainConfig cfg_;
   MatR<S> teacher_;  // (T*B, IO)
@@ -120,6 +120,7 @@ class Trainer {
   Sgd<S> sgd_;
   long iteration_ = 0;
   std::vector<Part> parts_;
+  Weights<S> weights_;  // this step's W and W^T, made once and read by every part
   std::unique_ptr<ThreadTeam> team_;  // (threads) kept alive between steps
 };
 
