@@ -25,9 +25,12 @@ std::vector<int> selected(const LatentData& d, bool pull_only) {
   return idx;
 }
 
+// "PC4 (6.0 %)"; below 1 %, two significant digits ("PC6 (0.034 %)"), so that a small component's
+// share does not read as zero.
 std::string axis_title(const analysis::Pca& p, int c) {
   char b[64];
-  std::snprintf(b, sizeof b, "PC%d (%.1f %%)", c + 1, 100.0 * p.explained_variance_ratio[c]);
+  const double pct = 100.0 * p.explained_variance_ratio[c];
+  std::snprintf(b, sizeof b, pct < 1.0 ? "PC%d (%.2g %%)" : "PC%d (%.1f %%)", c + 1, pct);
   return b;
 }
 
