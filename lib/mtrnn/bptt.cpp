@@ -212,17 +212,25 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     MatR<S> R_rows = MatR<S>::Zero(B, N), w_rows = MatR<S>::Zero(B, N);
     if (spec.uniform) w_rows.leftCols(IO).setOnes();
     ws.dX.setZero();  // the IO columns stay zero where they are not fed back (below)
-    double E = 0.0;
-    for (int s = T - 1; s >= 1; --s) {
+    // Frame s's targets and weights into R_rows, w_rows (row by row: IO floats each); whether it has
+    // a loss. Each step stages the next (earlier) frame after its own BPTT pass and before its
+    // product, so that the small copies' stores have reached the cache when the pass reads them.
+    const auto stage = [&](int s) {
       const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
-      if (has_loss) {  // row by row: IO floats each
+      if (has_loss) {
         kernel::copy_rows(int(B), int(IO), spec.target.data() + long(s) * B * IO, IO, R_rows.data(), N);
         if (!spec.uniform) kernel::copy_rows(int(B), int(IO), spec.weight.row(s).data(), 0, w_rows.data(), N);
       }
+      return has_loss;
+    };
+    double E = 0.0;
+    bool has_loss = stage(T - 1);
+    for (int s = T - 1; s >= 1; --s) {
       auto dZs = ws.dZ.middleRows((s - 1) * B, B);
       kernel::bptt_step(B * N, fb_rows.data(), decay_rows.data(), inv_rows.data(), tr.y(s).data(),
                         has_loss ? R_rows.data() : nullptr, has_loss ? w_rows.data() : nullptr,
                         s == T - 1 ? nullptr : ws.dX.data(), ws.dU.data(), dZs.data(), E_out ? &E : nullptr);
+      if (s > 1) has_loss = stage(s - 1);
       // dE/dx(s) = dE/dZ(s) W; only the inputs that are fed back: the IO columns only when a < 1.
       // The columns below `first` are not written: zero from the start when a = 1 (feedback 0, so
       // never read as non-zero), and at s = 1, the last step, only the context columns are used.
