@@ -172,6 +172,18 @@ TEST(MtrnnGradient, PreparedWeightsGiveTheSameBits) {
     backward<float>(pr.arch, p, t_given, spec, g_given.data(), d_given, ws, &e_given, &w);
     EXPECT_EQ(g_own, g_given) << "masked " << masked;
     EXPECT_EQ(e_own, e_given);
+    // The given weights are the ones used: weights of another parameter vector give another run.
+    Vec<float> other = theta_f;
+    other.head(long(pr.arch.N()) * pr.arch.N()) *= 1.5f;
+    Weights<float> w_other;
+    prepare_weights(pr.arch, ParamsView<float>(other.data(), pr.arch.N()), w_other);
+    Trajectory<float> t_other;
+    forward<float>(pr.arch, p, cs0, teacher_f, 0.3, pr.T, t_other, &w_other);
+    EXPECT_NE(t_other.Y, t_own.Y) << "masked " << masked;
+    Vec<float> g_other = Vec<float>::Zero(theta_f.size());
+    Eigen::Map<MatR<float>> d_other(g_other.data() + pr.P(), pr.B, pr.arch.n_cs);
+    backward<float>(pr.arch, p, t_own, spec, g_other.data(), d_other, ws, nullptr, &w_other);
+    EXPECT_NE(g_other, g_own) << "masked " << masked;
   }
 }
 
