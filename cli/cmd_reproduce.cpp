@@ -26,6 +26,7 @@ struct ReproduceOptions {
   bool force = false;
   std::string preset = "default";  // or "quick": fewer epochs and iterations, for trying things out
   int cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0;  // 0: the command's default (or the preset's)
+  int cae_lr_step_epoch = -1;      // -1: two thirds of --cae-epochs (train-cae's default without it)
   std::string cae_epoch_fraction;  // "" = train-cae's default
   std::string cae_precision;       // "" = train-cae's default (fp32)
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
@@ -65,9 +66,11 @@ void run(const ReproduceOptions& given) {
       if (o.play >= 0) add({"--play", std::to_string(o.play)});
     } else if (s.name == "train-cae") {
       add({"--seed", seed, "--threads", threads, "--resume"});
-      if (o.cae_epochs > 0)  // the step decay after two thirds of the epochs, as the default's 60 of 90
-        add({"--epochs", std::to_string(o.cae_epochs), "--lr-step-epoch",
-             std::to_string(std::max(1L, std::lround(2.0 * o.cae_epochs / 3)))});
+      if (o.cae_epochs > 0) add({"--epochs", std::to_string(o.cae_epochs)});
+      if (o.cae_lr_step_epoch >= 0)
+        add({"--lr-step-epoch", std::to_string(o.cae_lr_step_epoch)});
+      else if (o.cae_epochs > 0)  // the step decay after two thirds of the epochs, as the default's 60 of 90
+        add({"--lr-step-epoch", std::to_string(std::max(1L, std::lround(2.0 * o.cae_epochs / 3)))});
       if (!o.cae_epoch_fraction.empty()) add({"--epoch-fraction", o.cae_epoch_fraction});
       if (!o.cae_precision.empty()) add({"--precision", o.cae_precision});
     } else if (s.name == "train-mtrnn") {
@@ -136,6 +139,9 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--preset", o->preset, "default, or quick: fewer CAE epochs, MTRNN and recognition iterations, for trying things out")
       ->capture_default_str()->check(CLI::IsMember({"default", "quick"}));
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's); the rate steps down after two thirds");
+  c->add_option("--cae-lr-step-epoch", o->cae_lr_step_epoch,
+                "CAE epoch from which the rate steps down (default: two thirds of --cae-epochs, else train-cae's; 0: no step)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--cae-epoch-fraction", o->cae_epoch_fraction, "share of the frames each CAE epoch visits (default: train-cae's)");
   c->add_option("--cae-precision", o->cae_precision,
                 "CAE products: fp32, bf16 (BF16 operands, FP32 sums) or auto (bf16 where the CPU has AVX-512 BF16, "

@@ -31,7 +31,7 @@ namespace fs = std::filesystem;
 
 struct SweepOptions {
   std::string out, config, models_from, prior, prior_sigma, io0_noise, preset, cae_epoch_fraction, cae_precision;
-  int seeds = 0, jobs = 2, threads = 2, cae_epochs = 0, mtrnn_iterations = 0, recognition_iterations = 0, play = -1;
+  int seeds = 0, jobs = 2, threads = 2, cae_epochs = 0, cae_lr_step_epoch = -1, mtrnn_iterations = 0, recognition_iterations = 0, play = -1;
   long cae_seed = 0;
   std::vector<long> seed_list;
   bool share_cae = false;
@@ -61,6 +61,7 @@ std::vector<std::string> common_args(const SweepOptions& o) {
   if (!o.preset.empty()) a.insert(a.end(), {"--preset", o.preset});
   if (!o.cae_epoch_fraction.empty()) a.insert(a.end(), {"--cae-epoch-fraction", o.cae_epoch_fraction});
   if (o.cae_epochs > 0) a.insert(a.end(), {"--cae-epochs", std::to_string(o.cae_epochs)});
+  if (o.cae_lr_step_epoch >= 0) a.insert(a.end(), {"--cae-lr-step-epoch", std::to_string(o.cae_lr_step_epoch)});
   if (!o.cae_precision.empty()) a.insert(a.end(), {"--cae-precision", o.cae_precision});
   if (o.mtrnn_iterations > 0) a.insert(a.end(), {"--mtrnn-iterations", std::to_string(o.mtrnn_iterations)});
   if (o.recognition_iterations > 0) a.insert(a.end(), {"--recognition-iterations", std::to_string(o.recognition_iterations)});
@@ -211,6 +212,8 @@ void add_sweep(CLI::App& app) {
   c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
   c->add_option("--preset", o->preset, "reproduce's preset: default or quick")->check(CLI::IsMember({"default", "quick"}));
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's)");
+  c->add_option("--cae-lr-step-epoch", o->cae_lr_step_epoch, "CAE epoch from which the rate steps down (reproduce's default)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--cae-epoch-fraction", o->cae_epoch_fraction, "share of the frames each CAE epoch visits (default: train-cae's)");
   c->add_option("--cae-precision", o->cae_precision, "CAE products: fp32, bf16 or auto (bf16 where the CPU has AVX-512 BF16); default: train-cae's, fp32")
       ->check(CLI::IsMember({"auto", "fp32", "bf16"}));

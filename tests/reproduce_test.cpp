@@ -86,3 +86,29 @@ TEST(Reproduce, AUsersOwnEvaluationSetThroughEveryStage) {
                         "figures/fig9_pca.png", "report.ipynb", "report.html", "projector/projector_config.pbtxt"})
     EXPECT_TRUE(fs::exists(dir + "/" + f)) << f;
 }
+
+// --cae-lr-step-epoch reaches train-cae (the CAE's rate schedule), also with 0 (no step), and
+// without it --cae-epochs N steps the rate down after two thirds of N. Only the first two stages run.
+TEST(Reproduce, CaeRateStepReachesTrainCae) {
+  const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/rate-step";
+  std::string skip;
+  for (const char* s : {"encode", "encode-eval", "train-mtrnn", "recognize", "recognize-grid", "recognize-validation",
+                        "generate", "generate-training", "execute", "execute-grid", "execute-validation", "report",
+                        "place", "verdict", "figures", "export-notebook", "export-projector", "export-html"})
+    skip += std::string(" --skip ") + s;
+  for (const auto& [opts, passed, schedule] :
+       {std::tuple{" --cae-epochs 3 --cae-lr-step-epoch 0", " --epochs 3 --lr-step-epoch 0", "lr 0.001, seed"},
+        {" --cae-epochs 3", " --epochs 3 --lr-step-epoch 2", "(x 0.2 after epoch 2)"},
+        {" --cae-epochs 3 --cae-lr-step-epoch 1", " --epochs 3 --lr-step-epoch 1", "(x 0.2 after epoch 1)"}}) {
+    fs::remove_all(dir);
+    fs::create_directories(fs::path(dir).parent_path());
+    const std::string cmd = std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
+                            "/tests/data/small_world.json --play 0" + opts + skip;
+    ASSERT_EQ(std::system((cmd + " > " + dir + ".log 2>&1").c_str()), 0) << slurp(dir + ".log");
+    const std::string log = slurp(dir + ".log");
+    EXPECT_NE(log.find("--resume" + std::string(passed)), std::string::npos) << opts << "\n" << log;
+    EXPECT_NE(log.find(schedule), std::string::npos) << opts << "\n" << log;
+    EXPECT_TRUE(fs::exists(dir + "/cae.h5"));
+    EXPECT_FALSE(fs::exists(dir + "/features.h5"));
+  }
+}
