@@ -35,14 +35,14 @@ struct ReproduceOptions {
 };
 
 // --preset quick: the CAE's 90 epochs of every frame become 24 epochs of a third of the frames (the
-// step decay after 16, as 60 of 90), the MTRNN's 50,000 iterations 15,000 and recognition's 3,000
-// steps 1,000 (bench/RESULTS.md states what that costs in quality). Explicit options still win.
+// step decay after 16, as 60 of 90) and the MTRNN's 50,000 iterations 15,000 (bench/RESULTS.md
+// states what that costs in quality); recognition keeps its default 1,000 steps. Explicit options
+// still win.
 ReproduceOptions with_preset(ReproduceOptions o) {
   if (o.preset == "quick") {
     if (o.cae_epochs == 0) o.cae_epochs = 24;
     if (o.cae_epoch_fraction.empty()) o.cae_epoch_fraction = "0.33";
     if (o.mtrnn_iterations == 0) o.mtrnn_iterations = 15000;
-    if (o.recognition_iterations == 0) o.recognition_iterations = 1000;
   } else if (o.preset != "default") {
     throw std::invalid_argument("--preset must be default or quick, not '" + o.preset + "'");
   }
@@ -136,7 +136,7 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
   c->add_option("--threads", o->threads, "threads for the stages that use them")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_option("--seed", o->seed, "seed of every stage")->capture_default_str();
-  c->add_option("--preset", o->preset, "default, or quick: fewer CAE epochs, MTRNN and recognition iterations, for trying things out")
+  c->add_option("--preset", o->preset, "default, or quick: fewer CAE epochs and MTRNN iterations, for trying things out")
       ->capture_default_str()->check(CLI::IsMember({"default", "quick"}));
   c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's); the rate steps down after two thirds");
   c->add_option("--cae-lr-step-epoch", o->cae_lr_step_epoch,

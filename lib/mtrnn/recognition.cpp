@@ -86,6 +86,7 @@ RecognitionConfig tuned_recognition_config() {
   c.prior = 30.0;
   c.prior_sigma = 0.1;
   c.lr_end = 0.1;
+  c.iterations = 1000;
   c.threads = 2;
   return c;
 }

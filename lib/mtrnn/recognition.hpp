@@ -49,7 +49,10 @@ struct RecognitionConfig {
 // executed motions pulling the box (bench/RESULTS.md). With the IO(0) noise of train-mtrnn, a sharp
 // prior (weight 30, width 0.1 against the trained points' spacing of about 0.35) met Experiment A
 // on every model measured (three MTRNN seeds, two CAEs), where the width of the spacing did on
-// three of four. The struct's own defaults stay the paper's method (prior 0, constant step).
+// three of four. 1,000 steps instead of the struct's 3,000: chosen on the training tasks (the
+// leave-one-out recognitions of recognize-validation over 10 MTRNN seeds reach the same mean
+// objective, 0.7013, as 3,000 steps; bench/RESULTS.md, "Speed", 2026-12-24). The struct's own
+// defaults stay the paper's method (prior 0, constant step).
 RecognitionConfig tuned_recognition_config();
 
 struct RecognitionResult {
