@@ -138,7 +138,7 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--seed", o->seed, "seed of every stage")->capture_default_str();
   c->add_option("--preset", o->preset, "default, or quick: fewer CAE epochs and MTRNN iterations, for trying things out")
       ->capture_default_str()->check(CLI::IsMember({"default", "quick"}));
-  c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's); the rate steps down after two thirds");
+  c->add_option("--cae-epochs", o->cae_epochs, "CAE epochs (default: train-cae's); the rate steps down after two thirds (unless --cae-lr-step-epoch)");
   c->add_option("--cae-lr-step-epoch", o->cae_lr_step_epoch,
                 "CAE epoch from which the rate steps down (default: two thirds of --cae-epochs, else train-cae's; 0: no step)")
       ->check(CLI::NonNegativeNumber);

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/dataset.hpp"
+#include "core/run_layout.hpp"
 
 namespace fs = std::filesystem;
 
@@ -88,20 +89,20 @@ TEST(Reproduce, AUsersOwnEvaluationSetThroughEveryStage) {
 }
 
 // --cae-lr-step-epoch reaches train-cae (the CAE's rate schedule), also with 0 (no step), and
-// without it --cae-epochs N steps the rate down after two thirds of N. Only the first two stages run.
+// without it --cae-epochs N steps the rate down after two thirds of N. Only the first two stages
+// run; the world is simulated once and each case trains its CAE anew on it.
 TEST(Reproduce, CaeRateStepReachesTrainCae) {
   const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/rate-step";
-  std::string skip;
-  for (const char* s : {"encode", "encode-eval", "train-mtrnn", "recognize", "recognize-grid", "recognize-validation",
-                        "generate", "generate-training", "execute", "execute-grid", "execute-validation", "report",
-                        "place", "verdict", "figures", "export-notebook", "export-projector", "export-html"})
-    skip += std::string(" --skip ") + s;
+  fs::remove_all(dir);
+  fs::create_directories(fs::path(dir).parent_path());
+  std::string skip;  // every stage after train-cae, from the run layout
+  for (const cslens::RunStage& s : cslens::run_stages(dir, false))
+    if (s.name != "simulate" && s.name != "train-cae") skip += " --skip " + s.name;
   for (const auto& [opts, passed, schedule] :
        {std::tuple{" --cae-epochs 3 --cae-lr-step-epoch 0", " --epochs 3 --lr-step-epoch 0", "lr 0.001, seed"},
         {" --cae-epochs 3", " --epochs 3 --lr-step-epoch 2", "(x 0.2 after epoch 2)"},
         {" --cae-epochs 3 --cae-lr-step-epoch 1", " --epochs 3 --lr-step-epoch 1", "(x 0.2 after epoch 1)"}}) {
-    fs::remove_all(dir);
-    fs::create_directories(fs::path(dir).parent_path());
+    fs::remove(dir + "/cae.h5");
     const std::string cmd = std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
                             "/tests/data/small_world.json --play 0" + opts + skip;
     ASSERT_EQ(std::system((cmd + " > " + dir + ".log 2>&1").c_str()), 0) << slurp(dir + ".log");
