@@ -168,6 +168,23 @@ TEST(Gemm, Fp32MatchesADoubleReferenceWithinItsSums) {
   });
 }
 
+// gemm_fp32 reads an op(B) = B in place (each column's k already contiguous, as in its pack) and
+// packs an op(B) = B' through transposes: the same matrix either way gives the same bits, for every
+// op(A), accumulate, partial tile and k block of the shapes above.
+TEST(Gemm, Fp32ReadsBInPlaceWithTheBitsOfItsPack) {
+  if (!gemm_fp32_is_packed()) GTEST_SKIP() << "no AVX-512: gemm_fp32 is Eigen's product";
+  for_each_gemm_case({{37, 29, 53}, {64, 24, 128}, {300, 13, 601}, {32, 1200, 3}}, [](const GemmCase& c) {
+    if (c.ob != Op::N) return;
+    std::vector<float> Bt(size_t(c.N * c.K));  // op(B)' stored (N, K): op T of it is op(B)
+    for (long k = 0; k < c.K; ++k)
+      for (long j = 0; j < c.N; ++j) Bt[size_t(j + k * c.N)] = c.b(k, j);
+    std::vector<float> in_place = c.C, packed = c.C;
+    gemm_fp32(c.oa, Op::N, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, in_place.data(), c.ldc, c.acc);
+    gemm_fp32(c.oa, Op::T, c.M, c.N, c.K, c.A.data(), c.lda, Bt.data(), c.N, packed.data(), c.ldc, c.acc);
+    EXPECT_EQ(in_place, packed) << c.str();
+  });
+}
+
 // gemm_bf16 against its reference (the BF16-rounded operands, products summed in double): only the
 // FP32 sums differ, so the error is at most a few FP32 ulps of sum_k |a b| (bound: 1e-5 of it).
 // Against the FP32 product the error is BF16's rounding of both operands (unit roundoff 2^-8 each):
@@ -284,27 +301,38 @@ TEST(GradCheck, Deconv2dOddShapes) {
   gradcheck_layer(Deconv2d<double>({4, 5, 1}, 4, 3, 2, 0), 3, 46);
 }
 
-// A layer that reduces computes Y' = X' Wt: the same sums in the same order as Y = Wt' X, so on the
-// packed kernel the same bits at either precision (Eigen's kernel elsewhere: the same to rounding).
-TEST(Linear, ReducingForwardEqualsTheDirectProduct) {
-  for (Precision prec : {Precision::Fp32, Precision::Bf16}) {
-    const int n = 613, m = 37, B = 19;  // odd sizes: partial tiles and k blocks, an odd k at BF16
-    Linear<float> layer({1, 1, n}, m, prec);
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> u(-1, 1);
-    std::vector<float> p(size_t(layer.num_params())), x(size_t(n) * B), y(size_t(m) * B), ref(y.size()), scratch;
-    for (float& v : p) v = u(rng);
-    for (float& v : x) v = u(rng);
-    LayerCache<float> cache;
-    layer.forward(p.data(), x.data(), B, y.data(), cache, scratch);
-    gemm(prec, Op::T, Op::N, m, B, n, p.data(), n, x.data(), n, ref.data(), m, false);  // Wt' X
-    for (int b = 0; b < B; ++b)
-      for (int o = 0; o < m; ++o) {
-        const float r = ref[size_t(o + b * m)] + p[size_t(n * m + o)];
-        if (gemm_fp32_is_packed()) ASSERT_EQ(y[size_t(o + b * m)], r) << precision_name(prec) << " at " << o << ", " << b;
-        else ASSERT_NEAR(y[size_t(o + b * m)], r, 1e-4f * n);
+// Every layer computes Y' = X' Wt, and a layer that reduces dx' = dy' W: the same sums in the
+// same order as Y = Wt' X and dx = Wt dy, so on the packed kernel the same bits at either precision
+// (Eigen's kernel elsewhere: the same to rounding). A reducing and an expanding layer, odd sizes
+// (partial tiles and k blocks, an odd k at BF16).
+TEST(Linear, ForwardAndInputGradientEqualTheDirectProducts) {
+  for (Precision prec : {Precision::Fp32, Precision::Bf16})
+    for (auto [n, m] : {std::pair{613, 37}, std::pair{29, 301}}) {
+      const int B = 19;
+      Linear<float> layer({1, 1, n}, m, prec);
+      std::mt19937 rng(3);
+      std::uniform_real_distribution<float> u(-1, 1);
+      std::vector<float> p(size_t(layer.num_params())), x(size_t(n) * B), dy(size_t(m) * B), scratch;
+      for (float& v : p) v = u(rng);
+      for (float& v : x) v = u(rng);
+      for (float& v : dy) v = u(rng);
+      std::vector<float> y(dy.size()), ref(dy.size()), dx(x.size()), dx_ref(x.size()), dp(p.size());
+      LayerCache<float> cache;
+      layer.forward(p.data(), x.data(), B, y.data(), cache, scratch);
+      layer.backward(p.data(), x.data(), dy.data(), B, cache, dx.data(), dp.data(), scratch);
+      gemm(prec, Op::T, Op::N, m, B, n, p.data(), n, x.data(), n, ref.data(), m, false);       // Wt' X
+      gemm(prec, Op::N, Op::N, n, B, m, p.data(), n, dy.data(), m, dx_ref.data(), n, false);   // Wt dy
+      const std::string what = std::string(precision_name(prec)) + " n " + std::to_string(n) + " m " + std::to_string(m);
+      for (size_t i = 0; i < y.size(); ++i) {
+        const float r = ref[i] + p[size_t(n * m) + i % size_t(m)];
+        if (gemm_fp32_is_packed()) ASSERT_EQ(y[i], r) << what << " y at " << i;
+        else ASSERT_NEAR(y[i], r, 1e-4f * n) << what;
       }
-  }
+      for (size_t i = 0; i < dx.size(); ++i) {
+        if (gemm_fp32_is_packed()) ASSERT_EQ(dx[i], dx_ref[i]) << what << " dx at " << i;
+        else ASSERT_NEAR(dx[i], dx_ref[i], 1e-4f * m) << what;
+      }
+    }
 }
 
 TEST(GradCheck, Linear) {

@@ -280,14 +280,19 @@ void packed(Op opa, Op opb, long M, long N, long K, const float* A, long lda, co
     for (long k0 = 0; k0 < K; k0 += kc_max) {
       const long kc = std::min(kc_max, K - k0), kp = (kc + KW - 1) / KW;
       const bool store = k0 == 0 && !accumulate;
-      pack_b<KW>(opb, B, ldb, j0, nc, k0, kc, bp.data());
+      // FP32 op(B) = B holds each column's k contiguously, as its pack would: read it in place
+      const bool in_place = KW == 1 && opb == Op::N;
+      if (!in_place) pack_b<KW>(opb, B, ldb, j0, nc, k0, kc, bp.data());
       for (long i0 = 0; i0 < M; i0 += MC) {
         const long mc = std::min(MC, M - i0);
         pack_a<KW>(opa, A, lda, i0, mc, k0, kc, ap.data());
         for (long jr = 0; jr < nc; jr += NR) {
           const long nr = std::min(NR, nc - jr);
           const uint32_t* bj[NR];
-          for (long j = 0; j < NR; ++j) bj[j] = bp.data() + (jr + std::min(j, nr - 1)) * kp;  // past nr: repeat
+          for (long j = 0; j < NR; ++j) {  // past nr: repeat the last column
+            const long c = jr + std::min(j, nr - 1);
+            bj[j] = in_place ? reinterpret_cast<const uint32_t*>(B + (j0 + c) * ldb + k0) : bp.data() + c * kp;
+          }
           for (long ir = 0; ir < mc; ir += MR) {
             __m512 acc[2 * NR];
 #pragma GCC unroll 24

@@ -28,22 +28,18 @@ void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y,
   const Scalar* Wt = p;                                 // [n, m]
   Eigen::Map<const Vec<Scalar>> bias(p + n * m_, m_);   // [m]
   Eigen::Map<Mat<Scalar>> Y(y, m_, B);                  // [m, B]
-  if (m_ < n) {
-    // A layer that reduces (6144 -> 254): Y' = X' Wt, whose packed operand is the weight's columns
-    // as they lie, 1.5 to 1.7 times as fast as packing the weight's transpose (bench_gemm). Each
-    // element is the same sum in the same order, so the same bits as Y = Wt' X on the packed kernel.
-    if (scratch.size() < size_t(long(B) * m_)) scratch.resize(size_t(long(B) * m_));
-    gemm(prec_, Op::T, Op::N, B, m_, n, x, n, Wt, n, scratch.data(), B, false);  // Y' [B, m] = X' Wt
-    Y = Eigen::Map<const Mat<Scalar>>(scratch.data(), B, m_).transpose();
-  } else {
-    gemm(prec_, Op::T, Op::N, m_, B, n, Wt, n, x, n, y, m_, false);  // y = W x
-  }
+  // Y' [B, m] = X' Wt: the packed operand of the weight is its columns as they lie, read in place
+  // (gemm_packed.cpp), 1.2 to 1.4 times as fast as packing the weight for Y = Wt' X (bench_gemm).
+  // Each element is the same sum in the same order, so the same bits as Y = Wt' X.
+  if (scratch.size() < size_t(long(B) * m_)) scratch.resize(size_t(long(B) * m_));
+  gemm(prec_, Op::T, Op::N, B, m_, n, x, n, Wt, n, scratch.data(), B, false);
+  Y = Eigen::Map<const Mat<Scalar>>(scratch.data(), B, m_).transpose();
   Y.colwise() += bias;                                  // y += b
 }
 
 template <class Scalar>
 void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
-                              const LayerCache<Scalar>&, Scalar* dx, Scalar* dp, std::vector<Scalar>&) const {
+                              const LayerCache<Scalar>&, Scalar* dx, Scalar* dp, std::vector<Scalar>& scratch) const {
   const long n = in_.size();
   const Scalar* Wt = p;                           // [n, m]
   Eigen::Map<const Mat<Scalar>> dY(dy, m_, B);    // [m, B]
@@ -51,7 +47,15 @@ void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
   gemm(prec_, Op::N, Op::T, n, m_, B, x, n, dy, m_, dp, n, false);  // dL/dW' = x dy' (writes_gradient)
   dbias = dY.rowwise().sum();                                         // dL/db = sum_b dy
   if (!dx) return;
-  gemm(prec_, Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);  // dL/dx = W' dy
+  if (m_ < n) {
+    // a layer that reduces (6144 -> 254): dx' [B, n] = dy' W, 1.2 times as fast as packing the
+    // tall weight for dx = Wt dy (bench_gemm); the same sums in the same order, so the same bits
+    if (scratch.size() < size_t(long(B) * n)) scratch.resize(size_t(long(B) * n));
+    gemm(prec_, Op::T, Op::T, B, n, m_, dy, m_, Wt, n, scratch.data(), B, false);
+    Eigen::Map<Mat<Scalar>>(dx, n, B) = Eigen::Map<const Mat<Scalar>>(scratch.data(), B, n).transpose();
+  } else {
+    gemm(prec_, Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);  // dL/dx = Wt dy
+  }
 }
 
 template class Linear<float>;
