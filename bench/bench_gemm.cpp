@@ -2,8 +2,8 @@
 // (gemm<float>, the baseline), our packed FP32 kernel (gemm_fp32, what the CAE runs at fp32) and BF16
 // (gemm_bf16):
 // the shapes one 32-frame part of a training minibatch runs (Winograd's channel products of the two
-// middle convolutions, forward and both gradients; the big linear layer; the first convolution's
-// im2col product). Prints one JSON line per shape: GFLOP/s (2 M N K per product) of each.
+// middle convolutions, forward and both gradients; the big linear layers in both orientations, those
+// that Linear runs marked "used"; the first convolution's im2col product). Prints one JSON line per shape: GFLOP/s (2 M N K per product) of each.
 //
 //   bench_gemm [--seconds S]    (S: time per shape and precision, default 0.3)
 #include <chrono>
@@ -64,15 +64,16 @@ int main(int argc, char** argv) {
       {"conv2 winograd forward", Op::T, Op::N, 128, 192, 256},
       {"conv2 winograd filter grad", Op::N, Op::T, 256, 128, 192},
       {"conv2 winograd input grad", Op::N, Op::N, 256, 192, 128},
-      {"linear 6144->254 forward", Op::T, Op::N, 254, 32, 6144},
-      {"linear 6144->254 weight grad", Op::N, Op::T, 6144, 254, 32},
-      {"linear 6144->254 input grad", Op::N, Op::N, 6144, 32, 254},
-      {"linear forward, transposed (y' = x' W')", Op::T, Op::N, 32, 254, 6144},
-      {"linear input grad, transposed (dx' = dy' W)", Op::T, Op::T, 32, 6144, 254},
-      {"decoder linear forward (254 -> 6144)", Op::T, Op::N, 6144, 32, 254},
-      {"decoder linear forward, transposed", Op::T, Op::N, 32, 6144, 254},
-      {"decoder linear input grad (dx = W' dy, 6144 -> 254)", Op::N, Op::N, 254, 32, 6144},
-      {"decoder linear input grad, transposed", Op::T, Op::T, 32, 254, 6144},
+      {"linear 6144->254 forward (not used)", Op::T, Op::N, 254, 32, 6144},
+      {"linear 6144->254 weight grad (used)", Op::N, Op::T, 6144, 254, 32},
+      {"linear 6144->254 input grad (not used)", Op::N, Op::N, 6144, 32, 254},
+      {"linear forward, transposed (y' = x' W', used)", Op::T, Op::N, 32, 254, 6144},
+      {"linear input grad, transposed (dx' = dy' W, used)", Op::T, Op::T, 32, 6144, 254},
+      {"decoder linear forward (254 -> 6144, not used)", Op::T, Op::N, 6144, 32, 254},
+      {"decoder linear forward, transposed (used)", Op::T, Op::N, 32, 6144, 254},
+      {"decoder linear input grad (dx = W' dy, 6144 -> 254, used)", Op::N, Op::N, 254, 32, 6144},
+      {"decoder linear input grad, transposed (not used)", Op::T, Op::T, 32, 254, 6144},
+      {"decoder linear weight grad (dW' = x dy', used)", Op::N, Op::T, 254, 6144, 32},
       {"conv0 im2col forward (4 frames)", Op::T, Op::N, 32, 3072, 48},
   };
   std::mt19937 rng(1);
