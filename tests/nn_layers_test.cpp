@@ -169,20 +169,36 @@ TEST(Gemm, Fp32MatchesADoubleReferenceWithinItsSums) {
 }
 
 // gemm_fp32 reads an op(B) = B in place (each column's k already contiguous, as in its pack) and
-// packs an op(B) = B' through transposes: the same matrix either way gives the same bits, for every
-// op(A), accumulate, partial tile and k block of the shapes above.
-TEST(Gemm, Fp32ReadsBInPlaceWithTheBitsOfItsPack) {
+// an op(A) = A's whole groups of 32 rows (each k's rows contiguous), and packs the transposed
+// operands: the same matrix either way gives the same bits, for every accumulate, partial tile and
+// k block of the shapes above, and for an A whose columns lie 4 KB apart (packed when many column
+// tiles reuse it, read in place when few do).
+TEST(Gemm, Fp32ReadsOperandsInPlaceWithTheBitsOfTheirPacks) {
   if (!gemm_fp32_is_packed()) GTEST_SKIP() << "no AVX-512: gemm_fp32 is Eigen's product";
-  for_each_gemm_case({{37, 29, 53}, {64, 24, 128}, {300, 13, 601}, {32, 1200, 3}}, [](const GemmCase& c) {
-    if (c.ob != Op::N) return;
-    std::vector<float> Bt(size_t(c.N * c.K));  // op(B)' stored (N, K): op T of it is op(B)
-    for (long k = 0; k < c.K; ++k)
-      for (long j = 0; j < c.N; ++j) Bt[size_t(j + k * c.N)] = c.b(k, j);
-    std::vector<float> in_place = c.C, packed = c.C;
-    gemm_fp32(c.oa, Op::N, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, in_place.data(), c.ldc, c.acc);
-    gemm_fp32(c.oa, Op::T, c.M, c.N, c.K, c.A.data(), c.lda, Bt.data(), c.N, packed.data(), c.ldc, c.acc);
-    EXPECT_EQ(in_place, packed) << c.str();
+  // X' stored (cols, rows) for X = op(X) of (rows, cols): op T of it is op(X)
+  const auto transposed = [](long rows, long cols, const auto& at) {
+    std::vector<float> t(size_t(rows * cols));
+    for (long r = 0; r < rows; ++r)
+      for (long c = 0; c < cols; ++c) t[size_t(c + r * cols)] = at(r, c);
+    return t;
+  };
+  for_each_gemm_case({{37, 29, 53}, {64, 24, 128}, {300, 13, 601}, {32, 1200, 3}}, [&](const GemmCase& c) {
+    const std::vector<float> At = transposed(c.M, c.K, [&](long i, long k) { return c.a(i, k); });
+    const std::vector<float> Bt = transposed(c.K, c.N, [&](long k, long j) { return c.b(k, j); });
+    std::vector<float> given = c.C, packed = c.C;
+    gemm_fp32(c.oa, c.ob, c.M, c.N, c.K, c.A.data(), c.lda, c.B.data(), c.ldb, given.data(), c.ldc, c.acc);
+    gemm_fp32(Op::T, Op::T, c.M, c.N, c.K, At.data(), c.K, Bt.data(), c.N, packed.data(), c.ldc, c.acc);
+    EXPECT_EQ(given, packed) << c.str();
   });
+  for (long N : {24L, 60L}) {  // A (70, 40) with its columns 1,024 floats apart
+    const long M = 70, K = 40, lda = 1024;
+    const std::vector<float> A = random_vec<float>(size_t(lda * K), 7), B = random_vec<float>(size_t(K * N), 8);
+    const std::vector<float> At = transposed(M, K, [&](long i, long k) { return A[size_t(i + k * lda)]; });
+    std::vector<float> given(size_t(M * N)), packed(given.size());
+    gemm_fp32(Op::N, Op::N, M, N, K, A.data(), lda, B.data(), K, given.data(), M, false);
+    gemm_fp32(Op::T, Op::N, M, N, K, At.data(), K, B.data(), K, packed.data(), M, false);
+    EXPECT_EQ(given, packed) << "lda 1024, N " << N;
+  }
 }
 
 // gemm_bf16 against its reference (the BF16-rounded operands, products summed in double): only the
@@ -301,9 +317,9 @@ TEST(GradCheck, Deconv2dOddShapes) {
   gradcheck_layer(Deconv2d<double>({4, 5, 1}, 4, 3, 2, 0), 3, 46);
 }
 
-// Every layer computes Y' = X' Wt, and a layer that reduces dx' = dy' W: the same sums in the
-// same order as Y = Wt' X and dx = Wt dy, so on the packed kernel the same bits at either precision
-// (Eigen's kernel elsewhere: the same to rounding). A reducing and an expanding layer, odd sizes
+// Every layer computes Y' = X' Wt: the same sums in the same order as Y = Wt' X, so on the packed
+// kernel the same bits at either precision (Eigen's kernel elsewhere: the same to rounding); and
+// dx = Wt dy. A reducing and an expanding layer, odd sizes
 // (partial tiles and k blocks, an odd k at BF16).
 TEST(Linear, ForwardAndInputGradientEqualTheDirectProducts) {
   for (Precision prec : {Precision::Fp32, Precision::Bf16})

@@ -226,9 +226,9 @@ void pack_b(Op opb, const float* B, long ldb, long j0, long nc, long k0, long kc
 
 // acc[2 * j + h] += rows 16h..16h+15 of the A group times column j, over kp words.
 template <int KW>
-inline void tile(const uint32_t* Ap, const uint32_t* const* bj, long kp, __m512* acc) {
+inline void tile(const uint32_t* Ap, long as, const uint32_t* const* bj, long kp, __m512* acc) {
   for (long p = 0; p < kp; ++p) {
-    const __m512i a0 = _mm512_loadu_si512(Ap + p * MR), a1 = _mm512_loadu_si512(Ap + p * MR + 16);
+    const __m512i a0 = _mm512_loadu_si512(Ap + p * as), a1 = _mm512_loadu_si512(Ap + p * as + 16);
     if constexpr (KW == 1) {
       const __m512 f0 = _mm512_castsi512_ps(a0), f1 = _mm512_castsi512_ps(a1);
 #pragma GCC unroll 12
@@ -284,8 +284,14 @@ void packed(Op opa, Op opb, long M, long N, long K, const float* A, long lda, co
       const bool in_place = KW == 1 && opb == Op::N;
       if (!in_place) pack_b<KW>(opb, B, ldb, j0, nc, k0, kc, bp.data());
       for (long i0 = 0; i0 < M; i0 += MC) {
-        const long mc = std::min(MC, M - i0);
-        pack_a<KW>(opa, A, lda, i0, mc, k0, kc, ap.data());
+        const long mc = std::min(MC, M - i0), full = mc / MR * MR;
+        // FP32 op(A) = A holds each k's rows contiguously, as a micro-panel of its pack would: its
+        // whole groups of 32 rows are read in place (a partial last group is packed). Except when
+        // the k run at a multiple of 4 KB apart, so that a panel falls in a few cache sets, and
+        // many column tiles would read it again (bench_gemm: the encoder's weight gradient).
+        const bool a_in_place = KW == 1 && opa == Op::N && !(lda % 1024 == 0 && nc > 4 * NR);
+        if (!a_in_place) pack_a<KW>(opa, A, lda, i0, mc, k0, kc, ap.data());
+        else if (full < mc) pack_a<KW>(opa, A, lda, i0 + full, mc - full, k0, kc, ap.data());
         for (long jr = 0; jr < nc; jr += NR) {
           const long nr = std::min(NR, nc - jr);
           const uint32_t* bj[NR];
@@ -297,7 +303,10 @@ void packed(Op opa, Op opb, long M, long N, long K, const float* A, long lda, co
             __m512 acc[2 * NR];
 #pragma GCC unroll 24
             for (int v = 0; v < 2 * NR; ++v) acc[v] = _mm512_setzero_ps();
-            tile<KW>(ap.data() + (ir / MR) * kp * MR, bj, kp, acc);
+            if (a_in_place && ir < full)
+              tile<KW>(reinterpret_cast<const uint32_t*>(A + (i0 + ir) + k0 * lda), lda, bj, kp, acc);
+            else
+              tile<KW>(ap.data() + (a_in_place ? 0 : (ir / MR) * kp * MR), MR, bj, kp, acc);
             const long rows = std::min(MR, mc - ir);
             const __mmask16 m0 = first(rows), m1 = first(rows - 16);
 #pragma GCC unroll 12

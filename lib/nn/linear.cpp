@@ -39,7 +39,7 @@ void Linear<Scalar>::forward(const Scalar* p, const Scalar* x, int B, Scalar* y,
 
 template <class Scalar>
 void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy, int B,
-                              const LayerCache<Scalar>&, Scalar* dx, Scalar* dp, std::vector<Scalar>& scratch) const {
+                              const LayerCache<Scalar>&, Scalar* dx, Scalar* dp, std::vector<Scalar>&) const {
   const long n = in_.size();
   const Scalar* Wt = p;                           // [n, m]
   Eigen::Map<const Mat<Scalar>> dY(dy, m_, B);    // [m, B]
@@ -47,15 +47,9 @@ void Linear<Scalar>::backward(const Scalar* p, const Scalar* x, const Scalar* dy
   gemm(prec_, Op::N, Op::T, n, m_, B, x, n, dy, m_, dp, n, false);  // dL/dW' = x dy' (writes_gradient)
   dbias = dY.rowwise().sum();                                         // dL/db = sum_b dy
   if (!dx) return;
-  if (m_ < n) {
-    // a layer that reduces (6144 -> 254): dx' [B, n] = dy' W, 1.2 times as fast as packing the
-    // tall weight for dx = Wt dy (bench_gemm); the same sums in the same order, so the same bits
-    if (scratch.size() < size_t(long(B) * n)) scratch.resize(size_t(long(B) * n));
-    gemm(prec_, Op::T, Op::T, B, n, m_, dy, m_, Wt, n, scratch.data(), B, false);
-    Eigen::Map<Mat<Scalar>>(dx, n, B) = Eigen::Map<const Mat<Scalar>>(scratch.data(), B, n).transpose();
-  } else {
-    gemm(prec_, Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);  // dL/dx = Wt dy
-  }
+  // dL/dx = Wt dy: the weight is the product's A, whose columns (k) hold its rows contiguously, so the
+  // packed kernel reads its whole groups of 32 rows in place (gemm_packed.cpp)
+  gemm(prec_, Op::N, Op::N, n, B, m_, Wt, n, dy, m_, dx, n, false);
 }
 
 template class Linear<float>;
