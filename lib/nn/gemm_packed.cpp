@@ -10,6 +10,8 @@
 //   Ap  [MC/32][KC/KW][32]  words, 32 rows per word of k (two 16-lane vectors), rows past M zero
 //   Bp  [NC][KC/KW]         words, one column after the other (the kernel broadcasts them)
 // A matrix stored with k contiguous along its rows is packed through 16 x 16 transposes of words.
+// At FP32 an op(B) = B, and the whole 32-row groups of an op(A) = A, already lie as their packs
+// would and are read where they are (the same words in the same order, so the same bits).
 // Micro-kernel: a 32 x 12 tile of C in 24 vector accumulators, k in order, one FMA (or dot product)
 // per word: a product depends only on its shape and operands, never on the thread or the call.
 // Without AVX-512 BF16 the BF16 packs are multiplied by FP32 FMAs on the two halves of each word
