@@ -3,7 +3,8 @@
 // (gemm_bf16):
 // the shapes one 32-frame part of a training minibatch runs (Winograd's channel products of the two
 // middle convolutions, forward and both gradients; the big linear layers in both orientations, those
-// that Linear runs marked "used"; the first convolution's im2col product). Prints one JSON line per shape: GFLOP/s (2 M N K per product) of each.
+// that Linear runs marked "used"; the first convolution's im2col product). Prints one JSON line per
+// shape: GFLOP/s (2 M N K per product) of each.
 //
 //   bench_gemm [--seconds S]    (S: time per shape and precision, default 0.3)
 #include <chrono>
@@ -66,9 +67,9 @@ int main(int argc, char** argv) {
       {"conv2 winograd input grad", Op::N, Op::N, 256, 192, 128},
       {"linear 6144->254 forward (not used)", Op::T, Op::N, 254, 32, 6144},
       {"linear 6144->254 weight grad (used)", Op::N, Op::T, 6144, 254, 32},
-      {"linear 6144->254 input grad (not used)", Op::N, Op::N, 6144, 32, 254},
+      {"linear 6144->254 input grad (dx = Wt dy, used)", Op::N, Op::N, 6144, 32, 254},
       {"linear forward, transposed (y' = x' W', used)", Op::T, Op::N, 32, 254, 6144},
-      {"linear input grad, transposed (dx' = dy' W, used)", Op::T, Op::T, 32, 6144, 254},
+      {"linear input grad, transposed (dx' = dy' W, not used)", Op::T, Op::T, 32, 6144, 254},
       {"decoder linear forward (254 -> 6144, not used)", Op::T, Op::N, 6144, 32, 254},
       {"decoder linear forward, transposed (used)", Op::T, Op::N, 32, 6144, 254},
       {"decoder linear input grad (dx = W' dy, 6144 -> 254, used)", Op::N, Op::N, 254, 32, 6144},

@@ -319,8 +319,8 @@ TEST(GradCheck, Deconv2dOddShapes) {
 
 // Every layer computes Y' = X' Wt: the same sums in the same order as Y = Wt' X, so on the packed
 // kernel the same bits at either precision (Eigen's kernel elsewhere: the same to rounding); and
-// dx = Wt dy. A reducing and an expanding layer, odd sizes
-// (partial tiles and k blocks, an odd k at BF16).
+// dx = Wt dy. A reducing and an expanding layer, odd sizes (partial tiles and k blocks, an odd k at
+// BF16).
 TEST(Linear, ForwardAndInputGradientEqualTheDirectProducts) {
   for (Precision prec : {Precision::Fp32, Precision::Bf16})
     for (auto [n, m] : {std::pair{613, 37}, std::pair{29, 301}}) {

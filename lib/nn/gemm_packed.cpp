@@ -307,7 +307,7 @@ void packed(Op opa, Op opb, long M, long N, long K, const float* A, long lda, co
             for (int v = 0; v < 2 * NR; ++v) acc[v] = _mm512_setzero_ps();
             if (a_in_place && ir < full)
               tile<KW>(reinterpret_cast<const uint32_t*>(A + (i0 + ir) + k0 * lda), lda, bj, kp, acc);
-            else
+            else  // in place, only the partial last group was packed, at the start of ap
               tile<KW>(ap.data() + (a_in_place ? 0 : (ir / MR) * kp * MR), MR, bj, kp, acc);
             const long rows = std::min(MR, mc - ir);
             const __mmask16 m0 = first(rows), m1 = first(rows - 16);
