@@ -5,12 +5,16 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
@@ -30,6 +34,32 @@ static std::string tmp(const std::string& name) {
   auto dir = fs::temp_directory_path() / ("cslens-core-test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return (dir / name).string();
+}
+
+// lib/core/allocation.cpp: blocks of 256 bytes and more start on a cache line (the networks'
+// vector loops and Adam's update run at about twice the speed on aligned data); smaller ones keep
+// malloc's alignment; every block is freed by operator delete whatever its size.
+TEST(Allocation, LargeBlocksStartOnACacheLine) {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  GTEST_SKIP() << "the sanitizer's own operator new is in use";
+#endif
+  const auto at = [](const void* p, size_t a) { return reinterpret_cast<uintptr_t>(p) % a; };
+  for (size_t n : {64, 65, 100, 1000, 4099, 1 << 20, 40 << 20}) {  // floats; 64 floats are 256 bytes
+    std::vector<float> v(n, 1.0f);
+    EXPECT_EQ(at(v.data(), 64), 0u) << n << " floats";
+    v.resize(3 * n + 1);  // a reallocation is aligned too
+    EXPECT_EQ(at(v.data(), 64), 0u) << 3 * n + 1 << " floats";
+  }
+  for (size_t n : {0, 1, 3, 17, 63}) {
+    std::vector<float> v(n, 2.0f);
+    EXPECT_EQ(at(v.data(), alignof(std::max_align_t)), 0u) << n << " floats";
+  }
+  const auto a = std::make_unique<double[]>(1000);
+  EXPECT_EQ(at(a.get(), 64), 0u);
+  Adam<float> adam;  // its moments too
+  adam.begin_step(1000);
+  EXPECT_EQ(at(adam.state.m.data(), 64), 0u);
+  EXPECT_EQ(at(adam.state.v.data(), 64), 0u);
 }
 
 TEST(Npy, RoundTripFloat32) {

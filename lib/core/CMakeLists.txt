@@ -1,4 +1,5 @@
 add_library(cslens_core
+  allocation.cpp
   atomic_file.cpp
   dataset.cpp
   frame_source.cpp

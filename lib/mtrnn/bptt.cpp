@@ -2,6 +2,9 @@
 #include "mtrnn/bptt.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <memory>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -25,6 +28,23 @@ RowVec<S> inv_tau_of(const Architecture& arch) {  // (N) 1/tau
   for (int i = 0; i < arch.N(); ++i) d[i] = S(1.0 / arch.tau[i]);
   return d;
 }
+
+// n floats from a 64-byte boundary on: the float path's (B, N) scratch blocks. The elementwise
+// passes' 16-float loads and stores then each touch one cache line; a block aligned to 16 bytes
+// (malloc's and Eigen's alignment here) splits three of every four across two lines, and the BPTT
+// pass ran about 1.7 times as fast aligned. Alignment changes no value, so no bit of the results.
+class Aligned64 {
+ public:
+  explicit Aligned64(long n)
+      : p_(static_cast<float*>(std::aligned_alloc(64, size_t(std::max(1L, (n + 15) / 16)) * 64)), std::free) {
+    if (!p_) throw std::bad_alloc();
+  }
+  float* data() const { return p_.get(); }
+  Eigen::Map<MatR<float>> rows(long r, long c) const { return {p_.get(), r, c}; }
+
+ private:
+  std::unique_ptr<float, void (*)(void*)> p_;
+};
 
 // The given weights, or `own` made from p when none were given.
 template <class S>
@@ -105,13 +125,16 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
   out.U.setZero(B, N);
   out.U.rightCols(arch.n_cs) = cs0;             // u(0) = [0 | 0 | Cs(0)]
   out.Y.topRows(B) = out.U.array().tanh();      // y(0) = tanh(u(0))
-  MatR<S> Z(B, N);                              // (B, N) W x(s) + b
   const MatR<S>& Wt = wts.Wt;                   // (N, N) W^T, rows contiguous for the float kernel
   constexpr bool fast = std::is_same_v<S, float>;
-  MatR<S> decay_rows, inv_rows;                 // (B, N) each row decay, 1/tau: per element for the kernel
+  MatR<S> Z(fast ? 0 : B, N);                   // (B, N) W x(s) + b (the reference path's)
+  // The float path's (B, N) blocks, 64-byte aligned: each row decay and 1/tau (per element for the
+  // kernel), W x(s) + b, and u(s), copied back to out.U at the end.
+  const Aligned64 decay_rows(fast ? B * N : 0), inv_rows(fast ? B * N : 0), Zf(fast ? B * N : 0), Uf(fast ? B * N : 0);
   if constexpr (fast) {
-    decay_rows = decay.replicate(B, 1);
-    inv_rows = inv.replicate(B, 1);
+    decay_rows.rows(B, N) = decay.replicate(B, 1);
+    inv_rows.rows(B, N) = inv.replicate(B, 1);
+    Uf.rows(B, N) = out.U;
   }
   for (int s = 1; s < T; ++s) {
     auto xs = out.X.middleRows((s - 1) * B, B);        // (B, N) x(s)
@@ -133,19 +156,20 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
       xs.leftCols(IO) = sa * teacher.middleRows((s - 1) * B, B) + sb * yp.leftCols(IO);
     }
     if constexpr (fast) {                              // Z = b + x W^T
-      kernel::gemm_nn_set(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, b.data(), Z.data(), N, W.data(), N);
+      kernel::gemm_nn_set(int(B), int(N), int(N), xs.data(), N, Wt.data(), N, b.data(), Zf.data(), N, W.data(), N);
     } else {
       Z.noalias() = xs * W.transpose();                // Z = x W^T
       Z.rowwise() += b;                                //     + b
     }
     if constexpr (fast) {  // u(s) = (1 - 1/tau) u(s-1) + (1/tau) Z;  y(s) = tanh(u(s))
-      kernel::leaky_tanh_forward(B * N, decay_rows.data(), inv_rows.data(), Z.data(), out.U.data(),
+      kernel::leaky_tanh_forward(B * N, decay_rows.data(), inv_rows.data(), Zf.data(), Uf.data(),
                                  out.Y.data() + long(s) * B * N, s + 1 < T ? out.X.data() + long(s) * B * N : nullptr);
     } else {
       out.U.array() = out.U.array().rowwise() * decay.array() + Z.array().rowwise() * inv.array();
       out.Y.middleRows(long(s) * B, B) = out.U.array().tanh();
     }
   }
+  if constexpr (fast) out.U = Uf.rows(B, N);  // u(T-1)
 }
 
 template <class S>
@@ -201,25 +225,28 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
   ws.dY.setZero(B, N);  // dE/dy(s) arriving through x(s+1)
   ws.dX.resize(B, N);
   if constexpr (std::is_same_v<S, float>) {
-    // ws.dX holds dE/dx(s+1) from the previous (later) step; ws.dY is used only at s = 0.
-    // Per element of a (B, N) block: the feedback weight (1 - a on the IO columns, 1 on the
-    // others), 1 - 1/tau and 1/tau.
-    MatR<S> fb_rows = MatR<S>::Ones(B, N);
-    fb_rows.leftCols(IO).setConstant(feedback);
-    const MatR<S> decay_rows = decay.replicate(B, 1), inv_rows = inv.replicate(B, 1);
-    // The loss's targets and weights as (B, N) blocks too: R(s) and w(s) on the IO columns, w = 0
-    // (and R = 0) on the others.
-    MatR<S> R_rows = MatR<S>::Zero(B, N), w_rows = MatR<S>::Zero(B, N);
-    if (spec.uniform) w_rows.leftCols(IO).setOnes();
-    ws.dX.setZero();  // the IO columns stay zero where they are not fed back (below)
+    // The (B, N) blocks of the loop, 64-byte aligned: dX holds dE/dx(s+1) from the previous (later)
+    // step, dU dE/du(s+1) (both copied to ws at the end; ws.dY is used only at s = 0). Per element:
+    // the feedback weight (1 - a on the IO columns, 1 on the others), 1 - 1/tau and 1/tau; the
+    // loss's targets and weights R(s) and w(s) on the IO columns, w = 0 (and R = 0) on the others.
+    const Aligned64 fb(B * N), dec(B * N), inv_t(B * N), R(B * N), w(B * N), dX(B * N), dU(B * N);
+    fb.rows(B, N).setOnes();
+    fb.rows(B, N).leftCols(IO).setConstant(feedback);
+    dec.rows(B, N) = decay.replicate(B, 1);
+    inv_t.rows(B, N) = inv.replicate(B, 1);
+    R.rows(B, N).setZero();
+    w.rows(B, N).setZero();
+    if (spec.uniform) w.rows(B, N).leftCols(IO).setOnes();
+    dX.rows(B, N).setZero();  // the IO columns stay zero where they are not fed back (below)
+    dU.rows(B, N).setZero();
     // Frame s's targets and weights into R_rows, w_rows (row by row: IO floats each); whether it has
     // a loss. Each step stages the next (earlier) frame after its own BPTT pass and before its
     // product, so that the small copies' stores have reached the cache when the pass reads them.
     const auto stage = [&](int s) {
       const bool has_loss = spec.uniform || !spec.weight.row(s).isZero();
       if (has_loss) {
-        kernel::copy_rows(int(B), int(IO), spec.target.data() + long(s) * B * IO, IO, R_rows.data(), N);
-        if (!spec.uniform) kernel::copy_rows(int(B), int(IO), spec.weight.row(s).data(), 0, w_rows.data(), N);
+        kernel::copy_rows(int(B), int(IO), spec.target.data() + long(s) * B * IO, IO, R.data(), N);
+        if (!spec.uniform) kernel::copy_rows(int(B), int(IO), spec.weight.row(s).data(), 0, w.data(), N);
       }
       return has_loss;
     };
@@ -227,17 +254,19 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     bool has_loss = stage(T - 1);
     for (int s = T - 1; s >= 1; --s) {
       auto dZs = ws.dZ.middleRows((s - 1) * B, B);
-      kernel::bptt_step(B * N, fb_rows.data(), decay_rows.data(), inv_rows.data(), tr.y(s).data(),
-                        has_loss ? R_rows.data() : nullptr, has_loss ? w_rows.data() : nullptr,
-                        s == T - 1 ? nullptr : ws.dX.data(), ws.dU.data(), dZs.data(), E_out ? &E : nullptr);
+      kernel::bptt_step(B * N, fb.data(), dec.data(), inv_t.data(), tr.y(s).data(), has_loss ? R.data() : nullptr,
+                        has_loss ? w.data() : nullptr, s == T - 1 ? nullptr : dX.data(), dU.data(), dZs.data(),
+                        E_out ? &E : nullptr);
       if (s > 1) has_loss = stage(s - 1);
       // dE/dx(s) = dE/dZ(s) W; only the inputs that are fed back: the IO columns only when a < 1.
       // The columns below `first` are not written: zero from the start when a = 1 (feedback 0, so
       // never read as non-zero), and at s = 1, the last step, only the context columns are used.
       const long first = (s >= 2 && feedback != S(0)) ? 0 : IO;
       kernel::gemm_nn_set(int(B), int(N - first), int(N), dZs.data(), N, W.data() + first, N, nullptr,
-                          ws.dX.data() + first, N);
+                          dX.data() + first, N);
     }
+    ws.dX = dX.rows(B, N);
+    ws.dU = dU.rows(B, N);
     ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);  // x_ctx(1) = y_ctx(0); x_io(1) = T(0) is given
     ws.dY.leftCols(IO).setZero();
     if (E_out) *E_out = E;

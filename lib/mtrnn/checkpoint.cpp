@@ -86,11 +86,12 @@ void save_checkpoint(const std::string& path, const Checkpoint& ck) {
     h5::set_attr(f, "parts", t.parts);
     H5::Group tg = h5::require_group(f, "train");
     const hsize_t Pt = ck.theta.size();
-    Vec<float> m = ck.adam.m.size() == long(Pt) ? ck.adam.m : Vec<float>::Zero(Pt);
-    Vec<float> v = ck.adam.v.size() == long(Pt) ? ck.adam.v : Vec<float>::Zero(Pt);
+    const bool has = long(ck.adam.m.size()) == long(Pt) && long(ck.adam.v.size()) == long(Pt);
+    Vec<float> m = has ? Vec<float>(Eigen::Map<const Vec<float>>(ck.adam.m.data(), long(Pt))) : Vec<float>::Zero(Pt);
+    Vec<float> v = has ? Vec<float>(Eigen::Map<const Vec<float>>(ck.adam.v.data(), long(Pt))) : Vec<float>::Zero(Pt);
     write_f64(tg, "adam_m", m, {Pt});
     write_f64(tg, "adam_v", v, {Pt});
-    h5::set_attr(tg, "adam_t", int64_t(ck.adam.m.size() == long(Pt) ? ck.adam.t : 0));
+    h5::set_attr(tg, "adam_t", int64_t(has ? ck.adam.t : 0));
     h5::write<double>(tg, "loss", ck.loss_log.data(), {ck.loss_log.size() / 2, 2});
     h5::close(f, af.target_path());  // surfaces write errors before the rename
   }
@@ -212,8 +213,8 @@ void read_optimiser(H5::H5File& f, Checkpoint& ck) {
   auto v = read_as_float(tg, "adam_v", {Pt});
   ck.adam.t = long(h5::attr_int(tg, "adam_t"));
   if (ck.adam.t > 0) {
-    ck.adam.m = Eigen::Map<Vec<float>>(m.data(), long(Pt));
-    ck.adam.v = Eigen::Map<Vec<float>>(v.data(), long(Pt));
+    ck.adam.m.assign(m.data(), m.data() + long(Pt));
+    ck.adam.v.assign(v.data(), v.data() + long(Pt));
   }
   ck.loss_log = h5::read<double>(tg, "loss");
 }

@@ -138,8 +138,8 @@ void restore_adam(const CaeCheckpoint& ck, long P, Adam<float>& adam) {
   if (ck.adam_m.empty()) return;
   if (long(ck.adam_m.size()) != P || long(ck.adam_v.size()) != P)
     throw std::invalid_argument("train_cae: Adam state size differs from the parameter count");
-  adam.state.m = Eigen::Map<const Eigen::VectorXf>(ck.adam_m.data(), P);
-  adam.state.v = Eigen::Map<const Eigen::VectorXf>(ck.adam_v.data(), P);
+  adam.state.m = ck.adam_m;
+  adam.state.v = ck.adam_v;
   adam.state.t = ck.adam_step;
 }
 
