@@ -31,7 +31,7 @@ RowVec<S> inv_tau_of(const Architecture& arch) {  // (N) 1/tau
 
 // n floats from a 64-byte boundary on: the float path's (B, N) scratch blocks. The elementwise
 // passes' 16-float loads and stores then each touch one cache line; a block aligned to 16 bytes
-// (malloc's and Eigen's alignment here) splits three of every four across two lines, and the BPTT
+// (Eigen's, which allocates with malloc) splits three of every four across two lines, and the BPTT
 // pass ran about 1.7 times as fast aligned. Alignment changes no value, so no bit of the results.
 class Aligned64 {
  public:
@@ -239,7 +239,7 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     if (spec.uniform) w.rows(B, N).leftCols(IO).setOnes();
     dX.rows(B, N).setZero();  // the IO columns stay zero where they are not fed back (below)
     dU.rows(B, N).setZero();
-    // Frame s's targets and weights into R_rows, w_rows (row by row: IO floats each); whether it has
+    // Frame s's targets and weights into R, w (row by row: IO floats each); whether it has
     // a loss. Each step stages the next (earlier) frame after its own BPTT pass and before its
     // product, so that the small copies' stores have reached the cache when the pass reads them.
     const auto stage = [&](int s) {
