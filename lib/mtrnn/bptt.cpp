@@ -2,12 +2,10 @@
 #include "mtrnn/bptt.hpp"
 
 #include <algorithm>
-#include <cstdlib>
-#include <memory>
-#include <new>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "mtrnn/kernels.hpp"
 
@@ -29,22 +27,11 @@ RowVec<S> inv_tau_of(const Architecture& arch) {  // (N) 1/tau
   return d;
 }
 
-// n floats from a 64-byte boundary on: the float path's (B, N) scratch blocks. The elementwise
-// passes' 16-float loads and stores then each touch one cache line; a block aligned to 16 bytes
-// (Eigen's, which allocates with malloc) splits three of every four across two lines, and the BPTT
-// pass ran about 1.7 times as fast aligned. Alignment changes no value, so no bit of the results.
-class Aligned64 {
- public:
-  explicit Aligned64(long n)
-      : p_(static_cast<float*>(std::aligned_alloc(64, size_t(std::max(1L, (n + 15) / 16)) * 64)), std::free) {
-    if (!p_) throw std::bad_alloc();
-  }
-  float* data() const { return p_.get(); }
-  Eigen::Map<MatR<float>> rows(long r, long c) const { return {p_.get(), r, c}; }
-
- private:
-  std::unique_ptr<float, void (*)(void*)> p_;
-};
+// The float path's (B, N) scratch blocks are std::vectors, not Eigen matrices: at least 328 bytes
+// each, they start on a 64-byte boundary (lib/core/allocation.cpp), so the elementwise passes'
+// 16-float loads and stores each touch one cache line; Eigen's malloc-aligned blocks split three of
+// every four across two lines, and the BPTT pass ran about 1.7 times as fast aligned.
+Eigen::Map<MatR<float>> rows(std::vector<float>& v, long r, long c) { return {v.data(), r, c}; }
 
 // The given weights, or `own` made from p when none were given.
 template <class S>
@@ -130,11 +117,12 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
   MatR<S> Z(fast ? 0 : B, N);                   // (B, N) W x(s) + b (the reference path's)
   // The float path's (B, N) blocks, 64-byte aligned: each row decay and 1/tau (per element for the
   // kernel), W x(s) + b, and u(s), copied back to out.U at the end.
-  const Aligned64 decay_rows(fast ? B * N : 0), inv_rows(fast ? B * N : 0), Zf(fast ? B * N : 0), Uf(fast ? B * N : 0);
+  std::vector<float> decay_rows, inv_rows, Zf, Uf;
   if constexpr (fast) {
-    decay_rows.rows(B, N) = decay.replicate(B, 1);
-    inv_rows.rows(B, N) = inv.replicate(B, 1);
-    Uf.rows(B, N) = out.U;
+    for (std::vector<float>* v : {&decay_rows, &inv_rows, &Zf, &Uf}) v->resize(size_t(B * N));
+    rows(decay_rows, B, N) = decay.replicate(B, 1);
+    rows(inv_rows, B, N) = inv.replicate(B, 1);
+    rows(Uf, B, N) = out.U;
   }
   for (int s = 1; s < T; ++s) {
     auto xs = out.X.middleRows((s - 1) * B, B);        // (B, N) x(s)
@@ -169,7 +157,7 @@ void forward(const Architecture& arch, const ParamsView<S>& p, const Eigen::Ref<
       out.Y.middleRows(long(s) * B, B) = out.U.array().tanh();
     }
   }
-  if constexpr (fast) out.U = Uf.rows(B, N);  // u(T-1)
+  if constexpr (fast) out.U = rows(Uf, B, N);  // u(T-1)
 }
 
 template <class S>
@@ -229,16 +217,13 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
     // step, dU dE/du(s+1) (both copied to ws at the end; ws.dY is used only at s = 0). Per element:
     // the feedback weight (1 - a on the IO columns, 1 on the others), 1 - 1/tau and 1/tau; the
     // loss's targets and weights R(s) and w(s) on the IO columns, w = 0 (and R = 0) on the others.
-    const Aligned64 fb(B * N), dec(B * N), inv_t(B * N), R(B * N), w(B * N), dX(B * N), dU(B * N);
-    fb.rows(B, N).setOnes();
-    fb.rows(B, N).leftCols(IO).setConstant(feedback);
-    dec.rows(B, N) = decay.replicate(B, 1);
-    inv_t.rows(B, N) = inv.replicate(B, 1);
-    R.rows(B, N).setZero();
-    w.rows(B, N).setZero();
-    if (spec.uniform) w.rows(B, N).leftCols(IO).setOnes();
-    dX.rows(B, N).setZero();  // the IO columns stay zero where they are not fed back (below)
-    dU.rows(B, N).setZero();
+    const size_t n = size_t(B * N);
+    // dX zero: its IO columns stay zero where they are not fed back (below)
+    std::vector<float> fb(n, 1.0f), dec(n), inv_t(n), R(n, 0.0f), w(n, 0.0f), dX(n, 0.0f), dU(n, 0.0f);
+    rows(fb, B, N).leftCols(IO).setConstant(feedback);
+    rows(dec, B, N) = decay.replicate(B, 1);
+    rows(inv_t, B, N) = inv.replicate(B, 1);
+    if (spec.uniform) rows(w, B, N).leftCols(IO).setOnes();
     // Frame s's targets and weights into R, w (row by row: IO floats each); whether it has
     // a loss. Each step stages the next (earlier) frame after its own BPTT pass and before its
     // product, so that the small copies' stores have reached the cache when the pass reads them.
@@ -265,8 +250,8 @@ void backward(const Architecture& arch, const ParamsView<S>& p, const Trajectory
       kernel::gemm_nn_set(int(B), int(N - first), int(N), dZs.data(), N, W.data() + first, N, nullptr,
                           dX.data() + first, N);
     }
-    ws.dX = dX.rows(B, N);
-    ws.dU = dU.rows(B, N);
+    ws.dX = rows(dX, B, N);
+    ws.dU = rows(dU, B, N);
     ws.dY.rightCols(N - IO) = ws.dX.rightCols(N - IO);  // x_ctx(1) = y_ctx(0); x_io(1) = T(0) is given
     ws.dY.leftCols(IO).setZero();
     if (E_out) *E_out = E;
