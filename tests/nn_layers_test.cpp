@@ -462,3 +462,63 @@ TEST(AdamKernel, EqualsTheReferenceLoopBitForBitAndFlagsNonFiniteGradients) {
     EXPECT_FALSE(adam_update(k, pf.data(), gb.data(), fast.state.m.data(), fast.state.v.data(), 600, 620)) << bad;
   }
 }
+
+// elementwise.hpp's kernels (compiled for this CPU) against activation.hpp's references (Eigen at
+// this file's SSE2, and plain loops): the same bits for 2^24 bit patterns spread over all 2^32
+// (every 256th, each with other low bits), at each of the 4 float offsets from a 16-byte boundary
+// and with lengths that end off the packets, so that Eigen's scalar head and tail are covered too.
+// NaNs need only stay NaNs. CSLENS_EXHAUSTIVE=1 runs every one of the 2^32 patterns instead.
+TEST(ElementwiseKernel, ReluAndSigmoidEqualEigenBitForBit) {
+  const bool all = std::getenv("CSLENS_EXHAUSTIVE") && std::string(std::getenv("CSLENS_EXHAUSTIVE")) == "1";
+  const uint64_t chunk = 1u << 24, chunks = all ? 256 : 1;
+  std::vector<float> in(size_t(chunk) + 16), ref(in.size()), fast(in.size());
+  for (uint64_t c = 0; c < chunks; ++c) {
+    for (uint64_t i = 0; i < chunk; ++i) {
+      const uint32_t u = all ? uint32_t(c * chunk + i) : uint32_t(i * 256 + (i * 37) % 256);
+      std::memcpy(&in[size_t(i)], &u, sizeof u);
+    }
+    for (Activation a : {Activation::Relu, Activation::Sigmoid})
+      for (int off = 0; off < 4; ++off) {
+        const long n = long(chunk) - off - (all ? 0 : 3);
+        ASSERT_EQ(reinterpret_cast<uintptr_t>(ref.data()) % 16, 0u);
+        std::copy(in.begin(), in.begin() + n, ref.begin() + off);
+        std::copy(in.begin(), in.begin() + n, fast.begin() + off);
+        activation_forward_reference(a, ref.data() + off, n);
+        activation_forward(a, fast.data() + off, n);
+        for (long i = 0; i < n; ++i) {
+          const float r = ref[size_t(off + i)], f = fast[size_t(off + i)];
+          if (std::isnan(r) && std::isnan(f)) continue;
+          uint32_t ur, uf, ux;
+          std::memcpy(&ur, &r, 4);
+          std::memcpy(&uf, &f, 4);
+          std::memcpy(&ux, &in[size_t(i)], 4);
+          ASSERT_EQ(ur, uf) << activation_name(a) << " of bits 0x" << std::hex << ux << " (" << in[size_t(i)]
+                            << ") at offset " << std::dec << off << ", element " << i << ": " << r << " against " << f;
+        }
+      }
+  }
+}
+
+TEST(ElementwiseKernel, BackwardPassesAndTheGradientSumEqualTheReferenceLoops) {
+  const long n = 1003;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> nd(0.0f, 1.0f);
+  std::vector<float> y(n), dy(n);
+  for (long i = 0; i < n; ++i) y[size_t(i)] = nd(rng), dy[size_t(i)] = nd(rng);
+  y[7] = 0.0f, y[8] = -0.0f;
+  for (Activation a : {Activation::Identity, Activation::Relu, Activation::Tanh, Activation::Sigmoid})
+    for (int off = 0; off < 3; ++off) {
+      std::vector<float> ref(n), fast(n), in_place = dy;
+      activation_backward_reference(a, y.data() + off, dy.data() + off, ref.data(), n - off);
+      activation_backward(a, y.data() + off, dy.data() + off, fast.data(), n - off);
+      activation_backward(a, y.data() + off, in_place.data() + off, in_place.data() + off, n - off);
+      for (long i = 0; i < n - off; ++i) {
+        ASSERT_EQ(ref[size_t(i)], fast[size_t(i)]) << activation_name(a) << " at " << i;
+        ASSERT_EQ(ref[size_t(i)], in_place[size_t(off + i)]) << activation_name(a) << " in place at " << i;
+      }
+    }
+  std::vector<float> sum = y;
+  elementwise::add_into(sum.data() + 1, dy.data() + 2, n - 2);
+  for (long i = 0; i < n; ++i)
+    ASSERT_EQ(sum[size_t(i)], i >= 1 && i < n - 1 ? y[size_t(i)] + dy[size_t(i + 1)] : y[size_t(i)]) << i;
+}

@@ -17,6 +17,7 @@ add_library(cslens_nn
   codec.cpp
   conv2d.cpp
   deconv2d.cpp
+  elementwise.cpp
   features.cpp
   frames_file.cpp
   gemm.cpp
@@ -38,8 +39,13 @@ if(CSLENS_NN_NATIVE)
 endif()
 # adam_kernel.cpp: Adam's update at the CPU's vector width and without fused multiply-adds, so that
 # it rounds as core/optim.hpp's loop does (the same bits; test AdamKernel.*).
+# elementwise.cpp likewise: the activations and the parts' gradient sum, the same bits as their
+# references at SSE2 (see elementwise.hpp).
 if(CSLENS_NN_NATIVE)
   set_source_files_properties(adam_kernel.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-ffp-contract=off")
+  set_source_files_properties(elementwise.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-ffp-contract=off;-Wno-maybe-uninitialized")
+else()
+  set_source_files_properties(elementwise.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 endif()
 # winograd.cpp copies runs of a few channels in its own loops; GCC would make each a memcpy call.
 set_property(SOURCE winograd.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fno-tree-loop-distribute-patterns>)

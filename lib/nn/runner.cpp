@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/ranks.hpp"
+#include "nn/elementwise.hpp"
 #include "nn/loss.hpp"
 
 namespace cslens::nn {
@@ -70,7 +72,8 @@ double CaeRunner<Scalar>::loss_grad(const Scalar* p, const Scalar* x, int B, Vec
         const long e = std::min(b + block, i1);
         for (int k = 1; k < K; ++k) {
           const Scalar* gk = grads_[size_t(k)].data();
-          for (long i = b; i < e; ++i) grad[i] += gk[i];
+          if constexpr (std::is_same_v<Scalar, float>) elementwise::add_into(grad.data() + b, gk + b, e - b);
+          else for (long i = b; i < e; ++i) grad[i] += gk[i];
         }
         if (then) (*then)(b, e);
       }
