@@ -1,8 +1,10 @@
 // cslens execute: play generated joint angles in the world with a tool and an object, and report
 // the effect the physics produces (as the paper ran its generated motions on the robot).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -18,6 +20,7 @@ namespace {
 struct ExecuteOptions {
   std::string generated, out, config, tool, object;
   std::vector<std::string> names;
+  int threads = 2;
   bool json = false;
 };
 
@@ -66,9 +69,12 @@ void run(const ExecuteOptions& o) {
     }
   }
   c.steps = m.T;
-  Dataset d = world::empty_dataset(c, "execution");
-  nlohmann::json results = nlohmann::json::array();
-  for (int b : pick) {
+  // Each sequence's tool and object first (any error before a motion is played), then the motions
+  // on o.threads workers, each played in a world and camera of its own, so the recordings do not
+  // depend on the thread count; they are written and printed in the sequences' order.
+  std::vector<std::string> tools(pick.size()), objects(pick.size());
+  for (size_t i = 0; i < pick.size(); ++i) {
+    const int b = pick[i];
     // The tool and object: given, or those of the evaluation experiment of that name.
     std::string tool = o.tool, object = o.object;
     for (auto& e : c.experiments)
@@ -91,16 +97,40 @@ void run(const ExecuteOptions& o) {
     if (tool.empty() || object.empty())
       throw std::invalid_argument("sequence '" + m.names[b] + "' is neither an experiment of the world config nor a task "
                                   "'tool/object/action' of its tools and objects: give --tool and --object");
-    std::vector<world::Joints> frames(m.T);
-    for (int t = 0; t < m.T; ++t)
-      for (int j = 0; j < 6; ++j) frames[t][j] = m.joints[(size_t(b) * m.T + t) * 6 + j];
-    world::Recording r = world::execute_frames(c, tool, object, frames);
+    tools[i] = tool, objects[i] = object;
+  }
+  std::vector<world::Recording> recs(pick.size());
+  std::vector<std::string> errors(pick.size());
+  std::atomic<size_t> next{0};
+  auto worker = [&] {
+    for (size_t i; (i = next++) < pick.size();) {
+      try {
+        std::vector<world::Joints> frames(m.T);
+        for (int t = 0; t < m.T; ++t)
+          for (int j = 0; j < 6; ++j) frames[t][j] = m.joints[(size_t(pick[i]) * m.T + t) * 6 + j];
+        recs[i] = world::execute_frames(c, tools[i], objects[i], frames);
+      } catch (const std::exception& e) {
+        errors[i] = "sequence '" + m.names[pick[i]] + "': " + e.what();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < std::min<int>(o.threads, int(pick.size())); ++w) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (!e.empty()) throw std::runtime_error(e);
+  Dataset d = world::empty_dataset(c, "execution");
+  nlohmann::json results = nlohmann::json::array();
+  for (size_t i = 0; i < pick.size(); ++i) {
+    const int b = pick[i];
+    const world::Recording& r = recs[i];
     world::append_recording(d, r, m.names[b]);  // labels: tool, object, action "executed", effect
-    results.push_back({{"name", m.names[b]}, {"tool", tool}, {"object", object}, {"effect", r.effect.effect},
+    results.push_back({{"name", m.names[b]}, {"tool", tools[i]}, {"object", objects[i]}, {"effect", r.effect.effect},
                        {"dx_m", r.effect.dx}, {"dy_m", r.effect.dy}, {"tilt_deg", r.effect.tilt_deg}});
     if (!o.json)
       std::printf("%-10s %-14s %-10s -> %-16s dx %6.1f cm  dy %6.1f cm  tilt %3.0f deg\n", m.names[b].c_str(),
-                  tool.c_str(), object.c_str(), r.effect.effect.c_str(), r.effect.dx * 100, r.effect.dy * 100,
+                  tools[i].c_str(), objects[i].c_str(), r.effect.effect.c_str(), r.effect.dx * 100, r.effect.dy * 100,
                   r.effect.tilt_deg);
   }
   if (!o.out.empty()) write_dataset(o.out, d);
@@ -120,6 +150,8 @@ void add_execute(CLI::App& app) {
   c->add_option("--object", o->object, "object on the table (default: the experiment's object)");
   c->add_option("--config", o->config, "World config JSON (default: the embedded one)")->check(CLI::ExistingFile);
   c->add_option("--out", o->out, "executed.h5: the recording, in the dataset layout (kind 'execution')");
+  c->add_option("--threads", o->threads, "motions played side by side (the recordings do not depend on it)")
+      ->capture_default_str()->check(CLI::Range(1, 256));
   c->add_flag("--json", o->json, "Print one JSON object");
   c->callback([o] { run(*o); });
 }

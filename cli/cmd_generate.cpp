@@ -24,16 +24,17 @@ struct GenerateOptions {
   std::string model, out, recognized, cae, features, dataset, conv;
   std::vector<int> sequences;
   int steps = 0;
+  int threads = 2;
   bool json = false;
 };
 
 // Frames (B, T, H, W, 3) of the generated features through the CAE's decoder.
-void decode_frames(const std::string& cae, nn::ConvAlgorithm conv, mtrnn::Generated& g) {
+void decode_frames(const std::string& cae, nn::ConvAlgorithm conv, int threads, mtrnn::Generated& g) {
   const nn::CaeCodec codec = nn::CaeCodec::load(cae, conv);
   if (codec.features() != g.F)
     throw std::runtime_error("CAE " + cae + " has " + std::to_string(codec.features()) + " features, the model " +
                              std::to_string(g.F));
-  g.frames = codec.decode_u8(g.features.data(), long(g.B) * g.T);
+  g.frames = codec.decode_u8(g.features.data(), long(g.B) * g.T, threads);  // the same frames for any thread count
   g.H = codec.config().height;
   g.W = codec.config().width;
 }
@@ -160,7 +161,7 @@ void run(const GenerateOptions& o) {
     cae.clear();
   }
   if (cae == "none") cae.clear();
-  if (!cae.empty()) decode_frames(cae, conv_algorithm(o.conv), g);
+  if (!cae.empty()) decode_frames(cae, conv_algorithm(o.conv), o.threads, g);
   mtrnn::write_generated(o.out, g, o.model, cae);
   nlohmann::json j = {{"out", o.out}, {"sequences", g.B}, {"steps", T}, {"frames", !g.frames.empty()}};
   if (!o.dataset.empty()) compare_final_frames(o, ck, g, cae, seq, j);
@@ -186,6 +187,7 @@ void add_generate(CLI::App& app) {
   add_conv_option(c, &o->conv);
   c->add_option("--features", o->features, "features file of the training data: report joint RMSE per sequence");
   c->add_option("--dataset", o->dataset, "training dataset (world.h5): object centroid error of the decoded final frame");
+  c->add_option("--threads", o->threads, "threads decoding the frames")->capture_default_str()->check(CLI::Range(1, 256));
   c->add_flag("--json", o->json, "print the summary as one JSON object");
   c->callback([o] { run(*o); });
 }

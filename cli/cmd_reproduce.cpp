@@ -83,8 +83,10 @@ void run(const ReproduceOptions& given) {
       if (!o.prior.empty()) add({"--prior", o.prior});
       if (!o.prior_sigma.empty()) add({"--prior-sigma", o.prior_sigma});
     } else if (s.name.rfind("execute", 0) == 0) {
+      add({"--threads", threads});
       if (!o.config.empty()) add({"--config", o.config});
-    } else if (s.name.rfind("encode", 0) == 0 || s.name == "verdict" || s.name == "export-projector" ||
+    } else if (s.name.rfind("encode", 0) == 0 || s.name.rfind("generate", 0) == 0 || s.name == "verdict" ||
+               s.name == "export-projector" ||
                s.name == "export-html") {
       add({"--threads", threads});
     }

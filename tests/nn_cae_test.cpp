@@ -172,6 +172,32 @@ TEST(Runner, ThreadSplitSumsToTheSameGradient) {
   for (size_t i = 0; i < f1.size(); ++i) EXPECT_NEAR(f1[i], f3[i], 1e-6);
 }
 
+// Each frame's features and decoded frame are the same bits in any chunk of frames (encode and
+// decode compute 32 at a time by default, 128 before): with the tiny model and with one whose
+// second and third convolutions take the Winograd path (8 and 16 input channels).
+TEST(CaeRunner, EncodeAndDecodeDoNotDependOnTheChunk) {
+  CaeConfig wide = tiny_config();
+  wide.height = 24, wide.width = 32, wide.conv_channels = {8, 16, 16};
+  for (const CaeConfig& c : {tiny_config(), wide}) {
+    Cae<float> m(c);
+    auto d = nntest::synthetic_dataset(1, 9, c.height, c.width);
+    auto x = frames_float(d);
+    auto p = m.init_params(7);
+    CaeRunner<float> r(m, 2);
+    const long n = 9, fs = m.frame_size();
+    std::vector<float> f_ref(n * c.features), y_ref(n * fs);
+    r.encode(p.data(), x.data(), n, f_ref.data(), 128);
+    r.decode(p.data(), f_ref.data(), n, y_ref.data(), 128);
+    for (int chunk : {1, 2, 4, 32}) {
+      std::vector<float> f(f_ref.size()), y(y_ref.size());
+      r.encode(p.data(), x.data(), n, f.data(), chunk);
+      r.decode(p.data(), f_ref.data(), n, y.data(), chunk);
+      for (size_t i = 0; i < f.size(); ++i) ASSERT_EQ(f[i], f_ref[i]) << "chunk " << chunk << ", feature " << i;
+      for (size_t i = 0; i < y.size(); ++i) ASSERT_EQ(y[i], y_ref[i]) << "chunk " << chunk << ", pixel value " << i;
+    }
+  }
+}
+
 // `then` sees each element of the summed gradient once, already summed, and the gradient is the same
 // bits as without it, for 1 and 3 parts on 1 and 2 threads (blocks of 8192 elements: P spans several).
 TEST(Runner, ThenSeesEveryBlockOnceAlreadySummed) {

@@ -215,3 +215,40 @@ TEST(Cli, ExecutePlaysJointAnglesAndMeasuresTheEffect) {
   EXPECT_NE(run_cli("execute --generated " + dir + "/generated.h5 --name A_Z", &err), 0);
   EXPECT_NE(err.find("A_Z is not in"), std::string::npos) << err;
 }
+
+// Motions played side by side (--threads) give the recording and the report of one at a time, in
+// the sequences' order.
+TEST(Cli, ExecuteOnThreadsGivesTheRecordingsOfOneThread) {
+  const WorldConfig& c = default_config();
+  Robot robot = Robot::nextage();
+  render::Renderer cam(c.camera.width, c.camera.height, 1);
+  const Recording pull = record_task(c, robot, cam, {"unknown rake", "box X", "pull low"});
+  const Recording push = record_task(c, robot, cam, {"unknown rake", "box Y", "push high"});
+  std::string dir = tmpdir("execute_threads");
+  {
+    mtrnn::Generated g;
+    g.B = 3, g.T = c.steps, g.F = 1, g.D = 6;
+    g.names = {"A_X", "B_Y", "A_Y"};
+    g.cs0 = mtrnn::MatR<double>::Zero(3, 1);
+    g.io0 = mtrnn::MatR<double>::Zero(3, 7);
+    g.io.assign(size_t(3 * c.steps) * 7, 0.0);
+    g.features.assign(size_t(3 * c.steps), 0.f);
+    for (const Recording* r : {&pull, &push, &pull}) g.joints.insert(g.joints.end(), r->joints.begin(), r->joints.end());
+    mtrnn::write_generated(dir + "/generated.h5", g, "model.h5", "");
+  }
+  std::string one, three;
+  ASSERT_EQ(run_cli("execute --json --threads 1 --generated " + dir + "/generated.h5 --out " + dir + "/one.h5", nullptr, &one), 0);
+  ASSERT_EQ(run_cli("execute --json --threads 3 --generated " + dir + "/generated.h5 --out " + dir + "/three.h5", nullptr, &three), 0);
+  auto j1 = nlohmann::json::parse(one)["executed"], j3 = nlohmann::json::parse(three)["executed"];
+  EXPECT_EQ(j1, j3);
+  ASSERT_EQ(j1.size(), 3u);
+  EXPECT_EQ(j1[0]["name"], "A_X");
+  EXPECT_EQ(j1[1]["name"], "B_Y");
+  EXPECT_EQ(j1[0]["effect"], "slides toward");
+  const Dataset d1 = read_dataset(dir + "/one.h5"), d3 = read_dataset(dir + "/three.h5");
+  EXPECT_EQ(d1.N, 3);
+  EXPECT_TRUE(d1.images == d3.images);
+  EXPECT_TRUE(d1.joints == d3.joints);
+  EXPECT_TRUE(d1.object_pose == d3.object_pose);
+  EXPECT_EQ(d1.labels.effect, d3.labels.effect);
+}

@@ -39,9 +39,11 @@ class CaeRunner {
   // its own, the chunks added in order (the same for any thread count; with over_ranks the chunks
   // are shared over the ranks too, and every rank gets the total).
   double squared_error(const Scalar* p, const Scalar* x, long n, int chunk = 128);
-  // (n, F) features, and frames back from features, in chunks of `chunk` frames (the same for any thread count)
-  void encode(const Scalar* p, const Scalar* x, long n, Scalar* features, int chunk = 128);  // (n, F)
-  void decode(const Scalar* p, const Scalar* features, long n, Scalar* frames, int chunk = 128);
+  // (n, F) features, and frames back from features, in chunks of `chunk` frames (the same for any thread
+  // count, and for any chunk: each frame is computed alone, test CaeRunner.EncodeAndDecodeDoNotDependOnTheChunk);
+  // 32 frames, as a training part, keep the working memory small
+  void encode(const Scalar* p, const Scalar* x, long n, Scalar* features, int chunk = 32);  // (n, F)
+  void decode(const Scalar* p, const Scalar* features, long n, Scalar* frames, int chunk = 32);
 
  private:
   template <class Fn>
