@@ -25,6 +25,13 @@ int images_per_chunk(long values_per_image, int batch) {
   return int(std::clamp<long>(budget / std::max(1L, values_per_image), 1, std::max(1, batch)));
 }
 
+// A copy of `bytes`; the whole row of the first convolution's patch (4 columns of 3 channels) with a
+// copy of constant size, which the compiler inlines, instead of a call of memcpy per row.
+inline void copy_run(const void* src, size_t bytes, void* dst) {
+  if (bytes == 12 * sizeof(float)) std::memcpy(dst, src, 12 * sizeof(float));
+  else std::memcpy(dst, src, bytes);
+}
+
 // Fast path: for each patch row i and column j, one run of C contiguous channels is copied
 // (channels are last in both x and cols), and out-of-image runs are zero-filled.
 template <class Scalar>
@@ -49,7 +56,7 @@ void im2col(const PatchGeometry& g, int batch, const Scalar* x, Scalar* cols) {
           // j in [jlo, jhi) lands inside the image
           const int jlo = std::max(0, -iw0), jhi = std::min(k, W - iw0);
           if (jlo > 0) std::memset(row, 0, run * jlo);
-          if (jhi > jlo) std::memcpy(row + long(jlo) * C, xb + (long(ih) * W + iw0 + jlo) * C, run * (jhi - jlo));
+          if (jhi > jlo) copy_run(xb + (long(ih) * W + iw0 + jlo) * C, run * (jhi - jlo), row + long(jlo) * C);
           if (jhi < k) std::memset(row + long(std::max(jhi, 0)) * C, 0, run * (k - std::max(jhi, 0)));
         }
       }
