@@ -64,6 +64,16 @@ void im2col(const PatchGeometry& g, int batch, const Scalar* x, Scalar* cols) {
   }
 }
 
+// dst += src over n values (the image and the patch matrix never overlap); the first convolution's
+// whole patch row (4 columns of 3 channels) with a loop of constant length, which the compiler unrolls.
+template <class Scalar>
+inline void add_run(const Scalar* __restrict src, long n, Scalar* __restrict dst) {
+  if (n == 12)
+    for (long e = 0; e < 12; ++e) dst[e] += src[e];
+  else
+    for (long e = 0; e < n; ++e) dst[e] += src[e];
+}
+
 template <class Scalar>
 void col2im(const PatchGeometry& g, int batch, const Scalar* cols, Scalar* x) {
   const int H = g.height, W = g.width, C = g.channels, k = g.kernel, s = g.stride, p = g.padding;
@@ -82,7 +92,7 @@ void col2im(const PatchGeometry& g, int batch, const Scalar* cols, Scalar* x) {
           const Scalar* src = col + (long(i) * k + jlo) * C;
           Scalar* dst = xb + (long(ih) * W + iw0 + jlo) * C;
           const long n = long(jhi - jlo) * C;  // x[ih, iw0+j, c] += cols[(i, j, c), patch]
-          for (long e = 0; e < n; ++e) dst[e] += src[e];
+          add_run(src, n, dst);
         }
       }
     }
