@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "core/background_save.hpp"
 #include "options.hpp"
 #include "core/frame_source.hpp"
 #include "core/progress.hpp"
@@ -126,8 +127,11 @@ void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, boo
                c.precision == nn::Precision::Bf16 ? ", bf16 products" : "");
 }
 
-// A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch.
-nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress>& bar) {
+// A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch: on a
+// thread of its own while the next epoch trains, from `spare`, a copy of the epoch's checkpoint
+// (the copy into the same vectors each time).
+nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress>& bar, BackgroundSave& saver,
+                              nn::CaeCheckpoint& spare) {
   nn::TrainHooks hooks;
   hooks.on_batch = [&o, &bar](int epoch, long done, long total, double loss) {
     if (o.quiet) return;
@@ -137,8 +141,12 @@ nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress
     std::snprintf(s, sizeof s, "loss %.5f", loss);
     bar->update(done, s);
   };
-  hooks.on_epoch = [&o, &bar](const nn::CaeCheckpoint& now) {
-    if (ranks::root()) nn::save_checkpoint(o.out, now);  // atomic: the previous checkpoint survives a crash here
+  hooks.on_epoch = [&o, &bar, &saver, &spare](const nn::CaeCheckpoint& now) {
+    if (ranks::root()) {  // atomic: the previous checkpoint survives a crash while this one is written
+      saver.wait();       // the previous epoch's save, its error if any
+      spare = now;
+      saver.start([&o, &spare] { nn::save_checkpoint(o.out, spare); });
+    }
     if (o.quiet || !bar) return;
     const nn::EpochRecord& r = now.history.back();
     char s[160];
@@ -180,7 +188,10 @@ void run(const CLI::App& app, TrainCaeOptions o) {
   std::unique_ptr<Progress> bar;
   const uint64_t sent0 = ranks::bytes_sent();
   const long steps0 = ck.adam_step;
-  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar));
+  nn::CaeCheckpoint spare;  // before the saver, which is destroyed first and so waits for a save of it
+  BackgroundSave saver;
+  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar, saver, spare));
+  saver.wait();  // the last epoch's checkpoint is on disk (or its error thrown) before anything is reported
   if (res.status == nn::TrainStatus::NonFiniteLoss)
     throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
                              std::to_string(ck.epochs_done()) + ")");

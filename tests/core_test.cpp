@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "core/background_save.hpp"
 #include "core/dataset.hpp"
 #include "core/frame_source.hpp"
 #include "core/gradcheck.hpp"
@@ -422,4 +423,38 @@ TEST(ThreadTeam, RethrowsTheLowestIndexsErrorAfterAllHaveReturnedAndStaysUsable)
   });
   EXPECT_EQ(sum, 3);
   EXPECT_THROW(cslens::ThreadTeam(0), std::invalid_argument);
+}
+
+// A background save runs while the caller goes on; the next start or wait waits for it and
+// rethrows its error once; the destructor waits for a save under way.
+TEST(BackgroundSave, RunsOneSaveAtATimeAndRethrowsItsError) {
+  std::atomic<int> done{0};
+  std::vector<int> order;
+  {
+    BackgroundSave s;
+    for (int i = 0; i < 3; ++i)
+      s.start([&, i] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        order.push_back(i);  // one save at a time: no two of these run together
+        ++done;
+      });
+    s.wait();
+    EXPECT_EQ(done.load(), 3);
+    EXPECT_EQ(order, (std::vector<int>{0, 1, 2}));
+    s.start([] { throw std::runtime_error("cannot write cae.h5: disk full"); });
+    try {
+      s.wait();
+      ADD_FAILURE() << "the save's error was not rethrown";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "cannot write cae.h5: disk full");
+    }
+    EXPECT_NO_THROW(s.wait());  // once only
+    s.start([] { throw std::runtime_error("full"); });
+    EXPECT_THROW(s.start([&] { ++done; }), std::runtime_error);  // the error of the save before
+    s.start([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      ++done;
+    });
+  }  // the destructor waits for the last save
+  EXPECT_EQ(done.load(), 4);
 }

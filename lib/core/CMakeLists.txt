@@ -1,6 +1,7 @@
 add_library(cslens_core
   allocation.cpp
   atomic_file.cpp
+  background_save.cpp
   dataset.cpp
   frame_source.cpp
   eipl_layout.cpp

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/background_save.hpp"
 #include "mtrnn/generation.hpp"
 
 namespace cslens::mtrnn {
@@ -55,6 +56,9 @@ SessionResult run_session(Trainer& tr, const TrainingData& data, const SessionOp
   if (opts.log_every < 1) throw std::invalid_argument("loss log period must be >= 1");
   SessionResult r;
   r.iteration = tr.iteration();
+  // Each checkpoint is written on a thread of its own while training goes on (about 25 ms of
+  // fsync and rename each); every return waits for it, and a save's error stops the session.
+  BackgroundSave saver;
   while (tr.iteration() < opts.iterations) {
     const long it = tr.iteration();
     const StepResult s = tr.step();  // E(theta_it), then theta_it -> theta_it+1
@@ -62,7 +66,8 @@ SessionResult run_session(Trainer& tr, const TrainingData& data, const SessionOp
     if (!s.finite || !tr.theta().allFinite()) {
       r.status = SessionStatus::Diverged;
       r.iteration = it;
-      return r;  // the file on disk still holds the last checkpoint written
+      saver.wait();
+      return r;  // the file on disk holds the last checkpoint written
     }
     r.loss = s.loss;
     r.iteration = tr.iteration();
@@ -75,10 +80,11 @@ SessionResult run_session(Trainer& tr, const TrainingData& data, const SessionOp
     if (opts.write && (last || (opts.checkpoint_every > 0 && tr.iteration() % opts.checkpoint_every == 0))) {
       Checkpoint ck = snapshot(tr, data, loss_log);
       ck.loss = s.loss;
-      save_checkpoint(opts.out, ck);
+      saver.start([&out = opts.out, ck = std::move(ck)] { save_checkpoint(out, ck); });
       r.saved_iteration = tr.iteration();
     }
   }
+  saver.wait();
   return r;
 }
 
