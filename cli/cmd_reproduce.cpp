@@ -86,8 +86,7 @@ void run(const ReproduceOptions& given) {
       add({"--threads", threads});
       if (!o.config.empty()) add({"--config", o.config});
     } else if (s.name.rfind("encode", 0) == 0 || s.name.rfind("generate", 0) == 0 || s.name == "verdict" ||
-               s.name == "export-projector" ||
-               s.name == "export-html") {
+               s.name == "export-projector" || s.name == "export-html") {
       add({"--threads", threads});
     }
   }
