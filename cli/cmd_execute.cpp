@@ -1,14 +1,14 @@
 // cslens execute: play generated joint angles in the world with a tool and an object, and report
 // the effect the physics produces (as the paper ran its generated motions on the robot).
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <thread>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
 #include "core/dataset.hpp"
+#include "core/thread_team.hpp"
 #include "mtrnn/results_io.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
@@ -100,26 +100,19 @@ void run(const ExecuteOptions& o) {
     tools[i] = tool, objects[i] = object;
   }
   std::vector<world::Recording> recs(pick.size());
-  std::vector<std::string> errors(pick.size());
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    for (size_t i; (i = next++) < pick.size();) {
+  // Each motion in a world of its own, side by side; the first sequence's error, whatever the threads.
+  for_each_index(long(pick.size()), o.threads, [&] {
+    return [&](long i) {
       try {
         std::vector<world::Joints> frames(m.T);
         for (int t = 0; t < m.T; ++t)
           for (int j = 0; j < 6; ++j) frames[t][j] = m.joints[(size_t(pick[i]) * m.T + t) * 6 + j];
-        recs[i] = world::execute_frames(c, tools[i], objects[i], frames);
+        recs[size_t(i)] = world::execute_frames(c, tools[size_t(i)], objects[size_t(i)], frames);
       } catch (const std::exception& e) {
-        errors[i] = "sequence '" + m.names[pick[i]] + "': " + e.what();
+        throw std::runtime_error("sequence '" + m.names[pick[size_t(i)]] + "': " + e.what());
       }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < std::min<int>(o.threads, int(pick.size())); ++w) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (!e.empty()) throw std::runtime_error(e);
+    };
+  });
   Dataset d = world::empty_dataset(c, "execution");
   nlohmann::json results = nlohmann::json::array();
   for (size_t i = 0; i < pick.size(); ++i) {

@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -423,6 +424,50 @@ TEST(ThreadTeam, RethrowsTheLowestIndexsErrorAfterAllHaveReturnedAndStaysUsable)
   });
   EXPECT_EQ(sum, 3);
   EXPECT_THROW(cslens::ThreadTeam(0), std::invalid_argument);
+}
+
+// for_each_index: every index once, each thread's worker made once, at most n threads; the errors of
+// two indices thrown on whichever threads: the lower index's is rethrown, whatever the thread count,
+// after the other indices ran; its type kept.
+TEST(ForEachIndex, VisitsEveryIndexOnceAndRethrowsTheLowestIndexsError) {
+  for (int threads : {1, 2, 3, 8}) {
+    std::vector<int> hits(50, 0);
+    std::atomic<int> workers{0};
+    std::mutex m;
+    std::set<std::thread::id> ids;
+    cslens::for_each_index(50, threads, [&] {
+      ++workers;
+      return [&](long i) {
+        ++hits[size_t(i)];
+        std::lock_guard<std::mutex> lock(m);
+        ids.insert(std::this_thread::get_id());
+      };
+    });
+    EXPECT_EQ(hits, std::vector<int>(50, 1)) << threads << " thread(s)";
+    EXPECT_EQ(workers.load(), std::min(threads, 50));
+    EXPECT_LE(int(ids.size()), threads);
+    std::atomic<int> ran{0};
+    try {
+      cslens::for_each_index(20, threads, [&] {
+        return [&](long i) {
+          ++ran;
+          if (i == 13) throw std::out_of_range("index 13");
+          if (i == 7) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            throw std::runtime_error("index 7");
+          }
+        };
+      });
+      FAIL() << "no exception";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "index 7") << threads << " thread(s)";
+    }
+    EXPECT_EQ(ran.load(), 20) << "an error stopped the other indices";
+  }
+  int calls = 0;
+  cslens::for_each_index(0, 2, [&] { ++calls; return [](long) {}; });
+  cslens::for_each_index(3, 2, [&] { ++calls; return [](long) {}; });
+  EXPECT_EQ(calls, 2);  // none for no indices; two threads for three
 }
 
 // A background save runs while the caller goes on; the next start or wait waits for it and

@@ -1,11 +1,11 @@
 #include "world/play.hpp"
 
-#include <atomic>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
+#include "core/thread_team.hpp"
 #include "render/renderer.hpp"
 #include "world/robot.hpp"
 #include "world/simulate.hpp"
@@ -97,13 +97,12 @@ Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads, i
                                 " are outside the " + std::to_string(N));
   const int K = count;
   std::vector<Recording> recs(static_cast<size_t>(K));
-  std::vector<std::string> names(static_cast<size_t>(K)), errors(static_cast<size_t>(K));
-  std::atomic<int> next{0};
-  auto worker = [&] {
-    Robot robot = Robot::nextage();
-    render::Renderer cam(c.camera.width, c.camera.height, c.camera.supersample);
-    for (int i; (i = next++) < K;) {
+  std::vector<std::string> names(static_cast<size_t>(K));
+  for_each_index(K, threads, [&] {
+    return [&, robot = std::make_shared<const Robot>(Robot::nextage()),
+            cam = std::make_shared<render::Renderer>(c.camera.width, c.camera.height, c.camera.supersample)](long i) {
       // Draw again (episode i + N, i + 2N, ...) while the motion cannot be planned or recorded.
+      std::string error;
       for (int attempt = 0; attempt < 20; ++attempt) {
         const Episode ep = draw(c, spec.seed, first + i + long(attempt) * N);
         WorldConfig w = c;
@@ -114,24 +113,16 @@ Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads, i
         w.actions = {ep.action};
         w.excluded.clear();
         try {
-          recs[size_t(i)] = record_task(w, robot, cam, {ep.tool.name, ep.object.name, ep.action.name});
+          recs[size_t(i)] = record_task(w, *robot, *cam, {ep.tool.name, ep.object.name, ep.action.name});
           names[size_t(i)] = "play " + std::to_string(first + i) + ": " + describe(ep);
-          errors[size_t(i)].clear();
-          break;
+          return;
         } catch (const std::exception& e) {
-          errors[size_t(i)] = e.what();
+          error = e.what();
         }
       }
-    }
-  };
-  threads = std::max(1, std::min(threads, std::max(1, K)));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  for (int i = 0; i < K; ++i)
-    if (!errors[size_t(i)].empty())
-      throw std::runtime_error("play episode " + std::to_string(first + i) + ": no plannable draw in 20 tries: " + errors[size_t(i)]);
+      throw std::runtime_error("play episode " + std::to_string(first + i) + ": no plannable draw in 20 tries: " + error);
+    };
+  });
 
   // Keep every stride-th frame of each recording.
   const int S = spec.frame_stride, T = (c.steps + S - 1) / S;

@@ -1,11 +1,11 @@
 #include "world/simulate.hpp"
 
-#include <atomic>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <stdexcept>
-#include <thread>
 
+#include "core/thread_team.hpp"
 #include "world/physics.hpp"
 #include "world/scene.hpp"
 #include "world/trajectory.hpp"
@@ -86,26 +86,12 @@ namespace {
 // is the task order, so the result does not depend on the thread count.
 std::vector<Recording> record_all(const WorldConfig& c, const std::vector<TaskSpec>& tasks, int threads) {
   std::vector<Recording> out(tasks.size());
-  std::vector<std::string> errors(tasks.size());
-  std::atomic<size_t> next{0};
-  auto worker = [&] {
-    Robot robot = Robot::nextage();
-    render::Renderer cam(c.camera.width, c.camera.height, c.camera.supersample);
-    for (size_t i; (i = next++) < tasks.size();) {
-      try {
-        out[i] = record_task(c, robot, cam, tasks[i]);
-      } catch (const std::exception& e) {
-        errors[i] = e.what();
-      }
-    }
-  };
-  threads = std::max(1, std::min<int>(threads, int(tasks.size())));
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (!e.empty()) throw std::runtime_error(e);
+  for_each_index(long(tasks.size()), threads, [&] {
+    return [&, robot = std::make_shared<const Robot>(Robot::nextage()),
+            cam = std::make_shared<render::Renderer>(c.camera.width, c.camera.height, c.camera.supersample)](long i) {
+      out[size_t(i)] = record_task(c, *robot, *cam, tasks[size_t(i)]);
+    };
+  });
   return out;
 }
 

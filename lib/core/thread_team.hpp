@@ -42,4 +42,11 @@ class ThreadTeam {
   std::vector<std::exception_ptr> errors_;  // (size)
 };
 
+// Every index i in [0, n) handed out in turn to min(threads, n) threads (the caller one of them).
+// Each thread first makes its own worker, make_worker(), a function of i holding that thread's state
+// (a renderer, a robot), and calls it on each index it takes. An exception thrown for one index does
+// not stop the others; when all are done, the one of the lowest index is rethrown. So what is
+// thrown, like results stored by index, does not depend on the thread count.
+void for_each_index(long n, int threads, const std::function<std::function<void(long)>()>& make_worker);
+
 }  // namespace cslens
