@@ -29,6 +29,7 @@ struct ReproduceOptions {
   int cae_lr_step_epoch = -1;      // -1: two thirds of --cae-epochs (train-cae's default without it)
   std::string cae_epoch_fraction;  // "" = train-cae's default
   std::string cae_precision;       // "" = train-cae's default (fp32)
+  std::string cae_bf16_epochs;     // "" = train-cae's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
@@ -73,6 +74,7 @@ void run(const ReproduceOptions& given) {
         add({"--lr-step-epoch", std::to_string(std::max(1L, std::lround(2.0 * o.cae_epochs / 3)))});
       if (!o.cae_epoch_fraction.empty()) add({"--epoch-fraction", o.cae_epoch_fraction});
       if (!o.cae_precision.empty()) add({"--precision", o.cae_precision});
+      if (!o.cae_bf16_epochs.empty()) add({"--bf16-epochs", o.cae_bf16_epochs});
     } else if (s.name == "train-mtrnn") {
       add({"--seed", seed, "--threads", threads, "--resume"});
       if (o.mtrnn_iterations > 0) add({"--iterations", std::to_string(o.mtrnn_iterations)});
@@ -148,6 +150,9 @@ void add_reproduce(CLI::App& app) {
                 "CAE products: fp32, bf16 (BF16 operands, FP32 sums) or auto (bf16 where the CPU has AVX-512 BF16, "
                 "else fp32); default: train-cae's, fp32")
       ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
+  c->add_option("--cae-bf16-epochs", o->cae_bf16_epochs,
+                "CAE epochs at the start of an fp32 run that take BF16 products (default: train-cae's)")
+      ->check(CLI::NonNegativeNumber);
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");

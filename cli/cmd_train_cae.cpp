@@ -24,7 +24,7 @@ namespace {
 struct TrainCaeOptions {
   std::string data, out, conv_channels = "32,64,128", init = "he", conv, precision = "fp32";
   std::vector<std::string> extra;  // more frames, e.g. play.h5
-  int epochs = 90, lr_step_epoch = 60, lr_cosine_epochs = 0, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
+  int epochs = 90, bf16_epochs = 0, lr_step_epoch = 60, lr_cosine_epochs = 0, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
   long buffer_frames = 65536;
@@ -62,6 +62,7 @@ nn::CaeCheckpoint resumed_checkpoint(const CLI::App& app, const TrainCaeOptions&
                            {"--padding", o.padding, c.padding}, {"--hidden", o.hidden, c.hidden},
                            {"--features", o.features, c.features}})
     check_same(app, opt, std::to_string(v), std::to_string(s), o.out);
+  if (app.count("--bf16-epochs")) ck.bf16_epochs = o.bf16_epochs;
   if (app.count("--lr")) ck.lr = o.lr;
   if (app.count("--lr-step-epoch")) ck.lr_step_epoch = o.lr_step_epoch;
   if (app.count("--lr-step-factor")) ck.lr_step_factor = o.lr_step_factor;
@@ -86,6 +87,7 @@ nn::CaeCheckpoint fresh_checkpoint(const TrainCaeOptions& o) {
   nn::Cae<float> model(c);  // validates the architecture
   if (o.init != "he" && o.init != "torch") throw std::invalid_argument("--init must be 'he' or 'torch', got '" + o.init + "'");
   ck.params = model.init_params(o.seed, o.init == "he" ? nn::Cae<float>::Init::He : nn::Cae<float>::Init::Torch);
+  ck.bf16_epochs = o.bf16_epochs;
   ck.lr = o.lr;
   ck.lr_step_epoch = o.lr_step_epoch;
   ck.lr_step_factor = o.lr_step_factor;
@@ -124,7 +126,9 @@ void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, boo
                ck.batch, ck.parts, ck.lr, step, (unsigned long long)ck.seed, o.threads,
                ranks::size() > 1 ? (" on each of " + std::to_string(ranks::size()) + " MPI ranks").c_str() : "",
                resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "",
-               c.precision == nn::Precision::Bf16 ? ", bf16 products" : "");
+               c.precision == nn::Precision::Bf16 ? ", bf16 products"
+               : ck.bf16_epochs > 0             ? (", bf16 products for the first " + std::to_string(ck.bf16_epochs) + " epochs").c_str()
+                                                : "");
 }
 
 // A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch: on a
@@ -269,6 +273,10 @@ void add_train_cae(CLI::App& app) {
                     nn::precision_name(nn::auto_precision()) +
                 "), else fp32. Recorded in the checkpoint; a resumed run keeps it")
       ->capture_default_str()->check(CLI::IsMember({"auto", "fp32", "bf16"}));
+  c->add_option("--bf16-epochs", o->bf16_epochs,
+                "with --precision fp32: the first this many epochs take BF16 products (FP32 weights, sums and Adam), "
+                "the rest FP32; 0: none. Recorded in the checkpoint; a resumed run may change it")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   c->add_flag("--resume", o->resume, "continue the checkpoint at --out if it exists");
   c->add_flag("--quiet", o->quiet, "no progress output");
   c->add_flag("--json", o->json, "print a JSON summary on stdout");

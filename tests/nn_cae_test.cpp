@@ -279,6 +279,43 @@ TEST(Training, Bf16TrainsTheSyntheticAutoEncoderToTheFp32Loss) {
   EXPECT_EQ(load_checkpoint(tmp("fp32.h5")).config.precision, Precision::Fp32);
 }
 
+// An FP32 run's first bf16_epochs take BF16 products: the same bits as a BF16 run for those epochs,
+// then the same bits as that run continued at FP32; a run resumed from the file inside the BF16
+// stretch ends where the uninterrupted one does, and the file keeps the setting.
+TEST(Training, Bf16EpochsRunBf16ProductsFirstThenFp32AndResumeExactly) {
+  const CaeConfig c = few_frames_config();
+  auto d = nntest::synthetic_dataset(2, 8, c.height, c.width);
+  CaeConfig cb = c;
+  cb.precision = Precision::Bf16;
+  for (int threads : {1, 2}) {
+    CaeCheckpoint h = fresh(c, 7, 4, 3e-3), r = fresh(c, 7, 4, 3e-3), b = fresh(cb, 7, 4, 3e-3), f = fresh(c, 7, 4, 3e-3);
+    h.bf16_epochs = r.bf16_epochs = 2;
+    ASSERT_EQ(train_cae(h, d.images.data(), 16, 4, threads).status, TrainStatus::Completed);
+    ASSERT_EQ(train_cae(b, d.images.data(), 16, 2, threads).status, TrainStatus::Completed);
+    ASSERT_EQ(train_cae(f, d.images.data(), 16, 2, threads).status, TrainStatus::Completed);
+    for (int e : {0, 1}) {
+      EXPECT_EQ(h.history[size_t(e)].train_loss, b.history[size_t(e)].train_loss) << "epoch " << e + 1;
+      EXPECT_EQ(h.history[size_t(e)].holdout_loss, b.history[size_t(e)].holdout_loss) << "epoch " << e + 1;
+      EXPECT_NE(h.history[size_t(e)].train_loss, f.history[size_t(e)].train_loss) << "epoch " << e + 1 << " ran FP32";
+    }
+    b.config.precision = Precision::Fp32;  // the BF16 run continued at FP32
+    ASSERT_EQ(train_cae(b, d.images.data(), 16, 4, threads).status, TrainStatus::Completed);
+    EXPECT_EQ(h.params, b.params) << threads << " thread(s)";
+    EXPECT_EQ(h.adam_m, b.adam_m);
+    // resumed from the file after epoch 1, inside the BF16 stretch
+    ASSERT_EQ(train_cae(r, d.images.data(), 16, 1, threads).status, TrainStatus::Completed);
+    save_checkpoint(tmp("bf16-epochs.h5"), r);
+    CaeCheckpoint loaded = load_checkpoint(tmp("bf16-epochs.h5"));
+    EXPECT_EQ(loaded.bf16_epochs, 2);
+    EXPECT_EQ(loaded.config.precision, Precision::Fp32);
+    ASSERT_EQ(train_cae(loaded, d.images.data(), 16, 4, threads).status, TrainStatus::Completed);
+    EXPECT_EQ(loaded.params, h.params) << "resumed run differs, " << threads << " thread(s)";
+  }
+  CaeCheckpoint bad = fresh(c, 7, 4, 3e-3);
+  bad.bf16_epochs = -1;
+  EXPECT_THROW(train_cae(bad, d.images.data(), 16, 1, 1), std::invalid_argument);
+}
+
 TEST(Training, SameSeedAndThreadsIsBitIdenticalAndResumeContinuesExactly) {
   const CaeConfig c = tiny_config();
   auto d = nntest::synthetic_dataset(2, 10, c.height, c.width);

@@ -110,6 +110,30 @@ TEST_F(CaeCli, Bf16PrecisionIsRecordedKeptOnResumeAndChecked) {
   EXPECT_EQ(r.code, 0) << r.out;
 }
 
+// --bf16-epochs: announced, recorded in the checkpoint (the model stays fp32), kept on resume, a
+// negative count refused before anything is written.
+TEST_F(CaeCli, Bf16EpochsAreAnnouncedRecordedAndKeptOnResume) {
+  const std::string out = path("bf16-epochs.h5");
+  fs::remove(out);
+  CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + out +
+                   " --epochs 1 --bf16-epochs 1 --threads 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("bf16 products for the first 1 epochs"), std::string::npos) << r.out;
+  auto attrs = [&] {
+    H5::H5File f(out, H5F_ACC_RDONLY);
+    const H5::Group t = h5::open_group(f, "training");
+    return std::pair{h5::attr_int(t, "bf16_epochs"), h5::attr_string(t, "precision")};
+  };
+  EXPECT_EQ(attrs(), (std::pair<int64_t, std::string>{1, "fp32"}));
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + out + " --epochs 2 --resume --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(attrs().first, 1) << "resume lost the setting";
+  r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("neg.h5") + " --epochs 1 --bf16-epochs -2 --quiet");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--bf16-epochs"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("neg.h5")));
+}
+
 TEST_F(CaeCli, FramesBeyondTheBufferAreReadInWindowsAndTheWindowsSurviveTheCheckpoint) {
   // 24 frames in two sequences, a buffer of 12: one sequence in memory at a time.
   const std::string train = cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("win.h5") +

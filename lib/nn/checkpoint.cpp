@@ -76,6 +76,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck, const std::string&
   h5::set_attr(t, "object_weight", ck.object_weight);
   h5::set_attr(t, "epoch_fraction", ck.epoch_fraction);
   h5::set_attr(t, "precision", precision_name(ck.config.precision));  // how it was trained (gemm.hpp)
+  h5::set_attr(t, "bf16_epochs", int64_t(ck.bf16_epochs));
   h5::set_attr(t, "parts", int64_t(ck.parts));
   h5::set_attr(t, "buffer_frames", int64_t(ck.buffer_frames));
   h5::set_attr(t, "frames", int64_t(ck.frames));
@@ -175,6 +176,9 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
         throw std::runtime_error(path + ": /training attribute precision '" + prec + "' is not fp32 or bf16");
       }
     }
+    ck.bf16_epochs = h5::has_attr(t, "bf16_epochs") ? int(h5::attr_int(t, "bf16_epochs")) : 0;  // files before it: none
+    if (ck.bf16_epochs < 0)
+      throw std::runtime_error(path + ": /training attribute bf16_epochs " + std::to_string(ck.bf16_epochs) + " is negative");
     ck.parts = h5::has_attr(t, "parts") ? int(h5::attr_int(t, "parts")) : 2;
     if (ck.parts < 1 || ck.parts > 4096)
       throw std::runtime_error(path + ": /training attribute parts " + std::to_string(ck.parts) + " is outside [1, 4096]");

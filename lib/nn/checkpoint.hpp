@@ -7,7 +7,7 @@
 //       conv   weight [Cout, k, k, Cin]    linear weight [out, in]    deconv weight [Cin, k, k, Cout]
 //       each group has attributes kind, activation, in_shape, out_shape (and kernel/stride/padding)
 //   /history/train_loss, /history/holdout_loss, /history/seconds   float64 [epochs]
-//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, lr_cosine_epochs, holdout, augment_hue, object_weight, epoch_fraction, precision, parts, buffer_frames, frames, dataset, epochs_done, adam_step;
+//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, lr_cosine_epochs, holdout, augment_hue, object_weight, epoch_fraction, precision, bf16_epochs, parts, buffer_frames, frames, dataset, epochs_done, adam_step;
 //              datasets adam_m, adam_v float32 [parameters]
 #pragma once
 #include <cstdint>
@@ -43,6 +43,7 @@ struct CaeCheckpoint {
   double augment_hue = 0;          // probability that a training frame's hues are rotated (augment.hpp)
   double object_weight = 0;        // lambda of the object-weighted loss (augment.hpp; 0: plain MSE)
   double epoch_fraction = 1;       // share of the training frames each epoch visits (trainer.hpp)
+  int bf16_epochs = 0;             // an FP32 run's first epochs with BF16 products (trainer.hpp; 0: none)
   int parts = 2;                   // fixed slices of each minibatch, gradients added in order (trainer.hpp);
                                    // files written before it existed trained with one slice per thread, 2 by default
   long buffer_frames = 65536;      // frames held in memory at once: a dataset with more is read window by

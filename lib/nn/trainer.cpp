@@ -129,6 +129,7 @@ void check_training_inputs(const CaeCheckpoint& ck, const Cae<float>& model, con
     throw std::invalid_argument("the checkpoint was trained on " + std::to_string(ck.frames) +
                                 " frames, this dataset has " + std::to_string(M));
   if (ck.parts < 1) throw std::invalid_argument("train_cae: parts must be at least 1, got " + std::to_string(ck.parts));
+  if (ck.bf16_epochs < 0) throw std::invalid_argument("train_cae: bf16 epochs " + std::to_string(ck.bf16_epochs) + " is negative");
   if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
     throw std::invalid_argument("train_cae: epoch fraction " + std::to_string(ck.epoch_fraction) + " is outside (0, 1]");
 }
@@ -228,7 +229,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   split_frames(M, ck.holdout, ck.seed, train, held);
   if (train.empty()) throw std::invalid_argument("no training frames left after the held-out split");
 
-  CaeRunner<float> runner(model, threads, ck.parts, /*over_ranks=*/true);  // the same model for any threads or ranks
+  CaeRunner<float> main_runner(model, threads, ck.parts, /*over_ranks=*/true);  // the same model for any threads or ranks
   // The held-out loss is always that of the FP32 products (those encode and decode run), also when
   // training runs BF16 products.
   CaeConfig fp32_config = ck.config;
@@ -236,7 +237,14 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   const Cae<float> fp32_model(fp32_config);
   std::optional<CaeRunner<float>> fp32_runner;
   if (ck.config.precision != Precision::Fp32) fp32_runner.emplace(fp32_model, threads, ck.parts, /*over_ranks=*/true);
-  CaeRunner<float>& held_runner = fp32_runner ? *fp32_runner : runner;
+  CaeRunner<float>& held_runner = fp32_runner ? *fp32_runner : main_runner;
+  // The first ck.bf16_epochs epochs of an FP32 run take BF16 products (see above).
+  CaeConfig bf16_config = ck.config;
+  bf16_config.precision = Precision::Bf16;
+  const Cae<float> bf16_model(bf16_config);
+  std::optional<CaeRunner<float>> bf16_runner;
+  if (ck.config.precision == Precision::Fp32 && ck.epochs_done() < ck.bf16_epochs)
+    bf16_runner.emplace(bf16_model, threads, ck.parts, /*over_ranks=*/true);
   Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp); lr set per epoch
   const long P = model.num_params();
   restore_adam(ck, P, adam);
@@ -251,6 +259,8 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   TrainResult result;
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
+    if (bf16_runner && e >= ck.bf16_epochs) bf16_runner.reset();  // its threads and work buffers freed
+    CaeRunner<float>& runner = bf16_runner ? *bf16_runner : main_runner;
     adam.lr = learning_rate(ck, e);
     const EpochPlan plan = plan_epoch(ck, src, train, e);
     std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state

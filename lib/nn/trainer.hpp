@@ -22,6 +22,9 @@
 //              with ck.lr_cosine_epochs = N > 0 instead a cosine decay to zero over N epochs, taken at
 //              each epoch's middle: ck.lr (1 + cos(pi (min(e, N - 1) + 1/2) / N)) / 2 (epochs past N
 //              keep the last one's rate)
+//   products : epochs e < ck.bf16_epochs of an FP32 run take BF16 products (FP32 weights, sums and
+//              Adam, gemm.hpp), the later ones FP32: the cheaper products for the first stretch,
+//              the last epochs at the precision encode and decode run
 //   augment  : the j-th frame of epoch e (counted over the windows) gets its hues rotated (augment.hpp) with probability
 //              ck.augment_hue, angle uniform in [0, 2 pi), from mt19937_64(seed ^ (e << 32) ^ j)
 //   held-out : MSE over the held-out frames in chunks of 128, added in chunk order, window by
