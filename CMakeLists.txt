@@ -16,7 +16,8 @@ endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
-find_package(OpenCVModules REQUIRED)  # OpenCV::core, OpenCV::imgproc, OpenCV::imgcodecs
+find_package(OpenCVModules REQUIRED)  # OpenCV::core, OpenCV::imgproc (OpenCV::imgcodecs in tests only)
+find_package(PNG REQUIRED)  # PNG::PNG (render/png.hpp)
 find_package(HDF5 REQUIRED COMPONENTS C CXX)
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)

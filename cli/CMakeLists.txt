@@ -27,7 +27,7 @@ add_executable(cslens
 )
 target_link_libraries(cslens PRIVATE cslens_core cslens_analysis cslens_world cslens_render CLI11::CLI11 cslens_warnings)
 target_link_libraries(cslens PRIVATE cslens_mtrnn)
-target_link_libraries(cslens PRIVATE cslens_nn OpenCV::imgcodecs OpenCV::imgproc)
+target_link_libraries(cslens PRIVATE cslens_nn OpenCV::imgproc)
 target_link_libraries(cslens PRIVATE cslens_figures cslens_verdict cslens_exports)
 install(TARGETS cslens RUNTIME DESTINATION bin)
 # CLI11 2.1 is header-only, and each file that registers options spends 10 to 18 s compiling its

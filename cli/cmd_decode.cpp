@@ -7,7 +7,6 @@
 #include <map>
 
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
@@ -19,6 +18,7 @@
 #include "nn/features.hpp"
 #include "nn/frames_file.hpp"
 #include "nn/quality.hpp"
+#include "render/png.hpp"
 #include "world/palette.hpp"
 
 namespace cslens::cli {
@@ -94,12 +94,7 @@ void write_grid(const std::string& path, const Dataset* orig, const std::vector<
   cv::Mat big;
   cv::resize(grid, big, cv::Size(), 3, 3, cv::INTER_NEAREST);
   ensure_parent_dir(path);
-  AtomicFile af(path);
-  // the temporary keeps the .png extension so that OpenCV picks the encoder
-  const std::string tmp = af.temp_path() + ".png";
-  if (!cv::imwrite(tmp, big)) throw std::runtime_error("cannot write " + path);
-  std::rename(tmp.c_str(), af.temp_path().c_str());
-  af.commit();
+  render::write_png(path, big);
 }
 
 void run(const DecodeOptions& o) {

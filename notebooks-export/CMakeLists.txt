@@ -17,4 +17,4 @@ add_library(cslens_exports
 )
 target_include_directories(cslens_exports PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cslens_exports PUBLIC cslens_core cslens_analysis cslens_mtrnn cslens_nn cslens_figures cslens_render
-                      OpenCV::imgcodecs OpenCV::imgproc PRIVATE cslens_warnings)
+                      OpenCV::imgproc PRIVATE cslens_warnings)

@@ -6,12 +6,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/run_layout.hpp"
 #include "core/text_file.hpp"
 #include "explorer_assets.hpp"
 #include "render/composite.hpp"
+#include "render/png.hpp"
 
 namespace cslens::exports {
 namespace {
@@ -32,8 +32,7 @@ std::string esc(const std::string& s) {
 }
 
 std::string png_uri(const cv::Mat& bgr) {
-  std::vector<uchar> buf;
-  cv::imencode(".png", bgr, buf);
+  const std::vector<uint8_t> buf = render::encode_png(bgr);
   return "data:image/png;base64," + base64(buf.data(), buf.size());
 }
 

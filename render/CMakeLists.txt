@@ -1,6 +1,7 @@
 # render/: off-screen OpenGL (OSMesa) context, scene drawing, compositing.
 add_library(cslens_render
   composite.cpp
+  png.cpp
   renderer.cpp
   scene.cpp
   plot.cpp
@@ -10,4 +11,4 @@ add_library(cslens_render
 )
 target_include_directories(cslens_render PUBLIC ${PROJECT_SOURCE_DIR})
 # Link OSMesa alone for GL: linking -lGL first gives blank images.
-target_link_libraries(cslens_render PUBLIC Eigen3::Eigen OpenCV::core cslens_core PRIVATE OpenCV::imgproc OpenCV::imgcodecs PkgConfig::OSMESA PkgConfig::PLPLOT cslens_warnings)
+target_link_libraries(cslens_render PUBLIC Eigen3::Eigen OpenCV::core cslens_core PRIVATE OpenCV::imgproc PNG::PNG PkgConfig::OSMESA PkgConfig::PLPLOT cslens_warnings)

@@ -2,10 +2,8 @@
 
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "core/atomic_file.hpp"
 
 namespace cslens::render {
 
@@ -45,18 +43,6 @@ cv::Mat contact_sheet(const std::vector<SheetRow>& rows, const std::vector<std::
 
 void frame_border(cv::Mat& img, const cv::Scalar& bgr, int t) {
   cv::rectangle(img, cv::Rect(t / 2, t / 2, img.cols - t, img.rows - t), bgr, t);
-}
-
-void write_png(const std::string& path, const cv::Mat& img) {
-  cslens::AtomicFile af(path);
-  std::vector<uchar> buf;
-  if (!cv::imencode(".png", img, buf)) throw std::runtime_error("cannot encode PNG for " + path);
-  FILE* f = std::fopen(af.temp_path().c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write " + path);
-  const size_t n = std::fwrite(buf.data(), 1, buf.size(), f);
-  const bool closed = std::fclose(f) == 0;
-  if (n != buf.size() || !closed) throw std::runtime_error("cannot write " + path + " (disk full or not writable)");
-  af.commit();
 }
 
 }  // namespace cslens::render

@@ -1,11 +1,13 @@
 // Compositing frames into figures with OpenCV: nearest-neighbour upscaling (pixels stay honest),
-// labelled contact sheets, coloured frames, PNG writing (atomic).
+// labelled contact sheets, coloured frames; writing them as PNG: render/png.hpp (included here).
 #pragma once
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
+
+#include "render/png.hpp"
 
 namespace cslens::render {
 
@@ -23,8 +25,5 @@ cv::Mat contact_sheet(const std::vector<SheetRow>& rows, const std::vector<std::
 
 // Draws a `thickness`-pixel border of colour `bgr` inside the image.
 void frame_border(cv::Mat& img, const cv::Scalar& bgr, int thickness = 3);
-
-// Writes a PNG atomically; throws std::runtime_error naming the path on failure.
-void write_png(const std::string& path, const cv::Mat& img);
 
 }  // namespace cslens::render

@@ -81,8 +81,10 @@ TEST(FullDisk, EveryCommandThatWritesKeepsThePreviousFile) {
     for (const auto& [p, s] : before) bytes = std::max<long>(bytes, long(s.size()));
     // Half the largest file: the write begins and fails part way. A small file (a report, a CSV) is
     // capped at zero: its new content may be shorter than half the old (report --model writes less
-    // than reproduce's report), and would then fit.
-    const Result r = run(capped(cmd, bytes < 64 * 1024 ? 0 : bytes / 2048));
+    // than reproduce's report), and would then fit. An image of 16 KB and more (frames.png) keeps its
+    // half: a command that plots starts PLplot, which first writes its list of drivers to a
+    // temporary file (under 1 KB) and aborts the process when it cannot.
+    const Result r = run(capped(cmd, bytes < 16 * 1024 ? 0 : bytes / 2048));
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("error:"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(folder ? c.output : fs::path(c.output).filename().string()), std::string::npos)

@@ -2,6 +2,7 @@
 // size, not all one colour, and nothing touches the image border (no clipped legend or label).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <set>
 
@@ -13,6 +14,7 @@
 #include "figures/palette.hpp"
 #include "render/palette.hpp"
 #include "render/plot.hpp"
+#include "render/png.hpp"
 #include "render/text.hpp"
 
 using namespace cslens::render;
@@ -200,4 +202,37 @@ TEST(Text, DrawsDarkPixelsWhereAsked) {
   EXPECT_LT(lo, 80);
   cv::minMaxLoc(grey(cv::Rect(0, 50, 300, 10)), &lo);
   EXPECT_GT(lo, 200) << "text drawn far below its middle line";
+}
+
+// libpng's PNG against OpenCV's decoder (the library the figures were written with before): grey,
+// BGR, BGRA and a non-contiguous view come back pixel for pixel; another type is refused by name,
+// and write_png leaves no file behind when it cannot write.
+TEST(Png, DecodesToTheSamePixelsAndRefusesOtherTypes) {
+  cv::RNG rng(5);
+  for (int type : {CV_8UC1, CV_8UC3, CV_8UC4}) {
+    cv::Mat img(37, 53, type);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    const std::vector<uint8_t> png = encode_png(img);
+    const cv::Mat back = cv::imdecode(png, cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(back.type(), type);
+    EXPECT_EQ(cv::norm(back, img, cv::NORM_INF), 0) << "type " << type;
+  }
+  cv::Mat big(40, 60, CV_8UC3);
+  rng.fill(big, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat view = big(cv::Rect(7, 3, 31, 20));
+  ASSERT_FALSE(view.isContinuous());
+  write_png(tmp("view.png").string(), view);
+  EXPECT_EQ(cv::norm(cv::imread(tmp("view.png").string(), cv::IMREAD_UNCHANGED), view, cv::NORM_INF), 0);
+  try {
+    encode_png(cv::Mat(4, 4, CV_32FC3, cv::Scalar(0.5, 0.5, 0.5)));
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("3 channels"), std::string::npos) << e.what();
+  }
+  std::FILE* f = std::fopen(tmp("a-file").c_str(), "w");  // a file where the folder should be
+  ASSERT_TRUE(f);
+  std::fclose(f);
+  EXPECT_THROW(write_png((tmp("a-file") / "x.png").string(), big), std::exception);
+  EXPECT_TRUE(fs::is_regular_file(tmp("a-file")));
+  EXPECT_EQ(fs::file_size(tmp("a-file")), 0u);
 }
