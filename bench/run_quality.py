@@ -61,7 +61,9 @@ def measure(cslens, r):
 
 
 def row(m):
-    box = " / ".join(f"{m['box'][k][0]:.2f} px ({m['box'][k][1]})" for k in ("box X", "box Y") if k in m["box"])
+    # the median is infinite (JSON null) when the object is lost in more than half of the frames
+    box = " / ".join((f"{m['box'][k][0]:.2f} px" if m["box"][k][0] is not None else "inf") + f" ({m['box'][k][1]})"
+                     for k in ("box X", "box Y") if k in m["box"])
     c = m["counts"]
     cnt = " / ".join(f"{c.get(s, (0, 0))[1]} of {c.get(s, (0, 0))[0]}" for s in ("experiment", "grid", "validation"))
     return (f"| {m['run']} | {m['epochs']} | {m['train_psnr']:.2f} dB | {m['unknown_psnr']:.2f} dB | "
