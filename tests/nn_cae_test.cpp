@@ -551,6 +551,15 @@ TEST(Codec, EncodesAndDecodesLikeTheModel) {
     EXPECT_NEAR(y[i], frames[i], 1e-6);
     EXPECT_EQ(y8[i], uint8_t(std::lround(y[i] * 255)));
   }
+  // decode_u8 works 512 frames at a time: over more frames than that, on 2 threads, the same bytes
+  // as the floats of all frames at once
+  std::vector<float> many(1100 * size_t(c.features));
+  for (size_t i = 0; i < many.size(); ++i) many[i] = std::sin(0.37f * float(i));
+  const auto all = codec.decode(many.data(), 1100, 2);
+  const auto bytes = codec.decode_u8(many.data(), 1100, 2);
+  ASSERT_EQ(bytes.size(), all.size());
+  for (size_t i = 0; i < all.size(); ++i)
+    ASSERT_EQ(bytes[i], uint8_t(std::lround(std::clamp(all[i], 0.0f, 1.0f) * 255.0f))) << i;
   EXPECT_THROW(check_frame_shape(c, 13, 16, 3, "x.h5"), std::invalid_argument);
 }
 

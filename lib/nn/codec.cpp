@@ -1,5 +1,6 @@
 #include "nn/codec.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/frame_source.hpp"
@@ -73,10 +74,20 @@ std::vector<float> CaeCodec::decode(const float* features, long n, int threads) 
 }
 
 std::vector<uint8_t> CaeCodec::decode_u8(const float* features, long n, int threads) const {
-  std::vector<float> y = decode(features, n, threads);
-  std::vector<uint8_t> out(y.size());
-  for (size_t i = 0; i < y.size(); ++i)
-    out[i] = uint8_t(std::lround(std::clamp(y[i], 0.0f, 1.0f) * 255.0f));  // round(255 y)
+  // 512 frames at a time into one float buffer (18 MB), so that the floats of every frame (four
+  // times the bytes) are never held, zeroed and faulted in at once; each frame is decoded on its own
+  // (runner.hpp), so the frames do not depend on the chunk.
+  constexpr long kChunk = 512;
+  const long fs = frame_size(), F = config().features;
+  std::vector<uint8_t> out(size_t(n) * fs);
+  std::vector<float> y(size_t(std::min(n, kChunk)) * fs);
+  CaeRunner<float> runner(model_, threads);
+  for (long i0 = 0; i0 < n; i0 += kChunk) {
+    const long m = std::min(kChunk, n - i0);
+    runner.decode(ck_.params.data(), features + i0 * F, m, y.data());
+    uint8_t* o = out.data() + i0 * fs;
+    for (long i = 0; i < m * fs; ++i) o[i] = uint8_t(std::lround(std::clamp(y[size_t(i)], 0.0f, 1.0f) * 255.0f));  // round(255 y)
+  }
   return out;
 }
 
