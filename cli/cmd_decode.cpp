@@ -11,7 +11,6 @@
 
 #include "commands.hpp"
 #include "options.hpp"
-#include "core/atomic_file.hpp"
 #include "core/dataset.hpp"
 #include "core/h5.hpp"
 #include "nn/codec.hpp"
@@ -93,8 +92,7 @@ void write_grid(const std::string& path, const Dataset* orig, const std::vector<
   }
   cv::Mat big;
   cv::resize(grid, big, cv::Size(), 3, 3, cv::INTER_NEAREST);
-  ensure_parent_dir(path);
-  render::write_png(path, big);
+  render::write_png(path, big);  // atomic, its folder made if missing
 }
 
 void run(const DecodeOptions& o) {

@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-
 #include "core/run_layout.hpp"
 #include "core/text_file.hpp"
 #include "explorer_assets.hpp"

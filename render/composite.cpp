@@ -4,7 +4,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-
 namespace cslens::render {
 
 cv::Mat to_bgr(const uint8_t* rgb, int width, int height, int scale) {

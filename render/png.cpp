@@ -17,6 +17,7 @@ std::vector<uint8_t> encode_png(const cv::Mat& img) {
   image.width = png_uint_32(img.cols);
   image.height = png_uint_32(img.rows);
   image.flags = PNG_IMAGE_FLAG_FAST;  // fast filters and compression, as OpenCV's default (level 1)
+  if (img.empty()) throw std::invalid_argument("encode_png: empty image");
   switch (img.type()) {
     case CV_8UC1: image.format = PNG_FORMAT_GRAY; break;
     case CV_8UC3: image.format = PNG_FORMAT_BGR; break;
@@ -25,7 +26,6 @@ std::vector<uint8_t> encode_png(const cv::Mat& img) {
       throw std::invalid_argument("encode_png: image of OpenCV type " + std::to_string(img.type()) + " (" +
                                   std::to_string(img.channels()) + " channels); need 8-bit grey, BGR or BGRA");
   }
-  if (img.empty()) throw std::invalid_argument("encode_png: empty image");
   const cv::Mat m = img.isContinuous() ? img : img.clone();
   const png_int_32 stride = png_int_32(m.step[0]);  // bytes per row, in components of 8 bits
   png_alloc_size_t size = 0;

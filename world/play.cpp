@@ -1,7 +1,6 @@
 #include "world/play.hpp"
 
 #include <cmath>
-#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -99,8 +98,8 @@ Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads, i
   std::vector<Recording> recs(static_cast<size_t>(K));
   std::vector<std::string> names(static_cast<size_t>(K));
   for_each_index(K, threads, [&] {
-    return [&, robot = std::make_shared<const Robot>(Robot::nextage()),
-            cam = std::make_shared<render::Renderer>(c.camera.width, c.camera.height, c.camera.supersample)](long i) {
+    return [&, robot = Robot::nextage(), cam = render::Renderer(c.camera.width, c.camera.height, c.camera.supersample)](
+               long i) mutable {
       // Draw again (episode i + N, i + 2N, ...) while the motion cannot be planned or recorded.
       std::string error;
       for (int attempt = 0; attempt < 20; ++attempt) {
@@ -113,7 +112,7 @@ Dataset simulate_play(const WorldConfig& c, const PlaySpec& spec, int threads, i
         w.actions = {ep.action};
         w.excluded.clear();
         try {
-          recs[size_t(i)] = record_task(w, *robot, *cam, {ep.tool.name, ep.object.name, ep.action.name});
+          recs[size_t(i)] = record_task(w, robot, cam, {ep.tool.name, ep.object.name, ep.action.name});
           names[size_t(i)] = "play " + std::to_string(first + i) + ": " + describe(ep);
           return;
         } catch (const std::exception& e) {

@@ -1,7 +1,6 @@
 #include "world/simulate.hpp"
 
 #include <cmath>
-#include <memory>
 #include <random>
 #include <stdexcept>
 
@@ -87,9 +86,9 @@ namespace {
 std::vector<Recording> record_all(const WorldConfig& c, const std::vector<TaskSpec>& tasks, int threads) {
   std::vector<Recording> out(tasks.size());
   for_each_index(long(tasks.size()), threads, [&] {
-    return [&, robot = std::make_shared<const Robot>(Robot::nextage()),
-            cam = std::make_shared<render::Renderer>(c.camera.width, c.camera.height, c.camera.supersample)](long i) {
-      out[size_t(i)] = record_task(c, *robot, *cam, tasks[size_t(i)]);
+    return [&, robot = Robot::nextage(), cam = render::Renderer(c.camera.width, c.camera.height, c.camera.supersample)](
+               long i) mutable {
+      out[size_t(i)] = record_task(c, robot, cam, tasks[size_t(i)]);
     };
   });
   return out;

@@ -110,24 +110,4 @@ void ThreadTeam::work(int t) {
   }
 }
 
-void for_each_index(long n, int threads, const std::function<std::function<void(long)>()>& make_worker) {
-  if (n <= 0) return;
-  const int T = int(std::max(1L, std::min<long>(threads, n)));
-  std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
-  std::atomic<long> next{0};
-  ThreadTeam team(T);
-  team.run(T, [&](int) {
-    const std::function<void(long)> work = make_worker();
-    for (long i; (i = next++) < n;) {
-      try {
-        work(i);
-      } catch (...) {
-        errors[size_t(i)] = std::current_exception();
-      }
-    }
-  });
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-}
-
 }  // namespace cslens

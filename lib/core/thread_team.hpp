@@ -4,6 +4,7 @@
 // a thread at every step; the team's threads wait between calls instead, spinning for a short while
 // (the next step usually comes within microseconds) and then sleeping. Thread 0 is the caller.
 #pragma once
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -43,10 +44,30 @@ class ThreadTeam {
 };
 
 // Every index i in [0, n) handed out in turn to min(threads, n) threads (the caller one of them).
-// Each thread first makes its own worker, make_worker(), a function of i holding that thread's state
-// (a renderer, a robot), and calls it on each index it takes. An exception thrown for one index does
-// not stop the others; when all are done, the one of the lowest index is rethrown. So what is
-// thrown, like results stored by index, does not depend on the thread count.
-void for_each_index(long n, int threads, const std::function<std::function<void(long)>()>& make_worker);
+// Each thread first makes its own worker, make_worker(), a callable of i holding that thread's state
+// by value (a renderer, a robot; it need not be copyable), and calls it on each index it takes. An
+// exception thrown for one index does not stop the others; when all are done, the one of the lowest
+// index is rethrown. So what is thrown, like results stored by index, does not depend on the thread
+// count.
+template <class MakeWorker>
+void for_each_index(long n, int threads, const MakeWorker& make_worker) {
+  if (n <= 0) return;
+  const int T = int(std::max(1L, std::min<long>(threads, n)));
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(n));
+  std::atomic<long> next{0};
+  ThreadTeam team(T);
+  team.run(T, [&](int) {
+    auto work = make_worker();
+    for (long i; (i = next++) < n;) {
+      try {
+        work(i);
+      } catch (...) {
+        errors[size_t(i)] = std::current_exception();
+      }
+    }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
 
 }  // namespace cslens

@@ -239,12 +239,14 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   if (ck.config.precision != Precision::Fp32) fp32_runner.emplace(fp32_model, threads, ck.parts, /*over_ranks=*/true);
   CaeRunner<float>& held_runner = fp32_runner ? *fp32_runner : main_runner;
   // The first ck.bf16_epochs epochs of an FP32 run take BF16 products (see above).
-  CaeConfig bf16_config = ck.config;
-  bf16_config.precision = Precision::Bf16;
-  const Cae<float> bf16_model(bf16_config);
+  std::optional<Cae<float>> bf16_model;
   std::optional<CaeRunner<float>> bf16_runner;
-  if (ck.config.precision == Precision::Fp32 && ck.epochs_done() < ck.bf16_epochs)
-    bf16_runner.emplace(bf16_model, threads, ck.parts, /*over_ranks=*/true);
+  if (ck.config.precision == Precision::Fp32 && ck.epochs_done() < ck.bf16_epochs) {
+    CaeConfig bf16_config = ck.config;
+    bf16_config.precision = Precision::Bf16;
+    bf16_model.emplace(bf16_config);
+    bf16_runner.emplace(*bf16_model, threads, ck.parts, /*over_ranks=*/true);
+  }
   Adam<float> adam;  // its state lives in Eigen vectors local to this function (see layer.hpp); lr set per epoch
   const long P = model.num_params();
   restore_adam(ck, P, adam);
