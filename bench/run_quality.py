@@ -91,13 +91,14 @@ def main(argv):
         mean = lambda k: float(np.mean([m[k] for m in ms]))
         epochs = sorted({m["epochs"] for m in ms})
         tot = {"run": "mean", "epochs": epochs[0] if len(epochs) == 1 else "–", "found": sum(m["found"] for m in ms),
-               "sequences": sum(m["sequences"] for m in ms), "final_max": max(m["final_max"] for m in ms),
+               "sequences": sum(m["sequences"] for m in ms), "final_max": max((m["final_max"] for m in ms if math.isfinite(m["final_max"])), default=float("nan")),
                "rmse_max": max(m["rmse_max"] for m in ms), "box": {}, "counts": {}}
         for k in ("train_psnr", "unknown_psnr", "heldout_psnr", "rmse_mean", "cae_seconds"):
             tot[k] = mean(k)
         for k in ("box X", "box Y"):
             if all(k in m["box"] for m in ms):
-                tot["box"][k] = (float(np.mean([m["box"][k][0] for m in ms])), sum(m["box"][k][1] for m in ms))
+                medians = [m["box"][k][0] for m in ms]  # None: infinite (lost in most frames), and so the mean
+                tot["box"][k] = (None if None in medians else float(np.mean(medians)), sum(m["box"][k][1] for m in ms))
         for s in ("experiment", "grid", "validation"):
             tot["counts"][s] = (sum(m["counts"].get(s, (0, 0))[0] for m in ms), sum(m["counts"].get(s, (0, 0))[1] for m in ms))
         print(row(tot).replace("| mean |", "| **mean** (final frame: the largest error; box: mean of medians, lost summed) |", 1))

@@ -30,6 +30,7 @@ struct ReproduceOptions {
   std::string cae_epoch_fraction;  // "" = train-cae's default
   std::string cae_precision;       // "" = train-cae's default (fp32)
   std::string cae_bf16_epochs;     // "" = train-cae's default
+  std::string cae_lr_warmup_steps; // "" = train-cae's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
@@ -75,6 +76,7 @@ void run(const ReproduceOptions& given) {
       if (!o.cae_epoch_fraction.empty()) add({"--epoch-fraction", o.cae_epoch_fraction});
       if (!o.cae_precision.empty()) add({"--precision", o.cae_precision});
       if (!o.cae_bf16_epochs.empty()) add({"--bf16-epochs", o.cae_bf16_epochs});
+      if (!o.cae_lr_warmup_steps.empty()) add({"--lr-warmup-steps", o.cae_lr_warmup_steps});
     } else if (s.name == "train-mtrnn") {
       add({"--seed", seed, "--threads", threads, "--resume"});
       if (o.mtrnn_iterations > 0) add({"--iterations", std::to_string(o.mtrnn_iterations)});
@@ -152,6 +154,9 @@ void add_reproduce(CLI::App& app) {
       ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   c->add_option("--cae-bf16-epochs", o->cae_bf16_epochs,
                 "CAE epochs at the start of an fp32 run that take BF16 products (default: train-cae's)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--cae-lr-warmup-steps", o->cae_lr_warmup_steps,
+                "CAE Adam steps over which the rate rises linearly to its value (default: train-cae's; 0: none)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));

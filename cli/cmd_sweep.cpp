@@ -30,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SweepOptions {
-  std::string out, config, models_from, prior, prior_sigma, io0_noise, preset, cae_epoch_fraction, cae_precision, cae_bf16_epochs;
+  std::string out, config, models_from, prior, prior_sigma, io0_noise, preset, cae_epoch_fraction, cae_precision, cae_bf16_epochs, cae_lr_warmup_steps;
   int seeds = 0, jobs = 2, threads = 2, cae_epochs = 0, cae_lr_step_epoch = -1, mtrnn_iterations = 0, recognition_iterations = 0, play = -1;
   long cae_seed = 0;
   std::vector<long> seed_list;
@@ -64,6 +64,7 @@ std::vector<std::string> common_args(const SweepOptions& o) {
   if (o.cae_lr_step_epoch >= 0) a.insert(a.end(), {"--cae-lr-step-epoch", std::to_string(o.cae_lr_step_epoch)});
   if (!o.cae_precision.empty()) a.insert(a.end(), {"--cae-precision", o.cae_precision});
   if (!o.cae_bf16_epochs.empty()) a.insert(a.end(), {"--cae-bf16-epochs", o.cae_bf16_epochs});
+  if (!o.cae_lr_warmup_steps.empty()) a.insert(a.end(), {"--cae-lr-warmup-steps", o.cae_lr_warmup_steps});
   if (o.mtrnn_iterations > 0) a.insert(a.end(), {"--mtrnn-iterations", std::to_string(o.mtrnn_iterations)});
   if (o.recognition_iterations > 0) a.insert(a.end(), {"--recognition-iterations", std::to_string(o.recognition_iterations)});
   if (o.play >= 0) a.insert(a.end(), {"--play", std::to_string(o.play)});
@@ -219,6 +220,8 @@ void add_sweep(CLI::App& app) {
   c->add_option("--cae-precision", o->cae_precision, "CAE products: fp32, bf16 or auto (bf16 where the CPU has AVX-512 BF16); default: train-cae's, fp32")
       ->check(CLI::IsMember({"auto", "fp32", "bf16"}));
   c->add_option("--cae-bf16-epochs", o->cae_bf16_epochs, "CAE epochs at the start of an fp32 run with BF16 products (default: train-cae's)")
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--cae-lr-warmup-steps", o->cae_lr_warmup_steps, "CAE Adam steps of the rate's linear warmup (default: train-cae's; 0: none)")
       ->check(CLI::NonNegativeNumber);
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
   c->add_option("--recognition-iterations", o->recognition_iterations, "recognition iterations (default: recognize's)");

@@ -27,7 +27,7 @@ struct TrainCaeOptions {
   int epochs = 90, bf16_epochs = 0, lr_step_epoch = 60, lr_cosine_epochs = 0, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
-  long buffer_frames = 65536;
+  long buffer_frames = 65536, lr_warmup_steps = 0;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };
@@ -67,6 +67,7 @@ nn::CaeCheckpoint resumed_checkpoint(const CLI::App& app, const TrainCaeOptions&
   if (app.count("--lr-step-epoch")) ck.lr_step_epoch = o.lr_step_epoch;
   if (app.count("--lr-step-factor")) ck.lr_step_factor = o.lr_step_factor;
   if (app.count("--lr-cosine-epochs")) ck.lr_cosine_epochs = o.lr_cosine_epochs;
+  if (app.count("--lr-warmup-steps")) ck.lr_warmup_steps = o.lr_warmup_steps;
   if (app.count("--lr-step-epoch") && !app.count("--lr-cosine-epochs")) ck.lr_cosine_epochs = 0;  // the step again
   return ck;
 }
@@ -92,6 +93,7 @@ nn::CaeCheckpoint fresh_checkpoint(const TrainCaeOptions& o) {
   ck.lr_step_epoch = o.lr_step_epoch;
   ck.lr_step_factor = o.lr_step_factor;
   ck.lr_cosine_epochs = o.lr_cosine_epochs;
+  ck.lr_warmup_steps = o.lr_warmup_steps;
   ck.batch = o.batch;
   ck.seed = o.seed;
   ck.holdout = o.holdout;
@@ -115,15 +117,16 @@ void set_window(const CLI::App& app, const TrainCaeOptions& o, bool resuming, lo
 
 void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, bool resuming) {
   const nn::CaeConfig& c = ck.config;
-  char step[80] = "";
+  char step[80] = "", warmup[64] = "";
   if (ck.lr_cosine_epochs > 0)
     std::snprintf(step, sizeof step, " (cosine decay over %d epochs)", ck.lr_cosine_epochs);
   else if (ck.lr_step_epoch > 0)
     std::snprintf(step, sizeof step, " (x %g after epoch %d)", ck.lr_step_factor, ck.lr_step_epoch);
-  std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s, seed %llu, %d thread(s)%s%s%s\n",
+  if (ck.lr_warmup_steps > 0) std::snprintf(warmup, sizeof warmup, " after a warmup of %ld steps", ck.lr_warmup_steps);
+  std::fprintf(stderr, "%s CAE on %ld frames of %s (%dx%dx%d)%s, batch %d in %d parts, lr %g%s%s, seed %llu, %d thread(s)%s%s%s\n",
                resuming ? "resuming" : "training", M, ck.dataset.c_str(), c.height, c.width, c.channels,
                M > ck.buffer_frames ? (", read in windows of " + std::to_string(ck.buffer_frames) + " frames").c_str() : "",
-               ck.batch, ck.parts, ck.lr, step, (unsigned long long)ck.seed, o.threads,
+               ck.batch, ck.parts, ck.lr, warmup, step, (unsigned long long)ck.seed, o.threads,
                ranks::size() > 1 ? (" on each of " + std::to_string(ranks::size()) + " MPI ranks").c_str() : "",
                resuming ? (" at epoch " + std::to_string(ck.epochs_done())).c_str() : "",
                c.precision == nn::Precision::Bf16 ? ", bf16 products"
@@ -131,12 +134,24 @@ void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, boo
                                                 : "");
 }
 
+// A CAE whose held-out loss stays at that of the mean frame has stopped learning for good: its
+// tanh code saturated in the first steps (every feature at +-1 for every frame) and no gradient
+// reaches the encoder. After 3 epochs a learning run is far below it (a fifth to a half).
+struct Collapse {
+  double mean_frame_loss = NAN;
+  bool seen = false;
+  bool in(const nn::CaeCheckpoint& ck) const {
+    return ck.epochs_done() >= 3 && ck.history.back().holdout_loss > 0.95 * mean_frame_loss;
+  }
+};
+
 // A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch: on a
 // thread of its own while the next epoch trains, from `spare`, a copy of the epoch's checkpoint
-// (the copy into the same vectors each time).
+// (the copy into the same vectors each time). A warning, once, when the CAE has collapsed.
 nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress>& bar, BackgroundSave& saver,
-                              nn::CaeCheckpoint& spare) {
+                              nn::CaeCheckpoint& spare, Collapse& collapse) {
   nn::TrainHooks hooks;
+  hooks.on_mean_frame_loss = [&collapse](double loss) { collapse.mean_frame_loss = loss; };
   hooks.on_batch = [&o, &bar](int epoch, long done, long total, double loss) {
     if (o.quiet) return;
     if (done == 1) bar = std::make_unique<Progress>("epoch " + std::to_string(epoch) + "/" + std::to_string(o.epochs), total, true,
@@ -145,18 +160,28 @@ nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress
     std::snprintf(s, sizeof s, "loss %.5f", loss);
     bar->update(done, s);
   };
-  hooks.on_epoch = [&o, &bar, &saver, &spare](const nn::CaeCheckpoint& now) {
+  hooks.on_epoch = [&o, &bar, &saver, &spare, &collapse](const nn::CaeCheckpoint& now) {
     if (ranks::root()) {  // atomic: the previous checkpoint survives a crash while this one is written
       saver.wait();       // the previous epoch's save, its error if any
       spare = now;
       saver.start([&o, &spare] { nn::save_checkpoint(o.out, spare); });
     }
-    if (o.quiet || !bar) return;
     const nn::EpochRecord& r = now.history.back();
-    char s[160];
-    std::snprintf(s, sizeof s, "train %.5f (%.1f dB), held-out %.5f (%.1f dB), %.1f s", r.train_loss,
-                  psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
-    bar->finish(s);
+    if (!o.quiet && bar) {
+      char s[160];
+      std::snprintf(s, sizeof s, "train %.5f (%.1f dB), held-out %.5f (%.1f dB), %.1f s", r.train_loss,
+                    psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
+      bar->finish(s);
+    }
+    if (collapse.in(now) && !collapse.seen && ranks::root()) {
+      collapse.seen = true;
+      std::fprintf(stderr,
+                   "warning: after epoch %d the held-out MSE %.5f is no lower than the %.5f of the held-out frames' "
+                   "own mean frame: the CAE has learnt nothing but the mean frame (its tanh code has most likely "
+                   "saturated, every feature at +-1 for every frame) and will not recover; train it again with "
+                   "another --seed or a longer --lr-warmup-steps (now %ld)\n",
+                   now.epochs_done(), r.holdout_loss, collapse.mean_frame_loss, now.lr_warmup_steps);
+    }
   };
   return hooks;
 }
@@ -194,7 +219,8 @@ void run(const CLI::App& app, TrainCaeOptions o) {
   const long steps0 = ck.adam_step;
   nn::CaeCheckpoint spare;  // before the saver, which is destroyed first and so waits for a save of it
   BackgroundSave saver;
-  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar, saver, spare));
+  Collapse collapse;
+  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar, saver, spare, collapse));
   saver.wait();  // the last epoch's checkpoint is on disk (or its error thrown) before anything is reported
   if (res.status == nn::TrainStatus::NonFiniteLoss)
     throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
@@ -205,13 +231,15 @@ void run(const CLI::App& app, TrainCaeOptions o) {
     nlohmann::json j = {{"out", o.out}, {"epochs", ck.epochs_done()}, {"train_loss", last.train_loss},
                         {"holdout_loss", last.holdout_loss}, {"train_psnr", psnr(last.train_loss)},
                         {"holdout_psnr", psnr(last.holdout_loss)}, {"parameters", ck.params.size()},
+                        {"mean_frame_loss", collapse.mean_frame_loss}, {"learnt_only_the_mean_frame", collapse.in(ck)},
                         {"parts", ck.parts}, {"ranks", ranks::size()}, {"threads", o.threads},
                         {"epoch_seconds", last.seconds}, {"seconds_communicating", ranks::seconds_communicating()},
                         {"bytes_sent_per_step", double(ranks::bytes_sent() - sent0) / double(std::max(1L, ck.adam_step - steps0))}};
     std::printf("%s\n", j.dump().c_str());
   } else if (!o.quiet) {
-    std::fprintf(stderr, "wrote %s after epoch %d: train MSE %.5f, held-out MSE %.5f\n", o.out.c_str(),
-                 ck.epochs_done(), last.train_loss, last.holdout_loss);
+    std::fprintf(stderr, "wrote %s after epoch %d: train MSE %.5f, held-out MSE %.5f%s\n", o.out.c_str(),
+                 ck.epochs_done(), last.train_loss, last.holdout_loss,
+                 collapse.in(ck) ? " (no lower than the mean frame's: the CAE has collapsed, see the warning above)" : "");
   }
 }
 
@@ -234,6 +262,10 @@ void add_train_cae(CLI::App& app) {
                 "instead of the step: a cosine decay of the rate from --lr to zero over this many epochs, each epoch "
                 "at the rate of its middle (PyTorch's CosineAnnealingLR, eta_min 0, per epoch); later epochs keep "
                 "the last rate (0: the step)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  c->add_option("--lr-warmup-steps", o->lr_warmup_steps,
+                "the rate rises linearly to --lr over the first this many Adam steps (counted over the epochs; "
+                "PyTorch's LinearLR per step); 0: none. Recorded in the checkpoint; a resumed run may change it")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   c->add_option("--seed", o->seed, "seed of the initial weights, the split and the shuffles")->capture_default_str();
   c->add_option("--threads", o->threads, "threads (per MPI rank) computing the parts side by side (the same model for any count)")

@@ -428,6 +428,47 @@ TEST(Training, CosineRateDecaysToZeroOverItsEpochsAndSurvivesTheCheckpoint) {
   EXPECT_EQ(learning_rate(ck, 2), 1e-3 * ck.lr_step_factor);
 }
 
+// The warmup: step t of W takes t / W of the rate (PyTorch's LinearLR per step), so Adam's first
+// step, which moves every weight with a gradient by the rate itself, moves none by more than
+// lr / W; a run resumed inside the warmup through a checkpoint file continues exactly.
+TEST(Training, WarmupRaisesTheRateStepByStepAndResumesInsideIt) {
+  const CaeConfig c = tiny_config();
+  auto d = nntest::synthetic_dataset(2, 10, c.height, c.width);  // 20 frames: 18 trained, 6 steps of 3 an epoch
+  CaeCheckpoint ck = fresh(c, 11, 3, 1e-3);
+  ck.lr_warmup_steps = 8;
+  EXPECT_EQ(warmup_factor(ck, 1), 1.0 / 8);
+  EXPECT_EQ(warmup_factor(ck, 6), 6.0 / 8);
+  EXPECT_EQ(warmup_factor(ck, 8), 1.0);
+  EXPECT_EQ(warmup_factor(ck, 1000), 1.0);
+  CaeCheckpoint none = ck;
+  none.lr_warmup_steps = 0;
+  EXPECT_EQ(warmup_factor(none, 1), 1.0);
+
+  auto largest_move = [&](CaeCheckpoint k) {  // of the first step alone: an epoch of one minibatch
+    const std::vector<float> before = k.params;
+    k.batch = 18;
+    train_cae(k, d.images.data(), 20, 1, 1);
+    EXPECT_EQ(k.adam_step, 1);
+    double m = 0;
+    for (size_t i = 0; i < before.size(); ++i) m = std::max(m, std::abs(double(k.params[i]) - double(before[i])));
+    return m;
+  };
+  EXPECT_NEAR(largest_move(none), 1e-3, 1e-5);
+  EXPECT_NEAR(largest_move(ck), 1e-3 / 8, 1e-6);
+
+  CaeCheckpoint whole = ck;  // 3 epochs, 18 steps: the warmup ends inside the second epoch
+  train_cae(whole, d.images.data(), 20, 3, 1);
+  CaeCheckpoint part = ck;
+  train_cae(part, d.images.data(), 20, 1, 1);  // 6 of the 8 warmup steps
+  save_checkpoint(tmp("warmup.h5"), part);
+  CaeCheckpoint resumed = load_checkpoint(tmp("warmup.h5"));
+  EXPECT_EQ(resumed.lr_warmup_steps, 8);
+  train_cae(resumed, d.images.data(), 20, 3, 1);
+  EXPECT_EQ(resumed.params, whole.params);
+  train_cae(none, d.images.data(), 20, 3, 1);
+  EXPECT_NE(none.params, whole.params);
+}
+
 TEST(Training, NonFiniteLossStopsAndKeepsTheLastGoodState) {
   const CaeConfig c = tiny_config();
   auto d = nntest::synthetic_dataset(2, 6, c.height, c.width);

@@ -71,6 +71,7 @@ void write_checkpoint(H5::H5File& f, const CaeCheckpoint& ck, const std::string&
   h5::set_attr(t, "lr_step_epoch", ck.lr_step_epoch);
   h5::set_attr(t, "lr_step_factor", ck.lr_step_factor);
   h5::set_attr(t, "lr_cosine_epochs", ck.lr_cosine_epochs);
+  h5::set_attr(t, "lr_warmup_steps", int64_t(ck.lr_warmup_steps));
   h5::set_attr(t, "holdout", ck.holdout);
   h5::set_attr(t, "augment_hue", ck.augment_hue);
   h5::set_attr(t, "object_weight", ck.object_weight);
@@ -160,6 +161,10 @@ CaeCheckpoint load_checkpoint(const std::string& path) {
     ck.lr_cosine_epochs = h5::has_attr(t, "lr_cosine_epochs") ? int(h5::attr_int(t, "lr_cosine_epochs")) : 0;
     if (ck.lr_cosine_epochs < 0)
       throw std::runtime_error(path + ": /training attribute lr_cosine_epochs " + std::to_string(ck.lr_cosine_epochs) +
+                               " is negative");
+    ck.lr_warmup_steps = h5::has_attr(t, "lr_warmup_steps") ? long(h5::attr_int(t, "lr_warmup_steps")) : 0;
+    if (ck.lr_warmup_steps < 0)
+      throw std::runtime_error(path + ": /training attribute lr_warmup_steps " + std::to_string(ck.lr_warmup_steps) +
                                " is negative");
     ck.holdout = h5::attr_double(t, "holdout");
     ck.augment_hue = h5::has_attr(t, "augment_hue") ? h5::attr_double(t, "augment_hue") : 0.0;

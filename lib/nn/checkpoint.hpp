@@ -7,7 +7,7 @@
 //       conv   weight [Cout, k, k, Cin]    linear weight [out, in]    deconv weight [Cin, k, k, Cout]
 //       each group has attributes kind, activation, in_shape, out_shape (and kernel/stride/padding)
 //   /history/train_loss, /history/holdout_loss, /history/seconds   float64 [epochs]
-//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, lr_cosine_epochs, holdout, augment_hue, object_weight, epoch_fraction, precision, bf16_epochs, parts, buffer_frames, frames, dataset, epochs_done, adam_step;
+//   /training  attributes seed, batch, lr, lr_step_epoch, lr_step_factor, lr_cosine_epochs, lr_warmup_steps, holdout, augment_hue, object_weight, epoch_fraction, precision, bf16_epochs, parts, buffer_frames, frames, dataset, epochs_done, adam_step;
 //              datasets adam_m, adam_v float32 [parameters]
 #pragma once
 #include <cstdint>
@@ -37,6 +37,8 @@ struct CaeCheckpoint {
   int lr_step_epoch = 0;           // after this many epochs the rate is lr * lr_step_factor (0: never)
   double lr_step_factor = 1;
   int lr_cosine_epochs = 0;        // > 0: a cosine decay over this many epochs instead of the step (trainer.hpp)
+  long lr_warmup_steps = 0;        // > 0: the rate rises linearly over the first this many Adam steps (trainer.hpp);
+                                   // files written before it existed trained without
   int batch = 64;
   uint64_t seed = 1;
   double holdout = 0.05;           // fraction of frames held out

@@ -107,6 +107,10 @@ double learning_rate(const CaeCheckpoint& ck, int e) {
   return ck.lr_step_epoch > 0 && e >= ck.lr_step_epoch ? ck.lr * ck.lr_step_factor : ck.lr;
 }
 
+double warmup_factor(const CaeCheckpoint& ck, long t) {
+  return ck.lr_warmup_steps > 0 && t < ck.lr_warmup_steps ? double(t) / double(ck.lr_warmup_steps) : 1.0;
+}
+
 TrainResult train_cae(CaeCheckpoint& ck, const uint8_t* frames, long M, int epochs, int threads,
                       const TrainHooks& hooks) {
   const CaeConfig& c = ck.config;
@@ -129,6 +133,7 @@ void check_training_inputs(const CaeCheckpoint& ck, const Cae<float>& model, con
     throw std::invalid_argument("the checkpoint was trained on " + std::to_string(ck.frames) +
                                 " frames, this dataset has " + std::to_string(M));
   if (ck.parts < 1) throw std::invalid_argument("train_cae: parts must be at least 1, got " + std::to_string(ck.parts));
+  if (ck.lr_warmup_steps < 0) throw std::invalid_argument("train_cae: warmup steps " + std::to_string(ck.lr_warmup_steps) + " is negative");
   if (ck.bf16_epochs < 0) throw std::invalid_argument("train_cae: bf16 epochs " + std::to_string(ck.bf16_epochs) + " is negative");
   if (!(ck.epoch_fraction > 0 && ck.epoch_fraction <= 1))
     throw std::invalid_argument("train_cae: epoch fraction " + std::to_string(ck.epoch_fraction) + " is outside (0, 1]");
@@ -180,6 +185,29 @@ void prepare_frame(const CaeCheckpoint& ck, const uint8_t* frame, long fs, int e
     if (u < ck.augment_hue) rotate_hue(x, fs / 3, 2 * M_PI * angle);
   }
   if (weight) object_weights(x, fs / 3, ck.object_weight, weight);
+}
+
+// The held-out frames' MSE about their mean frame: sum over values of (x - mean)^2 / (n values).
+double mean_frame_loss(Window& window, const std::vector<std::vector<long>>& windows, const std::vector<long>& held) {
+  const FrameSource& src = window.source();
+  const long fs = src.frame_size();
+  std::vector<double> sum(size_t(fs), 0.0), squares(size_t(fs), 0.0);  // (H, W, C)
+  for (const std::vector<long>& w : windows) {
+    window.load(w);
+    for (long f : held) {
+      if (!window.holds(src.sequence_of(f))) continue;
+      const uint8_t* p = window.frame(f);
+      for (long i = 0; i < fs; ++i) {
+        const double x = double(p[i]) / 255.0;
+        sum[size_t(i)] += x;
+        squares[size_t(i)] += x * x;
+      }
+    }
+  }
+  const double n = double(held.size());
+  double sse = 0;
+  for (long i = 0; i < fs; ++i) sse += squares[size_t(i)] - sum[size_t(i)] * sum[size_t(i)] / n;
+  return sse / (n * double(fs));
 }
 
 // The held-out frames' squared error, window by window in file order (one window: all of them).
@@ -258,12 +286,13 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   Window window(src);
   const std::vector<std::vector<long>> held_windows = windows_of(src, ck.buffer_frames, 0);
 
+  if (hooks.on_mean_frame_loss) hooks.on_mean_frame_loss(held.empty() ? std::nan("") : mean_frame_loss(window, held_windows, held));
   TrainResult result;
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
     if (bf16_runner && e >= ck.bf16_epochs) bf16_runner.reset();  // its threads and work buffers freed
     CaeRunner<float>& runner = bf16_runner ? *bf16_runner : main_runner;
-    adam.lr = learning_rate(ck, e);
+    const double epoch_lr = learning_rate(ck, e);
     const EpochPlan plan = plan_epoch(ck, src, train, e);
     std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state
     Eigen::Map<Eigen::VectorXf> p(params.data(), P);
@@ -288,6 +317,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
         // block as the runner sums the parts' gradients, on the threads that summed them; under MPI
         // every rank then has the others' updated shares. A step whose loss or gradient is not finite
         // is thrown away with `params` (ck and Adam's committed state are the last good epoch's).
+        adam.lr = epoch_lr * warmup_factor(ck, adam.state.t + 1);
         const Adam<float>::Step st = adam.begin_step(P);
         const AdamConstants k{st.b1, st.b2, st.step, st.inv_sqrt_c2, st.e};
         std::atomic<bool> finite{true};

@@ -21,7 +21,11 @@
 //              e = ck.lr_step_epoch on (a step decay for the last epochs; lr_step_epoch 0: none);
 //              with ck.lr_cosine_epochs = N > 0 instead a cosine decay to zero over N epochs, taken at
 //              each epoch's middle: ck.lr (1 + cos(pi (min(e, N - 1) + 1/2) / N)) / 2 (epochs past N
-//              keep the last one's rate)
+//              keep the last one's rate); with ck.lr_warmup_steps = W > 0, Adam's step t (1-based,
+//              counted over the epochs) takes that rate times min(1, t / W): a linear warmup
+//              (PyTorch's LinearLR with start_factor 1/W, total_iters W - 1, per step). Full-size
+//              first steps can saturate the tanh code layer within a few steps (every feature at
+//              +-1 for every frame, bench/RESULTS.md), from which training never recovers
 //   products : epochs e < ck.bf16_epochs of an FP32 run take BF16 products (FP32 weights, sums and
 //              Adam, gemm.hpp), the later ones FP32: the cheaper products for the first stretch,
 //              the last epochs at the precision encode and decode run
@@ -60,10 +64,15 @@ struct TrainHooks {
   std::function<void(int epoch, long done, long total, double loss)> on_batch;
   // After every finished epoch, with the state to store (the CLI writes the checkpoint here).
   std::function<void(const CaeCheckpoint&)> on_epoch;
+  // Once before the first epoch: the held-out frames' MSE about their own mean frame, what a CAE
+  // that has learnt nothing but the mean frame scores (NaN without held-out frames).
+  std::function<void(double)> on_mean_frame_loss;
 };
 
-// Adam's learning rate in epoch e (0-based; see above).
+// Adam's learning rate in epoch e (0-based) before the warmup, and the warmup's factor of step t
+// (1-based; see above).
 double learning_rate(const CaeCheckpoint& ck, int e);
+double warmup_factor(const CaeCheckpoint& ck, long t);
 
 // The split of frame indices [0, M) into training and held-out frames (see above).
 void split_frames(long M, double holdout, uint64_t seed, std::vector<long>& train, std::vector<long>& held);
