@@ -134,14 +134,16 @@ void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, boo
                                                 : "");
 }
 
-// A CAE whose held-out loss stays at that of the mean frame has stopped learning for good: its
-// tanh code saturated in the first steps (every feature at +-1 for every frame) and no gradient
-// reaches the encoder. After 3 epochs a learning run is far below it (a fifth to a half).
+// A CAE whose held-out loss stays at that of the training frames' mean frame has stopped learning
+// for good: its tanh code saturated in the first steps (every feature at +-1 for every frame) and
+// no gradient reaches the encoder. 200 steps after the warmup a learning run is far below it (at
+// 0.3 to 0.45 of it on the default world's frames, bench/RESULTS.md).
 struct Collapse {
   double mean_frame_loss = NAN;
   bool seen = false;
   bool in(const nn::CaeCheckpoint& ck) const {
-    return ck.epochs_done() >= 3 && ck.history.back().holdout_loss > 0.95 * mean_frame_loss;
+    return !ck.history.empty() && ck.adam_step >= ck.lr_warmup_steps + 200 &&
+           ck.history.back().holdout_loss > 0.95 * mean_frame_loss;
   }
 };
 
@@ -176,8 +178,8 @@ nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress
     if (collapse.in(now) && !collapse.seen && ranks::root()) {
       collapse.seen = true;
       std::fprintf(stderr,
-                   "warning: after epoch %d the held-out MSE %.5f is no lower than the %.5f of the held-out frames' "
-                   "own mean frame: the CAE has learnt nothing but the mean frame (its tanh code has most likely "
+                   "warning: after epoch %d the held-out MSE %.5f is no lower than the %.5f of the training frames' "
+                   "mean frame: the CAE has learnt nothing but the mean frame (its tanh code has most likely "
                    "saturated, every feature at +-1 for every frame) and will not recover; train it again with "
                    "another --seed or a longer --lr-warmup-steps (now %ld)\n",
                    now.epochs_done(), r.holdout_loss, collapse.mean_frame_loss, now.lr_warmup_steps);

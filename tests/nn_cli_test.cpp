@@ -286,3 +286,38 @@ TEST_F(CaeCli, APipedLogHasOneLinePerEpoch) {
   EXPECT_EQ(done_lines, 3) << r.out;
   EXPECT_EQ(r.out.find('\r'), std::string::npos) << "no in-place redraws in a pipe";
 }
+
+// The warmup is announced, recorded and kept on resume. A CAE that has collapsed onto the mean frame
+// (here: a rate that saturates its code at once) is named in a warning, once, and in the JSON
+// summary; one that learns is not. A small CAE on 120 frames, 6 of them held out.
+TEST_F(CaeCli, WarmupIsRecordedAndACollapseOntoTheMeanFrameIsNamed) {
+  write_dataset(path("learn.h5"), nntest::synthetic_dataset(4, 30, 48, 64));
+  const std::string small = " --dataset " + path("learn.h5") + " --conv-channels 8,16,32 --hidden 64 --features 8 --batch 8 --augment-hue 0 --threads 2";
+  const std::string out = path("warmup.h5");
+  fs::remove(out);
+  CmdResult r = sh(cli() + " train-cae" + small + " --out " + out + " --epochs 1 --lr 3e-3 --lr-warmup-steps 20");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("after a warmup of 20 steps"), std::string::npos) << r.out;
+  auto warmup = [&] {
+    H5::H5File f(out, H5F_ACC_RDONLY);
+    return h5::attr_int(h5::open_group(f, "training"), "lr_warmup_steps");
+  };
+  EXPECT_EQ(warmup(), 20);
+  r = sh(cli() + " train-cae --dataset " + path("learn.h5") + " --out " + out + " --epochs 40 --resume --quiet --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(warmup(), 20) << "resume lost the setting";
+  EXPECT_NE(r.out.find("\"learnt_only_the_mean_frame\":false"), std::string::npos) << r.out;  // 600 steps: 0.4 of it
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+
+  fs::remove(path("collapse.h5"));
+  r = sh(cli() + " train-cae" + small + " --out " + path("collapse.h5") + " --epochs 20 --lr 0.05");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const size_t warning = r.out.find("warning: after epoch ");
+  ASSERT_NE(warning, std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("warning: after epoch ", warning + 1), std::string::npos) << "warned more than once";
+  EXPECT_NE(r.out.find("--lr-warmup-steps (now 0)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the CAE has collapsed"), std::string::npos) << r.out;  // again in the last line
+  r = sh(cli() + " train-cae --dataset " + path("learn.h5") + " --out " + path("collapse.h5") + " --epochs 21 --resume --quiet --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("\"learnt_only_the_mean_frame\":true"), std::string::npos) << r.out;
+}

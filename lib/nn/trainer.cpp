@@ -187,27 +187,35 @@ void prepare_frame(const CaeCheckpoint& ck, const uint8_t* frame, long fs, int e
   if (weight) object_weights(x, fs / 3, ck.object_weight, weight);
 }
 
-// The held-out frames' MSE about their mean frame: sum over values of (x - mean)^2 / (n values).
-double mean_frame_loss(Window& window, const std::vector<std::vector<long>>& windows, const std::vector<long>& held) {
+// The held-out frames' MSE about the mean of the training frames in the first window (all of
+// them when one window holds every frame): what a CAE that outputs that mean frame scores.
+double mean_frame_loss(Window& window, const std::vector<std::vector<long>>& windows, const std::vector<long>& train,
+                       const std::vector<long>& held) {
   const FrameSource& src = window.source();
   const long fs = src.frame_size();
-  std::vector<double> sum(size_t(fs), 0.0), squares(size_t(fs), 0.0);  // (H, W, C)
+  std::vector<double> mean(size_t(fs), 0.0);  // (H, W, C)
+  window.load(windows.front());
+  long n = 0;
+  for (long f : train) {
+    if (!window.holds(src.sequence_of(f))) continue;
+    const uint8_t* p = window.frame(f);
+    for (long i = 0; i < fs; ++i) mean[size_t(i)] += double(p[i]);
+    ++n;
+  }
+  for (double& m : mean) m /= 255.0 * double(std::max(1L, n));
+  double sse = 0;
   for (const std::vector<long>& w : windows) {
     window.load(w);
     for (long f : held) {
       if (!window.holds(src.sequence_of(f))) continue;
       const uint8_t* p = window.frame(f);
       for (long i = 0; i < fs; ++i) {
-        const double x = double(p[i]) / 255.0;
-        sum[size_t(i)] += x;
-        squares[size_t(i)] += x * x;
+        const double d = double(p[i]) / 255.0 - mean[size_t(i)];
+        sse += d * d;
       }
     }
   }
-  const double n = double(held.size());
-  double sse = 0;
-  for (long i = 0; i < fs; ++i) sse += squares[size_t(i)] - sum[size_t(i)] * sum[size_t(i)] / n;
-  return sse / (n * double(fs));
+  return sse / (double(held.size()) * double(fs));
 }
 
 // The held-out frames' squared error, window by window in file order (one window: all of them).
@@ -286,7 +294,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
   Window window(src);
   const std::vector<std::vector<long>> held_windows = windows_of(src, ck.buffer_frames, 0);
 
-  if (hooks.on_mean_frame_loss) hooks.on_mean_frame_loss(held.empty() ? std::nan("") : mean_frame_loss(window, held_windows, held));
+  if (hooks.on_mean_frame_loss) hooks.on_mean_frame_loss(held.empty() ? std::nan("") : mean_frame_loss(window, held_windows, train, held));
   TrainResult result;
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();

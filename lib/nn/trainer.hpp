@@ -64,8 +64,9 @@ struct TrainHooks {
   std::function<void(int epoch, long done, long total, double loss)> on_batch;
   // After every finished epoch, with the state to store (the CLI writes the checkpoint here).
   std::function<void(const CaeCheckpoint&)> on_epoch;
-  // Once before the first epoch: the held-out frames' MSE about their own mean frame, what a CAE
-  // that has learnt nothing but the mean frame scores (NaN without held-out frames).
+  // Once before the first epoch: the held-out frames' MSE about the training frames' mean frame
+  // (those of the first window), what a CAE that has learnt nothing but that frame scores (NaN
+  // without held-out frames).
   std::function<void(double)> on_mean_frame_loss;
 };
 
