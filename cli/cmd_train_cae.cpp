@@ -27,7 +27,7 @@ struct TrainCaeOptions {
   int epochs = 90, bf16_epochs = 0, lr_step_epoch = 60, lr_cosine_epochs = 0, batch = 64, threads = 2, parts = 2, height = 48, width = 64, kernel = 4, stride = 2, padding = 1,
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
-  long buffer_frames = 65536, lr_warmup_steps = 0;
+  long buffer_frames = 65536, lr_warmup_steps = 0, collapse_warmup = 135;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };
@@ -138,9 +138,12 @@ void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, boo
 // for good: its tanh code saturated in the first steps (every feature at +-1 for every frame) and
 // no gradient reaches the encoder. 200 steps after the warmup a learning run is far below it (at
 // 0.3 to 0.45 of it on the default world's frames, bench/RESULTS.md).
+// A new run (not a resumed one) with a shorter warmup than --collapse-warmup starts again once from
+// its initial weights with that warmup: the full-size first steps are what saturates the code.
 struct Collapse {
+  struct Restart {};  // thrown from the epoch hook to start again
   double mean_frame_loss = NAN;
-  bool seen = false;
+  bool seen = false, may_restart = false, restarted = false;
   bool in(const nn::CaeCheckpoint& ck) const {
     return !ck.history.empty() && ck.adam_step >= ck.lr_warmup_steps + 200 &&
            ck.history.back().holdout_loss > 0.95 * mean_frame_loss;
@@ -175,9 +178,19 @@ nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress
                     psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
       bar->finish(s);
     }
-    if (collapse.in(now) && !collapse.seen && ranks::root()) {
+    if (collapse.in(now) && !collapse.seen) {
       collapse.seen = true;
-      std::fprintf(stderr,
+      if (collapse.may_restart) {
+        if (ranks::root())
+          std::fprintf(stderr,
+                       "the CAE has collapsed onto the mean frame: after epoch %d its held-out MSE %.5f is no lower than "
+                       "the %.5f of the training frames' mean frame (its tanh code saturated in the first steps); "
+                       "starting again from the same initial weights with a warmup of %ld steps (--collapse-warmup)\n",
+                       now.epochs_done(), r.holdout_loss, collapse.mean_frame_loss, o.collapse_warmup);
+        throw Collapse::Restart{};
+      }
+      if (ranks::root())
+        std::fprintf(stderr,
                    "warning: after epoch %d the held-out MSE %.5f is no lower than the %.5f of the training frames' "
                    "mean frame: the CAE has learnt nothing but the mean frame (its tanh code has most likely "
                    "saturated, every feature at +-1 for every frame) and will not recover; train it again with "
@@ -222,7 +235,26 @@ void run(const CLI::App& app, TrainCaeOptions o) {
   nn::CaeCheckpoint spare;  // before the saver, which is destroyed first and so waits for a save of it
   BackgroundSave saver;
   Collapse collapse;
-  nn::TrainResult res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar, saver, spare, collapse));
+  collapse.may_restart = !resuming && o.collapse_warmup > ck.lr_warmup_steps;
+  nn::TrainResult res;
+  for (;;) {
+    try {
+      res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar, saver, spare, collapse));
+      break;
+    } catch (const Collapse::Restart&) {
+      saver.wait();  // the collapsed epoch's checkpoint, replaced by the new run's first
+      TrainCaeOptions again = o;
+      again.lr_warmup_steps = o.collapse_warmup;
+      nn::CaeCheckpoint fresh = fresh_checkpoint(again);
+      fresh.config.conv = ck.config.conv;
+      fresh.dataset = ck.dataset;
+      fresh.buffer_frames = ck.buffer_frames;
+      ck = std::move(fresh);
+      collapse.seen = collapse.may_restart = false;
+      collapse.restarted = true;
+      bar.reset();
+    }
+  }
   saver.wait();  // the last epoch's checkpoint is on disk (or its error thrown) before anything is reported
   if (res.status == nn::TrainStatus::NonFiniteLoss)
     throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
@@ -234,6 +266,7 @@ void run(const CLI::App& app, TrainCaeOptions o) {
                         {"holdout_loss", last.holdout_loss}, {"train_psnr", psnr(last.train_loss)},
                         {"holdout_psnr", psnr(last.holdout_loss)}, {"parameters", ck.params.size()},
                         {"mean_frame_loss", collapse.mean_frame_loss}, {"learnt_only_the_mean_frame", collapse.in(ck)},
+                        {"restarted_after_collapse", collapse.restarted}, {"lr_warmup_steps", ck.lr_warmup_steps},
                         {"parts", ck.parts}, {"ranks", ranks::size()}, {"threads", o.threads},
                         {"epoch_seconds", last.seconds}, {"seconds_communicating", ranks::seconds_communicating()},
                         {"bytes_sent_per_step", double(ranks::bytes_sent() - sent0) / double(std::max(1L, ck.adam_step - steps0))}};
@@ -268,6 +301,11 @@ void add_train_cae(CLI::App& app) {
   c->add_option("--lr-warmup-steps", o->lr_warmup_steps,
                 "the rate rises linearly to --lr over the first this many Adam steps (counted over the epochs; "
                 "PyTorch's LinearLR per step); 0: none. Recorded in the checkpoint; a resumed run may change it")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  c->add_option("--collapse-warmup", o->collapse_warmup,
+                "when a new run's CAE collapses onto the mean frame (its held-out MSE 200 steps after the warmup no "
+                "lower than that of the training frames' mean frame), start again once from the same initial "
+                "weights with a warmup of this many steps; 0: only warn")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   c->add_option("--seed", o->seed, "seed of the initial weights, the split and the shuffles")->capture_default_str();
   c->add_option("--threads", o->threads, "threads (per MPI rank) computing the parts side by side (the same model for any count)")

@@ -289,7 +289,8 @@ TEST_F(CaeCli, APipedLogHasOneLinePerEpoch) {
 
 // The warmup is announced, recorded and kept on resume. A CAE that has collapsed onto the mean frame
 // (here: a rate that saturates its code at once) is named in a warning, once, and in the JSON
-// summary; one that learns is not. A small CAE on 120 frames, 6 of them held out.
+// summary, or by default trained again from its initial weights with a warmup; one that learns is
+// not. A small CAE on 120 frames, 6 of them held out.
 TEST_F(CaeCli, WarmupIsRecordedAndACollapseOntoTheMeanFrameIsNamed) {
   write_dataset(path("learn.h5"), nntest::synthetic_dataset(4, 30, 48, 64));
   const std::string small = " --dataset " + path("learn.h5") + " --conv-channels 8,16,32 --hidden 64 --features 8 --batch 8 --augment-hue 0 --threads 2";
@@ -310,7 +311,7 @@ TEST_F(CaeCli, WarmupIsRecordedAndACollapseOntoTheMeanFrameIsNamed) {
   EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
 
   fs::remove(path("collapse.h5"));
-  r = sh(cli() + " train-cae" + small + " --out " + path("collapse.h5") + " --epochs 20 --lr 0.05");
+  r = sh(cli() + " train-cae" + small + " --out " + path("collapse.h5") + " --epochs 20 --lr 0.05 --collapse-warmup 0");
   ASSERT_EQ(r.code, 0) << r.out;
   const size_t warning = r.out.find("warning: after epoch ");
   ASSERT_NE(warning, std::string::npos) << r.out;
@@ -320,4 +321,17 @@ TEST_F(CaeCli, WarmupIsRecordedAndACollapseOntoTheMeanFrameIsNamed) {
   r = sh(cli() + " train-cae --dataset " + path("learn.h5") + " --out " + path("collapse.h5") + " --epochs 21 --resume --quiet --json");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("\"learnt_only_the_mean_frame\":true"), std::string::npos) << r.out;
+
+  // By default a new run that collapses starts again, once, from its initial weights with a warmup.
+  fs::remove(path("restart.h5"));
+  r = sh(cli() + " train-cae" + small + " --out " + path("restart.h5") + " --epochs 20 --lr 0.05 --collapse-warmup 30 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const size_t restart = r.out.find("starting again from the same initial weights with a warmup of 30 steps");
+  ASSERT_NE(restart, std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("starting again", restart + 1), std::string::npos) << "restarted more than once";
+  EXPECT_NE(r.out.find("\"restarted_after_collapse\":true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"epochs\":20"), std::string::npos) << r.out;
+  H5::H5File f(path("restart.h5"), H5F_ACC_RDONLY);
+  EXPECT_EQ(h5::attr_int(h5::open_group(f, "training"), "lr_warmup_steps"), 30);
+  EXPECT_EQ(h5::read<double>(f, "history/seconds").size(), 20u) << "the new run's epochs only";
 }
