@@ -136,8 +136,8 @@ void announce(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, long M, boo
 
 // A CAE whose held-out loss stays at that of the training frames' mean frame has stopped learning
 // for good: its tanh code saturated in the first steps (every feature at +-1 for every frame) and
-// no gradient reaches the encoder. 200 steps after the warmup a learning run is far below it (at
-// 0.3 to 0.45 of it on the default world's frames, bench/RESULTS.md).
+// no gradient reaches the encoder. 200 steps after the warmup a learning run is far below it (about
+// 0.43 of it after two epochs of the default world, the collapsed seed 3 at 1.27; bench/RESULTS.md).
 // A new run (not a resumed one) with a shorter warmup than --collapse-warmup starts again once from
 // its initial weights with that warmup: the full-size first steps are what saturates the code.
 struct Collapse {
