@@ -36,6 +36,12 @@ CmdResult sh(const std::string& cmd) {
 
 std::string cli() { return std::string(CSLENS_CLI); }
 
+size_t occurrences(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 std::string bytes_of(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string((std::istreambuf_iterator<char>(in)), {});
@@ -299,23 +305,21 @@ TEST_F(CaeCli, WarmupIsRecordedAndACollapseOntoTheMeanFrameIsNamed) {
   CmdResult r = sh(cli() + " train-cae" + small + " --out " + out + " --epochs 1 --lr 3e-3 --lr-warmup-steps 20");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("after a warmup of 20 steps"), std::string::npos) << r.out;
-  auto warmup = [&] {
-    H5::H5File f(out, H5F_ACC_RDONLY);
+  auto warmup = [](const std::string& file) {
+    H5::H5File f(file, H5F_ACC_RDONLY);
     return h5::attr_int(h5::open_group(f, "training"), "lr_warmup_steps");
   };
-  EXPECT_EQ(warmup(), 20);
+  EXPECT_EQ(warmup(out), 20);
   r = sh(cli() + " train-cae --dataset " + path("learn.h5") + " --out " + out + " --epochs 40 --resume --quiet --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_EQ(warmup(), 20) << "resume lost the setting";
+  EXPECT_EQ(warmup(out), 20) << "resume lost the setting";
   EXPECT_NE(r.out.find("\"learnt_only_the_mean_frame\":false"), std::string::npos) << r.out;  // 600 steps: 0.4 of it
   EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
 
   fs::remove(path("collapse.h5"));
   r = sh(cli() + " train-cae" + small + " --out " + path("collapse.h5") + " --epochs 20 --lr 0.05 --collapse-warmup 0");
   ASSERT_EQ(r.code, 0) << r.out;
-  const size_t warning = r.out.find("warning: after epoch ");
-  ASSERT_NE(warning, std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("warning: after epoch ", warning + 1), std::string::npos) << "warned more than once";
+  EXPECT_EQ(occurrences(r.out, "warning: after epoch "), 1u) << r.out;
   EXPECT_NE(r.out.find("--lr-warmup-steps (now 0)"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("the CAE has collapsed"), std::string::npos) << r.out;  // again in the last line
   r = sh(cli() + " train-cae --dataset " + path("learn.h5") + " --out " + path("collapse.h5") + " --epochs 21 --resume --quiet --json");
@@ -326,12 +330,10 @@ TEST_F(CaeCli, WarmupIsRecordedAndACollapseOntoTheMeanFrameIsNamed) {
   fs::remove(path("restart.h5"));
   r = sh(cli() + " train-cae" + small + " --out " + path("restart.h5") + " --epochs 20 --lr 0.05 --collapse-warmup 30 --json");
   ASSERT_EQ(r.code, 0) << r.out;
-  const size_t restart = r.out.find("starting again from the same initial weights with a warmup of 30 steps");
-  ASSERT_NE(restart, std::string::npos) << r.out;
-  EXPECT_EQ(r.out.find("starting again", restart + 1), std::string::npos) << "restarted more than once";
+  EXPECT_EQ(occurrences(r.out, "starting again from the same initial weights with a warmup of 30 steps"), 1u) << r.out;
   EXPECT_NE(r.out.find("\"restarted_after_collapse\":true"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"epochs\":20"), std::string::npos) << r.out;
+  EXPECT_EQ(warmup(path("restart.h5")), 30);
   H5::H5File f(path("restart.h5"), H5F_ACC_RDONLY);
-  EXPECT_EQ(h5::attr_int(h5::open_group(f, "training"), "lr_warmup_steps"), 30);
   EXPECT_EQ(h5::read<double>(f, "history/seconds").size(), 20u) << "the new run's epochs only";
 }
