@@ -28,6 +28,7 @@ struct TrainCaeOptions {
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
   long buffer_frames = 65536, lr_warmup_steps = 0, collapse_warmup = 135;
+  int holdout_every = 5;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };
@@ -145,17 +146,28 @@ struct Collapse {
   double mean_frame_loss = NAN;
   bool seen = false, may_restart = false, restarted = false;
   bool in(const nn::CaeCheckpoint& ck) const {
-    return !ck.history.empty() && ck.adam_step >= ck.lr_warmup_steps + 200 &&
+    return !ck.history.empty() && due(ck.adam_step, ck.lr_warmup_steps) &&
            ck.history.back().holdout_loss > 0.95 * mean_frame_loss;
   }
+  static bool due(long adam_step, long warmup) { return adam_step >= warmup + 200; }
 };
+
+// The held-out loss after every --holdout-every-th epoch and the last, and after each epoch until
+// the collapse test has had its measurement: the first epoch that ends 200 steps after the warmup.
+// Skipping it changes nothing but the record of the epochs between (NaN there).
+bool holdout_due(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, int epoch, long adam_step) {
+  if (epoch % o.holdout_every == 0 || epoch >= o.epochs) return true;
+  // ck.adam_step: the steps of the last committed epoch, before this one's
+  return !Collapse::due(ck.adam_step, ck.lr_warmup_steps) && Collapse::due(adam_step, ck.lr_warmup_steps);
+}
 
 // A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch: on a
 // thread of its own while the next epoch trains, from `spare`, a copy of the epoch's checkpoint
 // (the copy into the same vectors each time). A warning, once, when the CAE has collapsed.
-nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress>& bar, BackgroundSave& saver,
-                              nn::CaeCheckpoint& spare, Collapse& collapse) {
+nn::TrainHooks training_hooks(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, std::unique_ptr<Progress>& bar,
+                              BackgroundSave& saver, nn::CaeCheckpoint& spare, Collapse& collapse) {
   nn::TrainHooks hooks;
+  hooks.holdout_due = [&o, &ck](int epoch, long adam_step) { return holdout_due(o, ck, epoch, adam_step); };
   hooks.on_mean_frame_loss = [&collapse](double loss) { collapse.mean_frame_loss = loss; };
   hooks.on_batch = [&o, &bar](int epoch, long done, long total, double loss) {
     if (o.quiet) return;
@@ -174,8 +186,11 @@ nn::TrainHooks training_hooks(const TrainCaeOptions& o, std::unique_ptr<Progress
     const nn::EpochRecord& r = now.history.back();
     if (!o.quiet && bar) {
       char s[160];
-      std::snprintf(s, sizeof s, "train %.5f (%.1f dB), held-out %.5f (%.1f dB), %.1f s", r.train_loss,
-                    psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
+      if (std::isnan(r.holdout_loss))  // not measured after this epoch (--holdout-every), or no held-out frames
+        std::snprintf(s, sizeof s, "train %.5f (%.1f dB), %.1f s", r.train_loss, psnr(r.train_loss), r.seconds);
+      else
+        std::snprintf(s, sizeof s, "train %.5f (%.1f dB), held-out %.5f (%.1f dB), %.1f s", r.train_loss,
+                      psnr(r.train_loss), r.holdout_loss, psnr(r.holdout_loss), r.seconds);
       bar->finish(s);
     }
     if (collapse.in(now) && !collapse.seen) {
@@ -239,7 +254,7 @@ void run(const CLI::App& app, TrainCaeOptions o) {
   nn::TrainResult res;
   for (;;) {
     try {
-      res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, bar, saver, spare, collapse));
+      res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, ck, bar, saver, spare, collapse));
       break;
     } catch (const Collapse::Restart&) {
       saver.wait();  // the collapsed epoch's checkpoint, replaced by the new run's first
@@ -318,8 +333,13 @@ void add_train_cae(CLI::App& app) {
                 "frames held in memory at once (9,216 bytes each at 64x48): a dataset with more is read from its "
                 "files a window of sequences at a time, the windows drawn anew every epoch")
       ->capture_default_str()->check(CLI::Range(1L, 1L << 40));
-  c->add_option("--holdout", o->holdout, "fraction of frames held out to report each epoch")
+  c->add_option("--holdout", o->holdout, "fraction of frames held out to report the loss on")
       ->capture_default_str()->check(CLI::Range(0.0, 0.9));
+  c->add_option("--holdout-every", o->holdout_every,
+                "measure the held-out loss after every this many epochs, the last, and the first 200 steps after "
+                "the warmup (the collapse test); NaN in /history/holdout_loss between. It changes nothing else "
+                "(Keras' validation_freq, Lightning's check_val_every_n_epoch); 1: after every epoch")
+      ->capture_default_str()->check(CLI::Range(1, 1 << 30));
   c->add_option("--augment-hue", o->augment_hue, "probability that a training frame's tool and object hues are rotated")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));
   c->add_option("--epoch-fraction", o->epoch_fraction,

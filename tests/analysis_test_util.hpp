@@ -11,13 +11,12 @@
 #include <vector>
 
 #include "analysis/types.hpp"
+#include "temp_dir.hpp"
 
 namespace cslens::analysis::test {
 
 inline std::string temp_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("cslens-" + name + "-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(d);
-  return d.string();
+  return cslens_test::process_temp_dir(name).string();
 }
 
 // Gaussian blobs: K centres drawn in [-spread, spread]^D, unit-variance noise scaled per dimension.

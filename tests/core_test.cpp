@@ -28,14 +28,13 @@
 #include "core/paths.hpp"
 #include "core/run_layout.hpp"
 #include "core/thread_team.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace cslens;
 
 static std::string tmp(const std::string& name) {
-  auto dir = fs::temp_directory_path() / ("cslens-core-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return (cslens_test::process_temp_dir("core-test") / name).string();
 }
 
 // lib/core/allocation.cpp: blocks of 256 bytes and more start on a cache line (the networks'

@@ -106,10 +106,11 @@ def check_projector(d):
 
 
 def chromium(*args):
-    flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-             "--disable-background-networking", "--disable-component-update", "--disable-sync",
-             "--user-data-dir=" + tempfile.mkdtemp(prefix="cslens-chromium-")]
-    return subprocess.run(["chromium", *flags, *args], capture_output=True, text=True, timeout=120)
+    with tempfile.TemporaryDirectory(prefix="cslens-chromium-") as profile:  # removed afterwards
+        flags = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+                 "--disable-background-networking", "--disable-component-update", "--disable-sync",
+                 "--user-data-dir=" + profile]
+        return subprocess.run(["chromium", *flags, *args], capture_output=True, text=True, timeout=120)
 
 
 def check_html(page, points, shot):

@@ -5,6 +5,7 @@
 // and the end-to-end run's models, recognised Cs(0) and generated sequences exactly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -90,7 +91,8 @@ TEST(KillAndResume, CaeTrainingIsBitIdenticalToAnUninterruptedRun) {
   EXPECT_EQ(a.adam_step, b.adam_step);
   for (int e = 0; e < a.epochs_done() && e < b.epochs_done(); ++e) {
     EXPECT_EQ(a.history[e].train_loss, b.history[e].train_loss) << "epoch " << e;
-    EXPECT_EQ(a.history[e].holdout_loss, b.history[e].holdout_loss) << "epoch " << e;
+    const double ha = a.history[e].holdout_loss, hb = b.history[e].holdout_loss;  // NaN: not measured (--holdout-every)
+    EXPECT_TRUE(ha == hb || (std::isnan(ha) && std::isnan(hb))) << "epoch " << e << ": " << ha << " against " << hb;
   }
 }
 

@@ -21,6 +21,7 @@
 #include "figures/inputs.hpp"
 #include "figures/synthetic_run.hpp"
 #include "world/config.hpp"
+#include "temp_dir.hpp"
 
 using namespace cslens;
 namespace fs = std::filesystem;
@@ -28,23 +29,15 @@ namespace fs = std::filesystem;
 namespace {
 constexpr int kT = 48;
 
-struct RemovedAtExit {
-  fs::path dir;
-  ~RemovedAtExit() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
-
 const fs::path& run_dir() {  // one synthetic run per test process, removed at exit
-  static RemovedAtExit d{[] {
-    fs::path p = fs::temp_directory_path() / ("cslens-figures-test-" + std::to_string(::getpid()));
+  static const fs::path dir = [] {
+    const fs::path p = cslens_test::process_temp_dir("figures-test");
     figures::SyntheticRunOptions o;
     o.T = kT;
     figures::write_synthetic_run(p.string(), o);
     return p;
-  }()};
-  return d.dir;
+  }();
+  return dir;
 }
 
 figures::FigureSetOptions small() {

@@ -84,8 +84,9 @@ TEST(Mpi, MtrnnResumeUnderMpiContinuesBitForBit) {
 TEST(Mpi, CaeTrainingGivesTheSameModelForOneTwoAndFourRanksAndResumes) {
   const std::string data = tmp("mpi_frames.h5");
   cslens::write_dataset(data, cslens::nntest::synthetic_dataset(4, 24, 48, 64));
+  // --holdout-every 1: the one-epoch run below measures its last epoch, so the reference does too
   const std::string train = " train-cae --dataset " + data +
-                            " --epochs 2 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --quiet --out ";
+                            " --epochs 2 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --holdout-every 1 --quiet --out ";
   const std::string ref = tmp("mpi_cae_ref.h5");
   ASSERT_EQ(run(cli() + train + ref + " --threads 2").code, 0);
   const std::string want = cae_state(ref);
@@ -99,7 +100,7 @@ TEST(Mpi, CaeTrainingGivesTheSameModelForOneTwoAndFourRanksAndResumes) {
   // Frames read a window at a time (--buffer-frames 30: one sequence of 24 per window): the
   // windows are drawn alike on every rank, so two ranks train the one-process model.
   const std::string windowed = " train-cae --dataset " + data + " --buffer-frames 30" +
-                               " --epochs 2 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --quiet --out ";
+                               " --epochs 2 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --holdout-every 1 --quiet --out ";
   ASSERT_EQ(run(cli() + windowed + tmp("mpi_cae_win_ref.h5") + " --threads 2").code, 0);
   ASSERT_EQ(run(mpirun(2) + windowed + tmp("mpi_cae_win_2.h5") + " --threads 1").code, 0);
   EXPECT_EQ(cae_state(tmp("mpi_cae_win_2.h5")), cae_state(tmp("mpi_cae_win_ref.h5")));
@@ -107,7 +108,7 @@ TEST(Mpi, CaeTrainingGivesTheSameModelForOneTwoAndFourRanksAndResumes) {
   // One epoch, then --resume to two under two ranks: the uninterrupted two epochs.
   const std::string resumed = tmp("mpi_cae_resumed.h5");
   const std::string one = " train-cae --dataset " + data +
-                          " --epochs 1 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --quiet --threads 1 --out ";
+                          " --epochs 1 --batch 16 --parts 4 --conv-channels 4,8,16 --hidden 16 --holdout-every 1 --quiet --threads 1 --out ";
   ASSERT_EQ(run(mpirun(2) + one + resumed).code, 0);
   const Result r = run(mpirun(2) + train + resumed + " --threads 1 --resume");
   ASSERT_EQ(r.code, 0) << r.out;

@@ -16,13 +16,12 @@
 #include "core/h5.hpp"
 #include "mtrnn/generation.hpp"
 #include "mtrnn/recognition.hpp"
+#include "temp_dir.hpp"
 
 namespace mtrnn_test {
 
 inline std::string tmp(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("cslens-mtrnn-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return (dir / name).string();
+  return (cslens_test::process_temp_dir("mtrnn-test") / name).string();
 }
 
 // Same length and the same bits (a float vector of any Eigen type with size() and data()).

@@ -17,6 +17,7 @@
 #include "nn/runner.hpp"
 #include "nn/trainer.hpp"
 #include "nn_synthetic.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace cslens;
@@ -25,9 +26,7 @@ using namespace cslens::nn;
 namespace {
 
 std::string tmp(const std::string& name) {
-  auto dir = fs::temp_directory_path() / ("cslens-nn-test-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return (dir / name).string();
+  return (cslens_test::process_temp_dir("nn-test") / name).string();
 }
 
 CaeConfig tiny_config() {  // 12 x 16 frames, two convolutions

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "core/h5.hpp"
 #include "nn/gemm.hpp"
 #include "nn_synthetic.hpp"
+#include "temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using namespace cslens;
@@ -50,8 +52,7 @@ std::string bytes_of(const std::string& path) {
 class CaeCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = (fs::temp_directory_path() / ("cslens-nn-cli-" + std::to_string(::getpid()))).string();
-    fs::create_directories(dir_);
+    dir_ = cslens_test::process_temp_dir("nn-cli").string();
     write_dataset(path("world.h5"), nntest::synthetic_dataset(2, 12, 48, 64));
     write_dataset(path("small.h5"), nntest::synthetic_dataset(1, 4, 40, 64));
     const CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("cae.h5") +
@@ -336,4 +337,41 @@ TEST_F(CaeCli, WarmupIsRecordedAndACollapseOntoTheMeanFrameIsNamed) {
   EXPECT_EQ(warmup(path("restart.h5")), 30);
   H5::H5File f(path("restart.h5"), H5F_ACC_RDONLY);
   EXPECT_EQ(h5::read<double>(f, "history/seconds").size(), 20u) << "the new run's epochs only";
+}
+
+// --holdout-every N measures the held-out loss after every N-th epoch, the last, and the first 200
+// steps after the warmup (the collapse test), and changes nothing else: the weights, Adam's state
+// and the training losses are those of a run that measures it after every epoch.
+TEST_F(CaeCli, HoldoutEveryMeasuresOnlyItsEpochsAndChangesNothingElse) {
+  write_dataset(path("every.h5"), nntest::synthetic_dataset(4, 30, 48, 64));
+  // 114 training frames in minibatches of 2: 57 steps an epoch, so step 200 falls in epoch 4. This
+  // small CAE is still near the mean frame then, and a restart would change the epochs measured.
+  const std::string run = cli() + " train-cae --dataset " + path("every.h5") +
+                          " --conv-channels 8,16,32 --hidden 64 --features 8 --batch 2 --augment-hue 0 --threads 2 "
+                          "--epochs 7 --collapse-warmup 0 --quiet --out ";
+  fs::remove(path("every1.h5"));
+  fs::remove(path("every3.h5"));
+  CmdResult r = sh(run + path("every1.h5") + " --holdout-every 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  r = sh(run + path("every3.h5") + " --holdout-every 3 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("\"holdout_loss\":null"), std::string::npos) << "the last epoch is always measured: " << r.out;
+  H5::H5File a(path("every1.h5"), H5F_ACC_RDONLY), b(path("every3.h5"), H5F_ACC_RDONLY);
+  for (const char* name : {"encoder/conv0/weight", "decoder/deconv2/weight", "training/adam_m", "training/adam_v"})
+    EXPECT_EQ(h5::read<float>(a, name), h5::read<float>(b, name)) << name;
+  EXPECT_EQ(h5::read<double>(a, "history/train_loss"), h5::read<double>(b, "history/train_loss"));
+  const std::vector<double> every = h5::read<double>(a, "history/holdout_loss"), some = h5::read<double>(b, "history/holdout_loss");
+  ASSERT_EQ(every.size(), 7u);
+  ASSERT_EQ(some.size(), 7u);
+  for (int e = 1; e <= 7; ++e) {
+    const bool measured = e == 3 || e == 4 || e == 6 || e == 7;  // every 3rd, step 200 (collapse test), the last
+    EXPECT_FALSE(std::isnan(every[size_t(e - 1)])) << "epoch " << e;
+    if (measured)
+      EXPECT_EQ(some[size_t(e - 1)], every[size_t(e - 1)]) << "epoch " << e;
+    else
+      EXPECT_TRUE(std::isnan(some[size_t(e - 1)])) << "epoch " << e << " was measured: " << some[size_t(e - 1)];
+  }
+  r = sh(cli() + " train-cae --dataset " + path("every.h5") + " --out " + path("every3.h5") + " --holdout-every 0");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("--holdout-every"), std::string::npos) << r.out;
 }

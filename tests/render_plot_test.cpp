@@ -16,6 +16,7 @@
 #include "render/plot.hpp"
 #include "render/png.hpp"
 #include "render/text.hpp"
+#include "temp_dir.hpp"
 
 using namespace cslens::render;
 using cslens::figures::colour;
@@ -24,19 +25,7 @@ using cslens::figures::marker;
 namespace fs = std::filesystem;
 
 namespace {
-struct RemovedAtExit {
-  fs::path dir;
-  ~RemovedAtExit() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
-
-fs::path tmp(const std::string& name) {
-  static RemovedAtExit d{fs::temp_directory_path() / ("cslens-render-plot-" + std::to_string(::getpid()))};
-  fs::create_directories(d.dir);
-  return d.dir / name;
-}
+fs::path tmp(const std::string& name) { return cslens_test::process_temp_dir("render-plot") / name; }
 
 // PNG of w x h, more than one colour, white along all four borders.
 void expect_good_plot(const fs::path& p, int w, int h) {

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "temp_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -27,7 +29,7 @@ int run(const std::string& args, const std::string& log) {
 }
 
 std::string tmp(const std::string& what) {
-  return (fs::temp_directory_path() / ("cslens-" + what + "-" + std::to_string(::getpid()))).string();
+  return (cslens_test::process_temp_dir("verdict-test") / what).string();
 }
 
 const std::string kTiny = std::string("--config ") + CSLENS_SOURCE_DIR +

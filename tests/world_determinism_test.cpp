@@ -10,6 +10,7 @@
 #include "core/dataset.hpp"
 #include "world/config.hpp"
 #include "world/simulate.hpp"
+#include "temp_dir.hpp"
 
 using namespace cslens;
 using namespace cslens::world;
@@ -18,7 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string tmpdir(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("cslens-world-det-" + std::to_string(::getpid())) / name;
+  auto d = cslens_test::process_temp_dir("world-det") / name;
   fs::create_directories(d);
   return d.string();
 }

@@ -11,6 +11,7 @@
 #include "core/dataset.hpp"
 #include "world/config.hpp"
 #include "world/play.hpp"
+#include "temp_dir.hpp"
 
 using namespace cslens;
 using namespace cslens::world;
@@ -74,7 +75,7 @@ TEST(Play, PartsOfTheSetAreTheSameEpisodesAsTheWholeSet) {
 
 TEST(PlayCli, SimulateSequencesWritesEveryFrameOfEachSequenceAPartAtATime) {
   // 33 sequences: two parts of the writer (32 and 1), the second part the whole set's last episode.
-  const std::string dir = (std::filesystem::temp_directory_path() / ("cslens-sequences-" + std::to_string(::getpid()))).string();
+  const std::string dir = (cslens_test::process_temp_dir("play-test") / "sequences").string();
   const std::string config = std::string(CSLENS_SOURCE_DIR) + "/tests/data/small_world.json";
   const std::string cmd = std::string(CSLENS_CLI) + " simulate --config " + config + " --out " + dir +
                           " --play 0 --sequences 33 --quiet --threads 2 > " + dir + ".log 2>&1";

@@ -17,6 +17,7 @@
 #include "world/config.hpp"
 #include "world/simulate.hpp"
 #include "world/trajectory.hpp"
+#include "temp_dir.hpp"
 
 using namespace cslens;
 using namespace cslens::world;
@@ -32,7 +33,7 @@ Recording run(const std::string& tool, const std::string& object, const std::str
 }
 
 std::string tmpdir(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("cslens-world-test-" + std::to_string(::getpid())) / name;
+  auto d = cslens_test::process_temp_dir("world-test") / name;
   fs::create_directories(d);
   return d.string();
 }

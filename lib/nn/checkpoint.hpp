@@ -24,7 +24,7 @@ inline constexpr int kCaeVersion = 1;
 struct EpochRecord {
   double train_loss = 0;    // mean MSE over the epoch's minibatches (frames in [0, 1]; weighted when
                             // object_weight > 0)
-  double holdout_loss = 0;  // MSE over the held-out frames after the epoch (NaN when none)
+  double holdout_loss = 0;  // MSE over the held-out frames after the epoch (NaN when none, or not measured then)
   double seconds = 0;       // wall time of the epoch
 };
 

@@ -351,9 +351,11 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
     }
     EpochRecord rec;
     rec.train_loss = sse / double(seen * fs);
-    rec.holdout_loss = held.empty() ? std::nan("") : held_out_sse(held_runner, window, held_windows, held, params.data()) / double(held.size() * fs);
+    const bool measure = !held.empty() && (e + 1 == epochs || !hooks.holdout_due || hooks.holdout_due(e + 1, adam.state.t));
+    rec.holdout_loss = measure ? held_out_sse(held_runner, window, held_windows, held, params.data()) / double(held.size() * fs)
+                               : std::nan("");
     rec.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (!std::isfinite(rec.train_loss) || !(held.empty() || std::isfinite(rec.holdout_loss))) {
+    if (!std::isfinite(rec.train_loss) || (measure && !std::isfinite(rec.holdout_loss))) {
       result.status = TrainStatus::NonFiniteLoss;  // e.g. the last step blew the weights up
       result.epoch = e + 1;
       result.message = "the held-out loss became " + std::to_string(rec.holdout_loss) + " after epoch " +

@@ -68,6 +68,10 @@ struct TrainHooks {
   // (those of the first window), what a CAE that has learnt nothing but that frame scores (NaN
   // without held-out frames).
   std::function<void(double)> on_mean_frame_loss;
+  // Whether the held-out loss is computed after epoch `epoch` (1-based) whose last Adam step was
+  // `adam_step`; the epoch's record holds NaN when not (it changes nothing but the record). Unset:
+  // after every epoch. The last epoch of a call is always measured.
+  std::function<bool(int epoch, long adam_step)> holdout_due;
 };
 
 // Adam's learning rate in epoch e (0-based) before the warmup, and the warmup's factor of step t
