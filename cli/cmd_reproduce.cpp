@@ -31,6 +31,7 @@ struct ReproduceOptions {
   std::string cae_precision;       // "" = train-cae's default (fp32)
   std::string cae_bf16_epochs;     // "" = train-cae's default
   std::string cae_lr_warmup_steps; // "" = train-cae's default
+  std::string cae_holdout_every;   // "" = train-cae's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
@@ -77,6 +78,7 @@ void run(const ReproduceOptions& given) {
       if (!o.cae_precision.empty()) add({"--precision", o.cae_precision});
       if (!o.cae_bf16_epochs.empty()) add({"--bf16-epochs", o.cae_bf16_epochs});
       if (!o.cae_lr_warmup_steps.empty()) add({"--lr-warmup-steps", o.cae_lr_warmup_steps});
+      if (!o.cae_holdout_every.empty()) add({"--holdout-every", o.cae_holdout_every});
     } else if (s.name == "train-mtrnn") {
       add({"--seed", seed, "--threads", threads, "--resume"});
       if (o.mtrnn_iterations > 0) add({"--iterations", std::to_string(o.mtrnn_iterations)});
@@ -158,6 +160,10 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--cae-lr-warmup-steps", o->cae_lr_warmup_steps,
                 "CAE Adam steps over which the rate rises linearly to its value (default: train-cae's; 0: none)")
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--cae-holdout-every", o->cae_holdout_every,
+                "measure the CAE's held-out loss after every this many epochs (and the last; default: train-cae's; "
+                "1: every epoch); changes nothing but the record")
+      ->check(CLI::PositiveNumber);
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
