@@ -152,11 +152,11 @@ struct Collapse {
   static bool due(long adam_step, long warmup) { return adam_step >= warmup + 200; }
 };
 
-// The held-out loss after every --holdout-every-th epoch and the last, and after each epoch until
-// the collapse test has had its measurement: the first epoch that ends 200 steps after the warmup.
-// Skipping it changes nothing but the record of the epochs between (NaN there).
+// The held-out loss after every --holdout-every-th epoch (train_cae adds the last) and after the
+// epoch the collapse test needs: the first that ends 200 steps after the warmup. Skipping it
+// changes nothing but the record of the epochs between (NaN there).
 bool holdout_due(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, int epoch, long adam_step) {
-  if (epoch % o.holdout_every == 0 || epoch >= o.epochs) return true;
+  if (epoch % o.holdout_every == 0) return true;
   // ck.adam_step: the steps of the last committed epoch, before this one's
   return !Collapse::due(ck.adam_step, ck.lr_warmup_steps) && Collapse::due(adam_step, ck.lr_warmup_steps);
 }
