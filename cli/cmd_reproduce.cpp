@@ -32,6 +32,7 @@ struct ReproduceOptions {
   std::string cae_bf16_epochs;     // "" = train-cae's default
   std::string cae_lr_warmup_steps; // "" = train-cae's default
   std::string cae_holdout_every;   // "" = train-cae's default
+  std::string cae_batch;           // "" = train-cae's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
@@ -79,6 +80,7 @@ void run(const ReproduceOptions& given) {
       if (!o.cae_bf16_epochs.empty()) add({"--bf16-epochs", o.cae_bf16_epochs});
       if (!o.cae_lr_warmup_steps.empty()) add({"--lr-warmup-steps", o.cae_lr_warmup_steps});
       if (!o.cae_holdout_every.empty()) add({"--holdout-every", o.cae_holdout_every});
+      if (!o.cae_batch.empty()) add({"--batch", o.cae_batch});
     } else if (s.name == "train-mtrnn") {
       add({"--seed", seed, "--threads", threads, "--resume"});
       if (o.mtrnn_iterations > 0) add({"--iterations", std::to_string(o.mtrnn_iterations)});
@@ -163,6 +165,9 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--cae-holdout-every", o->cae_holdout_every,
                 "measure the CAE's held-out loss after every this many epochs (and the last; default: train-cae's; "
                 "1: every epoch); changes nothing but the record")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--cae-batch", o->cae_batch,
+                "CAE minibatch size (default: train-cae's)")
       ->check(CLI::PositiveNumber);
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
