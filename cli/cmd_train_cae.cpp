@@ -1,5 +1,6 @@
 // cslens train-cae: train the convolutional auto-encoder on a dataset's frames (shuffled
-// minibatches, Adam, a held-out split), writing the checkpoint atomically after every epoch;
+// minibatches, Adam, a held-out split), writing the checkpoint atomically after every fifth epoch
+// (--checkpoint-every), the last, and the last good one when a loss turns NaN;
 // --resume continues a checkpoint bit for bit; a NaN loss stops training and keeps the last good
 // checkpoint. Under `mpirun -np P` the ranks share each minibatch's parts (the same model for any P
 // and any thread count) and rank 0 alone writes the checkpoint and prints.
@@ -28,7 +29,7 @@ struct TrainCaeOptions {
       hidden = 254, features = 20;
   double lr = 1e-3, lr_step_factor = 0.2, holdout = 0.05, augment_hue = 0.5, object_weight = 5, epoch_fraction = 1;
   long buffer_frames = 65536, lr_warmup_steps = 0, collapse_warmup = 135;
-  int holdout_every = 5;
+  int holdout_every = 5, checkpoint_every = 5;
   uint64_t seed = 1;
   bool resume = false, quiet = false, json = false;
 };
@@ -161,11 +162,12 @@ bool holdout_due(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, int epoc
   return !Collapse::due(ck.adam_step, ck.lr_warmup_steps) && Collapse::due(adam_step, ck.lr_warmup_steps);
 }
 
-// A bar per epoch (one line per epoch in a log), and the checkpoint saved after each epoch: on a
+// A bar per epoch (one line per epoch in a log), and the checkpoint saved after every
+// --checkpoint-every-th epoch and the last (`saved`: the epochs on disk): on a
 // thread of its own while the next epoch trains, from `spare`, a copy of the epoch's checkpoint
 // (the copy into the same vectors each time). A warning, once, when the CAE has collapsed.
 nn::TrainHooks training_hooks(const TrainCaeOptions& o, const nn::CaeCheckpoint& ck, std::unique_ptr<Progress>& bar,
-                              BackgroundSave& saver, nn::CaeCheckpoint& spare, Collapse& collapse) {
+                              BackgroundSave& saver, nn::CaeCheckpoint& spare, int& saved, Collapse& collapse) {
   nn::TrainHooks hooks;
   hooks.holdout_due = [&o, &ck](int epoch, long adam_step) { return holdout_due(o, ck, epoch, adam_step); };
   hooks.on_mean_frame_loss = [&collapse](double loss) { collapse.mean_frame_loss = loss; };
@@ -177,10 +179,12 @@ nn::TrainHooks training_hooks(const TrainCaeOptions& o, const nn::CaeCheckpoint&
     std::snprintf(s, sizeof s, "loss %.5f", loss);
     bar->update(done, s);
   };
-  hooks.on_epoch = [&o, &bar, &saver, &spare, &collapse](const nn::CaeCheckpoint& now) {
-    if (ranks::root()) {  // atomic: the previous checkpoint survives a crash while this one is written
-      saver.wait();       // the previous epoch's save, its error if any
+  hooks.on_epoch = [&o, &bar, &saver, &spare, &saved, &collapse](const nn::CaeCheckpoint& now) {
+    // atomic: the previous checkpoint survives a crash while this one is written
+    if (ranks::root() && (now.epochs_done() % o.checkpoint_every == 0 || now.epochs_done() >= o.epochs)) {
+      saver.wait();  // the previous save, its error if any
       spare = now;
+      saved = now.epochs_done();
       saver.start([&o, &spare] { nn::save_checkpoint(o.out, spare); });
     }
     const nn::EpochRecord& r = now.history.back();
@@ -249,12 +253,13 @@ void run(const CLI::App& app, TrainCaeOptions o) {
   const long steps0 = ck.adam_step;
   nn::CaeCheckpoint spare;  // before the saver, which is destroyed first and so waits for a save of it
   BackgroundSave saver;
+  int saved = ck.epochs_done();  // the epochs of the checkpoint on disk (a new run: none)
   Collapse collapse;
   collapse.may_restart = !resuming && o.collapse_warmup > ck.lr_warmup_steps;
   nn::TrainResult res;
   for (;;) {
     try {
-      res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, ck, bar, saver, spare, collapse));
+      res = nn::train_cae(ck, frames, o.epochs, o.threads, training_hooks(o, ck, bar, saver, spare, saved, collapse));
       break;
     } catch (const Collapse::Restart&) {
       saver.wait();  // the collapsed epoch's checkpoint, replaced by the new run's first
@@ -267,10 +272,13 @@ void run(const CLI::App& app, TrainCaeOptions o) {
       ck = std::move(fresh);
       collapse.seen = collapse.may_restart = false;
       collapse.restarted = true;
+      saved = 0;  // what is on disk, if anything, is the collapsed run's
       bar.reset();
     }
   }
   saver.wait();  // the last epoch's checkpoint is on disk (or its error thrown) before anything is reported
+  if (res.status == nn::TrainStatus::NonFiniteLoss && ranks::root() && ck.epochs_done() > saved)
+    nn::save_checkpoint(o.out, ck);  // the last good epoch, which --checkpoint-every had not saved yet
   if (res.status == nn::TrainStatus::NonFiniteLoss)
     throw std::runtime_error(res.message + "; " + o.out + " keeps the last good checkpoint (epoch " +
                              std::to_string(ck.epochs_done()) + ")");
@@ -299,7 +307,7 @@ void add_train_cae(CLI::App& app) {
   auto o = std::make_shared<TrainCaeOptions>();
   CLI::App* c = app.add_subcommand("train-cae", "Train the convolutional auto-encoder on a dataset's frames");
   add_input(c, "--dataset", "--data", &o->data, "dataset (cslens-dataset HDF5), e.g. world.h5", true);
-  c->add_option("--out", o->out, "checkpoint to write after every epoch, e.g. cae.h5")->required();
+  c->add_option("--out", o->out, "checkpoint to write as training goes (--checkpoint-every), e.g. cae.h5")->required();
   c->add_option("--extra", o->extra, "more datasets whose frames join the training frames, e.g. play.h5 from simulate");
   c->add_option("--epochs", o->epochs, "total epochs (a resumed run continues up to this count)")->capture_default_str();
   c->add_option("--batch", o->batch, "minibatch size")->capture_default_str()->check(CLI::PositiveNumber);
@@ -339,6 +347,10 @@ void add_train_cae(CLI::App& app) {
                 "measure the held-out loss after every this many epochs, the last, and the first 200 steps after "
                 "the warmup (the collapse test); NaN in /history/holdout_loss between. It changes nothing else "
                 "(Keras' validation_freq, Lightning's check_val_every_n_epoch); 1: after every epoch")
+      ->capture_default_str()->check(CLI::Range(1, 1 << 30));
+  c->add_option("--checkpoint-every", o->checkpoint_every,
+                "write the checkpoint after every this many epochs and after the last (and keep the last good "
+                "epoch when a loss turns NaN); a crash loses at most this many epochs less one")
       ->capture_default_str()->check(CLI::Range(1, 1 << 30));
   c->add_option("--augment-hue", o->augment_hue, "probability that a training frame's tool and object hues are rotated")
       ->capture_default_str()->check(CLI::Range(0.0, 1.0));

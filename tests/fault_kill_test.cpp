@@ -96,6 +96,34 @@ TEST(KillAndResume, CaeTrainingIsBitIdenticalToAnUninterruptedRun) {
   }
 }
 
+// --checkpoint-every 3: a kill leaves no file or one of 3 or 6 epochs (never one in between), and the
+// runs resumed from them end where the uninterrupted run ends, bit for bit.
+TEST(KillAndResume, CaeCheckpointsEveryNthEpochAndResumesFromIt) {
+  const std::string data = tmp("every_frames.h5"), ref = tmp("every_ref.h5"), out = tmp("every_cae.h5");
+  cslens::write_dataset(data, cslens::nntest::synthetic_dataset(4, 24, 48, 64));
+  fs::remove(out);
+  const std::string train = cli() + " train-cae --dataset " + data + " --epochs 8 --batch 8 --threads 2 --quiet --out ";
+  ASSERT_EQ(run(train + ref + " --checkpoint-every 1").code, 0);
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> delay(0.1, 1.0);
+  int kills = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (!killed_after(train + out + " --checkpoint-every 3 --resume", delay(rng))) break;
+    ++kills;
+    if (fs::exists(out)) {
+      const int e = cslens::nn::load_checkpoint(out).epochs_done();
+      EXPECT_TRUE(e == 3 || e == 6) << "killed with " << e << " epochs on disk";
+    }
+  }
+  EXPECT_GE(kills, 2) << "the run ended before it could be killed twice; lengthen it";
+  ASSERT_EQ(run(train + out + " --checkpoint-every 3 --resume").code, 0);
+  const cslens::nn::CaeCheckpoint a = cslens::nn::load_checkpoint(ref), b = cslens::nn::load_checkpoint(out);
+  EXPECT_EQ(b.epochs_done(), 8);  // the last epoch is always written
+  EXPECT_EQ(a.params, b.params) << kills << " kills";
+  EXPECT_EQ(a.adam_m, b.adam_m);
+  EXPECT_EQ(a.adam_v, b.adam_v);
+}
+
 // The fixture's small run is the uninterrupted reference.
 TEST(KillAndResume, ReproduceResumesToTheSameResults) {
   const std::string ref = std::string(CSLENS_BINARY_DIR) + "/test-runs/small";

@@ -175,7 +175,21 @@ TEST_F(CaeCli, NanStopsTrainingAndKeepsTheLastGoodCheckpoint) {
   EXPECT_EQ(r.code, 1) << r.out;
   EXPECT_NE(r.out.find("NaN at epoch 2, minibatch 2"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("keeps the last good checkpoint (epoch 1)"), std::string::npos) << r.out;
-  EXPECT_EQ(bytes_of(path("nan.h5")), before);
+  EXPECT_TRUE(bytes_of(path("nan.h5")) == before) << "the last good checkpoint was rewritten";
+}
+
+// A rate that rises without bound (lr 1e6 after 30 warmup steps) blows up some epochs in; the last
+// good epoch is written even when --checkpoint-every had not come to it.
+TEST_F(CaeCli, NanWritesTheLastGoodEpochThatCheckpointEveryHadNotSaved) {
+  const CmdResult r = sh(cli() + " train-cae --dataset " + path("world.h5") + " --out " + path("nan5.h5") +
+                         " --epochs 40 --batch 8 --lr 1e6 --lr-warmup-steps 30 --checkpoint-every 5 --quiet");
+  EXPECT_EQ(r.code, 1) << r.out;
+  const size_t at = r.out.find("keeps the last good checkpoint (epoch ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const int good = std::stoi(r.out.substr(at + 38));
+  EXPECT_GT(good, 0) << r.out;
+  H5::H5File f = h5::open_read(path("nan5.h5"));
+  EXPECT_EQ(long(h5::read<double>(f, "history/train_loss").size()), good) << r.out;
 }
 
 TEST_F(CaeCli, RefusesFramesOfAnotherShape) {

@@ -238,11 +238,13 @@ double held_out_sse(CaeRunner<float>& runner, Window& window, const std::vector<
 }
 
 // The finished epoch into the checkpoint: parameters, the whole optimiser state, the record.
-void commit_epoch(CaeCheckpoint& ck, std::vector<float> params, Adam<float>& adam, const EpochRecord& rec) {
+// `params` gets the previous epoch's parameters' buffer, to be written over by the next epoch (a
+// new buffer of 14 MB each epoch was 3,500 page faults).
+void commit_epoch(CaeCheckpoint& ck, std::vector<float>& params, Adam<float>& adam, const EpochRecord& rec) {
   const long P = long(params.size());
   ranks::all_gather_slices(adam.state.m.data(), P);
   ranks::all_gather_slices(adam.state.v.data(), P);
-  ck.params = std::move(params);
+  ck.params.swap(params);
   ck.adam_m.assign(adam.state.m.data(), adam.state.m.data() + P);
   ck.adam_v.assign(adam.state.v.data(), adam.state.v.data() + P);
   ck.adam_step = adam.state.t;
@@ -296,13 +298,14 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
 
   if (hooks.on_mean_frame_loss) hooks.on_mean_frame_loss(held.empty() ? std::nan("") : mean_frame_loss(window, held_windows, train, held));
   TrainResult result;
+  std::vector<float> params;  // the epoch's working copy: ck stays the last good state
   for (int e = ck.epochs_done(); e < epochs; ++e) {
     const auto t0 = std::chrono::steady_clock::now();
     if (bf16_runner && e >= ck.bf16_epochs) bf16_runner.reset();  // its threads and work buffers freed
     CaeRunner<float>& runner = bf16_runner ? *bf16_runner : main_runner;
     const double epoch_lr = learning_rate(ck, e);
     const EpochPlan plan = plan_epoch(ck, src, train, e);
-    std::vector<float> params = ck.params;  // work on a copy: ck stays the last good state
+    params.assign(ck.params.begin(), ck.params.end());
     Eigen::Map<Eigen::VectorXf> p(params.data(), P);
     Eigen::Map<const Eigen::VectorXf> g(grad.data(), P);
     double sse = 0;
@@ -362,7 +365,7 @@ TrainResult train_cae(CaeCheckpoint& ck, const FrameSource& src, int epochs, int
                        std::to_string(e + 1) + stopped_at(ck);
       return result;
     }
-    commit_epoch(ck, std::move(params), adam, rec);
+    commit_epoch(ck, params, adam, rec);
     if (hooks.on_epoch) hooks.on_epoch(ck);
   }
   result.epoch = ck.epochs_done();
