@@ -1,5 +1,6 @@
 // cslens reproduce: the paper end to end in one run directory. Each stage is the documented
-// command, run as a child process and printed first, so any stage can be rerun by hand; a stage
+// command, run as a child process and printed with it, so any stage can be rerun by hand (after
+// the training, short stages run two at a time: run_stages_of); a stage
 // whose output exists is skipped (the run resumes) unless --force; the training stages, which
 // checkpoint into their output as they go, always run with --resume and stop at once when finished.
 #include <algorithm>
@@ -10,6 +11,9 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "child_process.hpp"
 #include "commands.hpp"
@@ -34,6 +38,7 @@ struct ReproduceOptions {
   std::string cae_holdout_every;   // "" = train-cae's default
   std::string cae_batch;           // "" = train-cae's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
+  int jobs = 0;   // short stages run side by side (0: 2 with --threads 2 or more, else 1)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
   std::vector<std::string> skip;
 };
@@ -53,9 +58,132 @@ ReproduceOptions with_preset(ReproduceOptions o) {
   return o;
 }
 
+// One stage's block of the log: its name, its command, and (for a stage run beside another, whose
+// output went to a file meanwhile) what it printed.
+void print_header(const RunStage& s, const std::string& d) {
+  std::string line = "$ " + command_line(s.args);
+  if (!s.stdout_to.empty()) line += " > " + d + "/" + s.stdout_to;
+  std::printf("\n[%s]\n%s\n", s.name.c_str(), line.c_str());
+}
+
+void print_file(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  char buf[4096];
+  size_t n;
+  while (f && (n = std::fread(buf, 1, sizeof buf, f)) > 0) std::fwrite(buf, 1, n, stdout);
+  if (f) std::fclose(f);
+}
+
+// Runs the stages in order. The training stages and the world's simulation run alone, their
+// progress shown as it comes; after them, up to `jobs` of the short stages run side by side, each
+// once the stages that write what it reads (RunStage::needs) have finished, each with the run's
+// --threads (so every file is the same bits as one stage at a time) and its output printed whole
+// when it ends. A failed stage lets the running ones finish, then stops the run.
+void run_stages_of(std::vector<RunStage> stages, const ReproduceOptions& o, const std::string& d) {
+  namespace fs = std::filesystem;
+  using Clock = std::chrono::steady_clock;
+  const auto t_all = Clock::now();
+  enum class State { Pending, Running, Done };
+  std::vector<State> state(stages.size(), State::Pending);
+  std::vector<std::vector<size_t>> after(stages.size());  // the earlier stages writing what it reads
+  for (size_t i = 0; i < stages.size(); ++i)
+    for (size_t j = 0; j < i; ++j) {
+      bool reads = false;
+      for (const std::string& f : stages[i].needs) {
+        reads = reads || f == stages[j].output;
+        for (const std::string& a : stages[j].also) reads = reads || f == a;
+      }
+      if (reads) after[i].push_back(j);
+    }
+  for (size_t i = 0; i < stages.size(); ++i) {
+    RunStage& s = stages[i];
+    const std::string output = d + "/" + s.output;
+    if (std::find(o.skip.begin(), o.skip.end(), s.name) != o.skip.end()) {
+      state[i] = State::Done;
+    } else if (!o.force && fs::exists(output) && !s.resumes) {
+      std::printf("[%s] %s exists: skipped (--force to redo)\n", s.name.c_str(), output.c_str());
+      state[i] = State::Done;
+    } else if (o.force && s.resumes) {
+      s.args.erase(std::find(s.args.begin(), s.args.end(), "--resume"));
+    }
+  }
+  struct Running {
+    size_t stage;
+    pid_t pid;
+    int log;  // its output, printed when it ends; -1 when it goes straight to the terminal
+    Clock::time_point t0;
+  };
+  std::vector<Running> running;
+  std::string failed;  // the first failed stage's message
+  auto finish = [&](const Running& r, int rc) {
+    const RunStage& s = stages[r.stage];
+    const double secs = std::chrono::duration<double>(Clock::now() - r.t0).count();
+    if (r.log >= 0) {
+      print_header(s, d);
+      print_and_close(r.log);
+    }
+    const std::string stdout_to = s.stdout_to.empty() ? "" : d + "/" + s.stdout_to;
+    state[r.stage] = State::Done;
+    if (rc != 0) {
+      if (!stdout_to.empty()) std::remove(stdout_to.c_str());
+      std::fflush(stdout);
+      if (failed.empty())
+        failed = "stage " + s.name + " failed (exit " + std::to_string(rc) + "); fix it and rerun the same "
+                 "cslens reproduce: finished stages are kept";
+      return;
+    }
+    if (s.name == "verdict") std::printf("[verdict] written to %s/verdict.md\n", d.c_str());
+    if (!stdout_to.empty() && s.name == "report") print_file(stdout_to);  // show the table the report wrote
+    std::printf("[%s] done in %.1f s\n", s.name.c_str(), secs);
+    std::fflush(stdout);
+  };
+  auto wait_one = [&] {
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    for (size_t k = 0; k < running.size(); ++k)
+      if (running[k].pid == pid) {
+        const Running r = running[k];
+        running.erase(running.begin() + long(k));
+        finish(r, WIFEXITED(status) ? WEXITSTATUS(status) : 128);
+        return;
+      }
+  };
+  for (;;) {
+    // Start what may start, in order: a stage that runs alone waits for the others to finish, and
+    // no later stage passes it; a short stage waits for what it reads and for a free job.
+    for (size_t i = 0; i < stages.size() && failed.empty(); ++i) {
+      if (state[i] != State::Pending) continue;
+      const RunStage& s = stages[i];
+      bool ready = true;
+      for (size_t j : after[i]) ready = ready && state[j] == State::Done;
+      const bool alone = o.jobs <= 1 || s.resumes || s.name == "simulate";
+      if (alone && !(ready && running.empty())) break;
+      if (!ready || int(running.size()) >= o.jobs) continue;
+      const std::string stdout_to = s.stdout_to.empty() ? "" : d + "/" + s.stdout_to;
+      int log = -1;
+      if (alone) {
+        print_header(s, d);
+      } else if ((log = anonymous_log()) < 0) {
+        failed = "cannot make a temporary file for the output of stage " + s.name + " in " +
+                 fs::temp_directory_path().string() + "; rerun with --jobs 1";
+        break;
+      }
+      running.push_back({i, start_child(s.args, stdout_to, false, log), log, Clock::now()});
+      state[i] = State::Running;
+      if (alone) break;
+    }
+    if (running.empty()) break;  // all done, or a stage failed and the others have finished
+    wait_one();
+  }
+  if (!failed.empty()) throw std::runtime_error(failed);
+  const double secs = std::chrono::duration<double>(Clock::now() - t_all).count();
+  std::printf("\nreproduce: all stages done in %.1f s; results in %s (figures in %s/figures)\n", secs, d.c_str(), d.c_str());
+}
+
 void run(const ReproduceOptions& given) {
   namespace fs = std::filesystem;
-  const ReproduceOptions o = with_preset(given);
+  ReproduceOptions o = with_preset(given);
+  if (o.jobs == 0) o.jobs = o.threads >= 2 ? 2 : 1;
   const std::string d = o.out;
   fs::create_directories(d);
   const std::string threads = std::to_string(o.threads), seed = std::to_string(o.seed);
@@ -99,41 +227,7 @@ void run(const ReproduceOptions& given) {
     }
   }
 
-  auto t_all = std::chrono::steady_clock::now();
-  for (const RunStage& s : stages) {
-    const std::string output = d + "/" + s.output, stdout_to = s.stdout_to.empty() ? "" : d + "/" + s.stdout_to;
-    if (std::find(o.skip.begin(), o.skip.end(), s.name) != o.skip.end()) continue;
-    std::vector<std::string> args = s.args;
-    if (o.force && s.resumes) args.erase(std::find(args.begin(), args.end(), "--resume"));
-    if (!o.force && fs::exists(output) && !s.resumes) {
-      std::printf("[%s] %s exists: skipped (--force to redo)\n", s.name.c_str(), output.c_str());
-      continue;
-    }
-    std::string line = "$ " + command_line(args);
-    if (!stdout_to.empty()) line += " > " + stdout_to;
-    std::printf("\n[%s]\n%s\n", s.name.c_str(), line.c_str());
-    auto t0 = std::chrono::steady_clock::now();
-    int rc = run_child(args, stdout_to);
-    double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (rc != 0) {
-      if (!stdout_to.empty()) std::remove(stdout_to.c_str());
-      throw std::runtime_error("stage " + s.name + " failed (exit " + std::to_string(rc) + "); fix it and rerun the same "
-                               "cslens reproduce: finished stages are kept");
-    }
-    if (s.name == "verdict") {  // the one-line-per-experiment summary
-      std::printf("[verdict] written to %s/verdict.md\n", d.c_str());
-    }
-    if (!stdout_to.empty() && s.name == "report") {  // show the table the report wrote
-      std::FILE* f = std::fopen(stdout_to.c_str(), "r");
-      char buf[4096];
-      size_t n;
-      while (f && (n = std::fread(buf, 1, sizeof buf, f)) > 0) std::fwrite(buf, 1, n, stdout);
-      if (f) std::fclose(f);
-    }
-    std::printf("[%s] done in %.1f s\n", s.name.c_str(), secs);
-  }
-  double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_all).count();
-  std::printf("\nreproduce: all stages done in %.1f s; results in %s (figures in %s/figures)\n", secs, d.c_str(), d.c_str());
+  run_stages_of(stages, o, d);
 }
 
 }  // namespace
@@ -169,6 +263,10 @@ void add_reproduce(CLI::App& app) {
   c->add_option("--cae-batch", o->cae_batch,
                 "CAE minibatch size (default: train-cae's)")
       ->check(CLI::PositiveNumber);
+  c->add_option("--jobs", o->jobs,
+                "short stages (after the training) run side by side, each with --threads, once what they read "
+                "is written; the same files as one at a time (default: 2 with --threads 2 or more, else 1)")
+      ->check(CLI::Range(1, 64));
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");

@@ -47,6 +47,8 @@ cslens_test(test_figures SOURCES figures_test.cpp LIBS cslens_figures OpenCV::im
 # The small end-to-end run is the fixture of the export tests, which read its directory.
 cslens_test(test_reproduce SOURCES reproduce_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_SETUP small_run)
 cslens_test(test_export_cli SOURCES export_cli_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
+# Short stages side by side against one at a time, over the small run's training files.
+cslens_test(test_reproduce_jobs SOURCES reproduce_jobs_test.cpp LIBS cslens_core LABEL slow PROPS FIXTURES_REQUIRED small_run)
 # kill -9 and resume, for training and for reproduce (whose reference is the small run).
 # The inputs on which fuzz/ found a fault, read by the commands.
 cslens_test(test_fuzz_regressions SOURCES fuzz_regressions_test.cpp LIBS cslens_core LABEL slow)

@@ -49,14 +49,23 @@ std::vector<RunStage> run_stages(const std::string& d, bool play) {
                {"report.md"}, {"model.h5"}, "report.md", false});
   s.push_back({"place", {"place", "--model", p + "model.h5", "--recognized", p + "recognized.h5", "--json"}, "placement.json",
                {}, {"model.h5", "recognized.h5"}, "placement.json", false});
-  s.push_back({"verdict", {"verdict", "--run", d}, "verdict.json", {"verdict.md"}, {"eval.h5", "model.h5", "recognized.h5"}, "",
-               false});
-  s.push_back({"figures", {"figures", "--run", d, "--out", p + "figures"}, "figures/README.md", {}, {"model.h5"}, "", false});
+  const std::vector<std::string> results = {"world.h5", "eval.h5", "cae.h5", "model.h5", "recognized.h5",
+                                            "recognized_grid.h5", "recognized_validation.h5", "executed.h5",
+                                            "executed_grid.h5", "executed_validation.h5"};
+  auto plus = [](std::vector<std::string> v, std::initializer_list<std::string> more) {
+    v.insert(v.end(), more);
+    return v;
+  };
+  s.push_back({"verdict", {"verdict", "--run", d}, "verdict.json", {"verdict.md"}, results, "", false});
+  s.push_back({"figures", {"figures", "--run", d, "--out", p + "figures"}, "figures/README.md", {},
+               plus(results, {"generated.h5", "verdict.json"}), "", false});
   // The exports last: the notebook and the page inline the figures.
-  s.push_back({"export-notebook", {"export", "notebook", "--run", d}, "report.ipynb", {}, {"model.h5"}, "", false});
-  s.push_back({"export-projector", {"export", "projector", "--run", d}, "projector/projector_config.pbtxt", {}, {"model.h5"}, "",
-               false});
-  s.push_back({"export-html", {"export", "html", "--run", d}, "report.html", {}, {"model.h5"}, "", false});
+  const std::vector<std::string> exported =
+      plus(results, {"generated.h5", "report.json", "placement.json", "verdict.json", "figures/README.md"});
+  s.push_back({"export-notebook", {"export", "notebook", "--run", d}, "report.ipynb", {}, exported, "", false});
+  s.push_back({"export-projector", {"export", "projector", "--run", d}, "projector/projector_config.pbtxt", {},
+               plus(results, {"verdict.json"}), "", false});
+  s.push_back({"export-html", {"export", "html", "--run", d}, "report.html", {}, exported, "", false});
   return s;
 }
 

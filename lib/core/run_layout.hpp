@@ -1,6 +1,7 @@
 // The run directory's layout, in one place: every file of a run, the stage (command) that makes
 // it and the files it reads. `reproduce` runs these stages in this order (adding its seed, thread
-// count and settings); `figures`, the verdict and the exports name the command that makes a
+// count and settings; a short stage may start beside another once the stages writing its `needs`
+// have finished, so `needs` must name every file of the run a stage reads); `figures`, the verdict and the exports name the command that makes a
 // missing file from here.
 #pragma once
 #include <string>
