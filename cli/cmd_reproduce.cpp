@@ -37,6 +37,7 @@ struct ReproduceOptions {
   std::string cae_lr_warmup_steps; // "" = train-cae's default
   std::string cae_holdout_every;   // "" = train-cae's default
   std::string cae_batch;           // "" = train-cae's default
+  std::string cae_checkpoint_every; // "" = train-cae's default
   int play = -1;  // play episodes for the CAE (-1: simulate's default, 0: none)
   int jobs = 0;   // short stages run side by side (0: 2 with --threads 2 or more, else 1)
   std::string prior, prior_sigma, io0_noise;  // "" = the command's default
@@ -209,6 +210,7 @@ void run(const ReproduceOptions& given) {
       if (!o.cae_lr_warmup_steps.empty()) add({"--lr-warmup-steps", o.cae_lr_warmup_steps});
       if (!o.cae_holdout_every.empty()) add({"--holdout-every", o.cae_holdout_every});
       if (!o.cae_batch.empty()) add({"--batch", o.cae_batch});
+      if (!o.cae_checkpoint_every.empty()) add({"--checkpoint-every", o.cae_checkpoint_every});
     } else if (s.name == "train-mtrnn") {
       add({"--seed", seed, "--threads", threads, "--resume"});
       if (o.mtrnn_iterations > 0) add({"--iterations", std::to_string(o.mtrnn_iterations)});
@@ -267,6 +269,9 @@ void add_reproduce(CLI::App& app) {
                 "short stages (after the training) run side by side, each with --threads, once what they read "
                 "is written; the same files as one at a time (default: 2 with --threads 2 or more, else 1)")
       ->check(CLI::Range(1, 64));
+  c->add_option("--cae-checkpoint-every", o->cae_checkpoint_every,
+                "write the CAE's checkpoint after every this many epochs and the last (default: train-cae's; 1: every epoch)")
+      ->check(CLI::PositiveNumber);
   c->add_option("--play", o->play, "play episodes whose frames the CAE also learns (default: simulate's; 0: none)")
       ->check(CLI::Range(0, 100000));
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");

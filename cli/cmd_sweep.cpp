@@ -30,7 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SweepOptions {
-  std::string out, config, models_from, prior, prior_sigma, io0_noise, preset, cae_epoch_fraction, cae_precision, cae_bf16_epochs, cae_lr_warmup_steps, cae_holdout_every, cae_batch;
+  std::string out, config, models_from, prior, prior_sigma, io0_noise, preset, cae_epoch_fraction, cae_precision, cae_bf16_epochs, cae_lr_warmup_steps, cae_holdout_every, cae_batch, cae_checkpoint_every;
   int seeds = 0, jobs = 2, threads = 2, cae_epochs = 0, cae_lr_step_epoch = -1, mtrnn_iterations = 0, recognition_iterations = 0, play = -1;
   long cae_seed = 0;
   std::vector<long> seed_list;
@@ -67,6 +67,7 @@ std::vector<std::string> common_args(const SweepOptions& o) {
   if (!o.cae_lr_warmup_steps.empty()) a.insert(a.end(), {"--cae-lr-warmup-steps", o.cae_lr_warmup_steps});
   if (!o.cae_holdout_every.empty()) a.insert(a.end(), {"--cae-holdout-every", o.cae_holdout_every});
   if (!o.cae_batch.empty()) a.insert(a.end(), {"--cae-batch", o.cae_batch});
+  if (!o.cae_checkpoint_every.empty()) a.insert(a.end(), {"--cae-checkpoint-every", o.cae_checkpoint_every});
   if (o.mtrnn_iterations > 0) a.insert(a.end(), {"--mtrnn-iterations", std::to_string(o.mtrnn_iterations)});
   if (o.recognition_iterations > 0) a.insert(a.end(), {"--recognition-iterations", std::to_string(o.recognition_iterations)});
   if (o.play >= 0) a.insert(a.end(), {"--play", std::to_string(o.play)});
@@ -228,6 +229,8 @@ void add_sweep(CLI::App& app) {
   c->add_option("--cae-holdout-every", o->cae_holdout_every, "CAE epochs between held-out measurements (default: train-cae's; 1: every epoch)")
       ->check(CLI::PositiveNumber);
   c->add_option("--cae-batch", o->cae_batch, "CAE minibatch size (default: train-cae's)")->check(CLI::PositiveNumber);
+  c->add_option("--cae-checkpoint-every", o->cae_checkpoint_every,
+                "CAE epochs between checkpoints (default: train-cae's; 1: every epoch)")->check(CLI::PositiveNumber);
   c->add_option("--mtrnn-iterations", o->mtrnn_iterations, "MTRNN iterations (default: train-mtrnn's)");
   c->add_option("--recognition-iterations", o->recognition_iterations, "recognition iterations (default: recognize's)");
   c->add_option("--play", o->play, "play episodes (default: simulate's)")->check(CLI::Range(0, 100000));

@@ -89,7 +89,7 @@ TEST(Reproduce, AUsersOwnEvaluationSetThroughEveryStage) {
 }
 
 // --cae-lr-step-epoch reaches train-cae (the CAE's rate schedule), also with 0 (no step), and
-// without it --cae-epochs N steps the rate down after two thirds of N; --cae-lr-warmup-steps, --cae-holdout-every and --cae-batch too. Only the first two stages
+// without it --cae-epochs N steps the rate down after two thirds of N; --cae-lr-warmup-steps, --cae-holdout-every, --cae-batch and --cae-checkpoint-every too. Only the first two stages
 // run; the world is simulated once and each case trains its CAE anew on it.
 TEST(Reproduce, CaeRateStepReachesTrainCae) {
   const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/rate-step";
@@ -104,7 +104,8 @@ TEST(Reproduce, CaeRateStepReachesTrainCae) {
         {" --cae-epochs 3 --cae-lr-step-epoch 1", " --epochs 3 --lr-step-epoch 1", "(x 0.2 after epoch 1)"},
         {" --cae-epochs 3 --cae-lr-warmup-steps 5", " --epochs 3 --lr-step-epoch 2 --lr-warmup-steps 5", "after a warmup of 5 steps"},
         {" --cae-epochs 3 --cae-holdout-every 2", " --epochs 3 --lr-step-epoch 2 --holdout-every 2", "held-out MSE"},
-        {" --cae-epochs 3 --cae-batch 8", " --epochs 3 --lr-step-epoch 2 --batch 8", "batch 8 in 2 parts"}}) {
+        {" --cae-epochs 3 --cae-batch 8", " --epochs 3 --lr-step-epoch 2 --batch 8", "batch 8 in 2 parts"},
+        {" --cae-epochs 3 --cae-checkpoint-every 2", " --epochs 3 --lr-step-epoch 2 --checkpoint-every 2", "after epoch 3"}}) {
     fs::remove(dir + "/cae.h5");
     const std::string cmd = std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
                             "/tests/data/small_world.json --play 0" + opts + skip;
