@@ -31,19 +31,32 @@ nlohmann::json verdict_of(const std::string& dir) {
   return j;
 }
 
-}  // namespace
+const std::string kRef = std::string(CSLENS_BINARY_DIR) + "/test-runs/small";
 
-TEST(ReproduceJobs, ShortStagesSideBySideWriteWhatOneAtATimeWrites) {
-  const std::string ref = std::string(CSLENS_BINARY_DIR) + "/test-runs/small";
-  const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/one-job";
-  ASSERT_TRUE(fs::exists(ref + "/verdict.json")) << "the small_run fixture is missing";
+// A new run folder `name` holding the small run's training files (eval_features.h5 when asked).
+std::string run_from_the_training_files(const std::string& name, bool eval_features) {
+  const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/" + name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const char* f : {"world.h5", "eval.h5", "play.h5", "cae.h5", "features.h5", "eval_features.h5", "model.h5"})
-    fs::copy_file(ref + "/" + f, dir + "/" + f);
-  const cli_test::Result r = run(std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
-                                 "/tests/data/small_world.json --cae-epochs 1 --mtrnn-iterations 200 "
-                                 "--recognition-iterations 30 --play 3 --jobs 1");
+    if (eval_features || std::string(f) != "eval_features.h5") fs::copy_file(kRef + "/" + f, dir + "/" + f);
+  return dir;
+}
+
+// reproduce with the small run's settings and `more`
+cli_test::Result reproduce(const std::string& dir, const std::string& more) {
+  return run(std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
+             "/tests/data/small_world.json --cae-epochs 1 --mtrnn-iterations 200 --recognition-iterations 30 --play 3" +
+             more);
+}
+
+}  // namespace
+
+TEST(ReproduceJobs, ShortStagesSideBySideWriteWhatOneAtATimeWrites) {
+  const std::string& ref = kRef;
+  ASSERT_TRUE(fs::exists(ref + "/verdict.json")) << "the small_run fixture is missing";
+  const std::string dir = run_from_the_training_files("one-job", true);
+  const cli_test::Result r = reproduce(dir, " --jobs 1");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"recognized.h5", "recognized_grid.h5", "recognized_validation.h5"})
     EXPECT_EQ(array<double>(dir + "/" + f, "cs0"), array<double>(ref + "/" + f, "cs0")) << f;
@@ -77,23 +90,21 @@ TEST(ReproduceJobs, ShortStagesSideBySideWriteWhatOneAtATimeWrites) {
 // A short stage that fails stops the run once the stages beside it have ended: its own message is
 // in the log, the stage is named, and nothing after it is written.
 TEST(ReproduceJobs, AFailedShortStageStopsTheRunWithItsMessage) {
-  const std::string ref = std::string(CSLENS_BINARY_DIR) + "/test-runs/small";
-  const std::string dir = std::string(CSLENS_BINARY_DIR) + "/test-runs/failed-job";
-  ASSERT_TRUE(fs::exists(ref + "/verdict.json")) << "the small_run fixture is missing";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  for (const char* f : {"world.h5", "eval.h5", "play.h5", "cae.h5", "features.h5", "model.h5"})
-    fs::copy_file(ref + "/" + f, dir + "/" + f);
+  ASSERT_TRUE(fs::exists(kRef + "/verdict.json")) << "the small_run fixture is missing";
+  const std::string dir = run_from_the_training_files("failed-job", false);
   {
     std::ofstream bad(dir + "/eval_features.h5");
     bad << "not an HDF5 file";
   }
-  const cli_test::Result r = run(std::string(CSLENS_CLI) + " reproduce --out " + dir + " --config " + CSLENS_SOURCE_DIR +
-                                 "/tests/data/small_world.json --cae-epochs 1 --mtrnn-iterations 200 "
-                                 "--recognition-iterations 30 --play 3");
+  const cli_test::Result r = reproduce(dir, "");
   EXPECT_NE(r.code, 0) << r.out;
-  EXPECT_NE(r.out.find("stage recognize failed (exit 1)"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("eval_features.h5"), std::string::npos) << r.out;  // recognize's own message
+  // recognize and recognize-grid read it and run side by side: the first to end is named
+  EXPECT_TRUE(r.out.find("stage recognize failed (exit 1)") != std::string::npos ||
+              r.out.find("stage recognize-grid failed (exit 1)") != std::string::npos) << r.out;
+  const std::string own = "cslens recognize: error: cannot open " + dir + "/eval_features.h5";
+  const size_t first = r.out.find(own);  // each one's own message, in its block
+  ASSERT_NE(first, std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(own, first + 1), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir + "/recognized.h5"));
   EXPECT_FALSE(fs::exists(dir + "/verdict.json"));
   EXPECT_FALSE(fs::exists(dir + "/figures/README.md"));
