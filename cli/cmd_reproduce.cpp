@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -67,16 +68,8 @@ void print_header(const RunStage& s, const std::string& d) {
   std::printf("\n[%s]\n%s\n", s.name.c_str(), line.c_str());
 }
 
-void print_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "r");
-  char buf[4096];
-  size_t n;
-  while (f && (n = std::fread(buf, 1, sizeof buf, f)) > 0) std::fwrite(buf, 1, n, stdout);
-  if (f) std::fclose(f);
-}
-
-// Runs the stages in order. The training stages and the world's simulation run alone, their
-// progress shown as it comes; after them, up to `jobs` of the short stages run side by side, each
+// Runs the stages in order. The stages marked `alone` (the world's simulation, the trainings) run
+// by themselves, their progress shown as it comes; after them, up to `jobs` of the short stages run side by side, each
 // once the stages that write what it reads (RunStage::needs) have finished, each with the run's
 // --threads (so every file is the same bits as one stage at a time) and its output printed whole
 // when it ends. A failed stage lets the running ones finish, then stops the run.
@@ -112,6 +105,7 @@ void run_stages_of(std::vector<RunStage> stages, const ReproduceOptions& o, cons
     size_t stage;
     pid_t pid;
     int log;  // its output, printed when it ends; -1 when it goes straight to the terminal
+    std::string stdout_to;  // the file its standard output goes to, "" for none
     Clock::time_point t0;
   };
   std::vector<Running> running;
@@ -123,10 +117,9 @@ void run_stages_of(std::vector<RunStage> stages, const ReproduceOptions& o, cons
       print_header(s, d);
       print_and_close(r.log);
     }
-    const std::string stdout_to = s.stdout_to.empty() ? "" : d + "/" + s.stdout_to;
     state[r.stage] = State::Done;
     if (rc != 0) {
-      if (!stdout_to.empty()) std::remove(stdout_to.c_str());
+      if (!r.stdout_to.empty()) std::remove(r.stdout_to.c_str());
       std::fflush(stdout);
       if (failed.empty())
         failed = "stage " + s.name + " failed (exit " + std::to_string(rc) + "); fix it and rerun the same "
@@ -134,7 +127,7 @@ void run_stages_of(std::vector<RunStage> stages, const ReproduceOptions& o, cons
       return;
     }
     if (s.name == "verdict") std::printf("[verdict] written to %s/verdict.md\n", d.c_str());
-    if (!stdout_to.empty() && s.name == "report") print_file(stdout_to);  // show the table the report wrote
+    if (!r.stdout_to.empty() && s.name == "report") print_and_close(::open(r.stdout_to.c_str(), O_RDONLY));  // its table
     std::printf("[%s] done in %.1f s\n", s.name.c_str(), secs);
     std::fflush(stdout);
   };
@@ -157,7 +150,7 @@ void run_stages_of(std::vector<RunStage> stages, const ReproduceOptions& o, cons
       const RunStage& s = stages[i];
       bool ready = true;
       for (size_t j : after[i]) ready = ready && state[j] == State::Done;
-      const bool alone = o.jobs <= 1 || s.resumes || s.name == "simulate";
+      const bool alone = o.jobs <= 1 || s.alone;
       if (alone && !(ready && running.empty())) break;
       if (!ready || int(running.size()) >= o.jobs) continue;
       const std::string stdout_to = s.stdout_to.empty() ? "" : d + "/" + s.stdout_to;
@@ -169,7 +162,7 @@ void run_stages_of(std::vector<RunStage> stages, const ReproduceOptions& o, cons
                  fs::temp_directory_path().string() + "; rerun with --jobs 1";
         break;
       }
-      running.push_back({i, start_child(s.args, stdout_to, false, log), log, Clock::now()});
+      running.push_back({i, start_child(s.args, stdout_to, false, log), log, stdout_to, Clock::now()});
       state[i] = State::Running;
       if (alone) break;
     }

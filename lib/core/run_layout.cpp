@@ -7,9 +7,9 @@ std::vector<RunStage> run_stages(const std::string& d, bool play) {
   std::vector<RunStage> s;
   // simulate writes play.h5 last (when it writes it at all), so it is the file that says it finished
   s.push_back({"simulate", {"simulate", "--out", d, "--preview", p + "preview"}, play ? "play.h5" : "eval.h5",
-               play ? std::vector<std::string>{"world.h5", "eval.h5"} : std::vector<std::string>{"world.h5"}, {}, "", false});
+               play ? std::vector<std::string>{"world.h5", "eval.h5"} : std::vector<std::string>{"world.h5"}, {}, "", false, true});
   {
-    RunStage cae{"train-cae", {"train-cae", "--dataset", p + "world.h5", "--out", p + "cae.h5"}, "cae.h5", {}, {"world.h5"}, "", true};
+    RunStage cae{"train-cae", {"train-cae", "--dataset", p + "world.h5", "--out", p + "cae.h5"}, "cae.h5", {}, {"world.h5"}, "", true, true};
     if (play) cae.args.insert(cae.args.end(), {"--extra", p + "play.h5"}), cae.needs.push_back("play.h5");
     s.push_back(cae);
   }
@@ -20,7 +20,7 @@ std::vector<RunStage> run_stages(const std::string& d, bool play) {
                 p + "eval_features.h5"},
                "eval_features.h5", {}, {"cae.h5", "eval.h5", "features.h5"}, "", false});
   s.push_back({"train-mtrnn", {"train-mtrnn", "--features", p + "features.h5", "--out", p + "model.h5"}, "model.h5", {},
-               {"features.h5"}, "", true});
+               {"features.h5"}, "", true, true});
   // recognize: the experiments from their goal images; recognize-grid: every recorded evaluation
   // task from its own final frame (the detection grid of the verdict); recognize-validation: every
   // training task from its own final frame without its own Cs(0), the data on which settings may

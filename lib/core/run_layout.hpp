@@ -19,6 +19,9 @@ struct RunStage {
   // A training stage checkpoints into its output while it runs, so the output's presence does not
   // mean it finished: such a stage is always run, with --resume, and stops at once when finished.
   bool resumes = false;
+  // It uses every core for minutes (the world's simulation, the trainings): `reproduce` runs it by
+  // itself, its progress shown as it comes; the short stages after it may run side by side.
+  bool alone = false;
 };
 
 // The stages of a run in `dir`, in order. `play`: whether the world has play episodes (play.h5,
