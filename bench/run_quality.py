@@ -12,7 +12,7 @@ Per run directory R (a finished `cslens reproduce --out R`), measured with cslen
   joint RMSE                 closed-loop generation from each trained Cs(0) against the recorded joints
                              (`generate --features`), mean and max over the 36 sequences
   final frame                the generated final frame's object centroid error (`generate --dataset`):
-                             sequences where the object was found, the largest error
+                             sequences where the object was found, the mean and the largest error
   verdict                    Table II's experiments, the grid and the validation tasks satisfied
   train-cae                  the CAE's training time (sum of cae.h5's epoch seconds)
 Prints a Markdown table and a last row with the means (counts summed).
@@ -56,7 +56,8 @@ def measure(cslens, r):
         "run": r, "epochs": epochs, "train_psnr": train["psnr_db"], "unknown_psnr": unknown["psnr_db"],
         "heldout_psnr": 10 * math.log10(1 / held), "box": box, "rmse_mean": float(np.mean(rmse)),
         "rmse_max": float(np.max(rmse)), "found": len(errs), "sequences": len(gen["final_centroid_error_px"]),
-        "final_max": max(errs) if errs else float("nan"), "counts": counts, "cae_seconds": seconds,
+        "final_max": max(errs) if errs else float("nan"), "final_sum": float(sum(errs)), "counts": counts,
+        "cae_seconds": seconds,
     }
 
 
@@ -68,7 +69,12 @@ def row(m):
     cnt = " / ".join(f"{c.get(s, (0, 0))[1]} of {c.get(s, (0, 0))[0]}" for s in ("experiment", "grid", "validation"))
     return (f"| {m['run']} | {m['epochs']} | {m['train_psnr']:.2f} dB | {m['unknown_psnr']:.2f} dB | "
             f"{m['heldout_psnr']:.2f} dB | {box} | {m['rmse_mean']:.4f} / {m['rmse_max']:.4f} rad | "
-            f"{m['found']} of {m['sequences']}, {m['final_max']:.2f} px | {cnt} | {m['cae_seconds']:.0f} s |")
+            f"{m['found']} of {m['sequences']}, {final_mean(m):.2f} / {m['final_max']:.2f} px | {cnt} | "
+            f"{m['cae_seconds']:.0f} s |")
+
+
+def final_mean(m):  # the mean error over the sequences whose final frame shows the object
+    return m["final_sum"] / m["found"] if m["found"] else float("nan")
 
 
 def main(argv):
@@ -82,7 +88,7 @@ def main(argv):
             if not os.path.exists(f"{r}/{f}"):
                 sys.exit(f"{r}/{f}: missing (not a finished `cslens reproduce --out {r}`)")
     print("| run | CAE epochs | training frames | unknown frames | held-out | box X / box Y median (lost) | "
-          "joint RMSE mean / max | final frame (found, max error) | experiments / grid / validation | train-cae |")
+          "joint RMSE mean / max | final frame (found; error mean / max) | experiments / grid / validation | train-cae |")
     print("|" + "---|" * 10)
     ms = [measure(cslens, r) for r in argv]
     for m in ms:
@@ -92,6 +98,7 @@ def main(argv):
         epochs = sorted({m["epochs"] for m in ms})
         tot = {"run": "mean", "epochs": epochs[0] if len(epochs) == 1 else "–", "found": sum(m["found"] for m in ms),
                "sequences": sum(m["sequences"] for m in ms), "final_max": max((m["final_max"] for m in ms if math.isfinite(m["final_max"])), default=float("nan")),
+               "final_sum": sum(m["final_sum"] for m in ms),
                "rmse_max": max(m["rmse_max"] for m in ms), "box": {}, "counts": {}}
         for k in ("train_psnr", "unknown_psnr", "heldout_psnr", "rmse_mean", "cae_seconds"):
             tot[k] = mean(k)
@@ -101,7 +108,7 @@ def main(argv):
                 tot["box"][k] = (None if None in medians else float(np.mean(medians)), sum(m["box"][k][1] for m in ms))
         for s in ("experiment", "grid", "validation"):
             tot["counts"][s] = (sum(m["counts"].get(s, (0, 0))[0] for m in ms), sum(m["counts"].get(s, (0, 0))[1] for m in ms))
-        print(row(tot).replace("| mean |", "| **mean** (final frame: the largest error; box: mean of medians, lost summed) |", 1))
+        print(row(tot).replace("| mean |", "| **mean** (final frame: over all sequences; box: mean of medians, lost summed) |", 1))
 
 
 if __name__ == "__main__":
