@@ -164,6 +164,16 @@ TEST(VerdictSweep, WilsonIntervalMatchesTheClosedForm) {
   EXPECT_NEAR(verdict::wilson(5, 5).hi, 1.0, 1e-12);
 }
 
+TEST(VerdictSweep, FigurePlacesEachSeedAtItsNumber) {
+  // A --seed-list 3,4,5 sweep is drawn at 3, 4, 5, not at its folders' places 0, 1, 2.
+  EXPECT_EQ(verdict::seed_numbers({"seed-3", "seed-4", "seed-5"}), (std::vector<long>{3, 4, 5}));
+  EXPECT_EQ(verdict::seed_numbers({"seed-0", "seed-10", "seed-2"}), (std::vector<long>{0, 10, 2}));
+  // Any folder without a number: the figure falls back to the folder order.
+  EXPECT_TRUE(verdict::seed_numbers({"seed-1", "extra"}).empty());
+  EXPECT_TRUE(verdict::seed_numbers({"seed-", "seed-2"}).empty());
+  EXPECT_TRUE(verdict::seed_numbers({"seed-1x"}).empty());
+}
+
 TEST(VerdictValidation, LeftOutCandidateDoesNotDrawThePrior) {
   mtrnn::MatR<float> cand(2, 2), cs(2, 2);
   cand << 0, 0, 1, 0;

@@ -1,5 +1,6 @@
 #include "verdict/sweep_summary.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -234,6 +235,17 @@ std::string summary_markdown(const nlohmann::json& s) {
   return o.str();
 }
 
+std::vector<long> seed_numbers(const std::vector<std::string>& folder_names) {
+  std::vector<long> numbers;
+  for (const std::string& name : folder_names) {
+    const size_t dash = name.rfind('-');
+    const std::string digits = dash == std::string::npos ? "" : name.substr(dash + 1);
+    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return {};
+    numbers.push_back(std::stol(digits));
+  }
+  return numbers;
+}
+
 void summary_figure(const nlohmann::json& s, const std::string& png) {
   render::Figure fig;
   fig.width = 2000;
@@ -262,9 +274,14 @@ void summary_figure(const nlohmann::json& s, const std::string& png) {
   }
   bars.bars.segments = {sat, lo};
   fig.panels.push_back(bars);
+  std::vector<std::string> names;
+  for (const auto& n : s["seeds"]) names.push_back(n.get<std::string>());
+  const std::vector<long> numbers = seed_numbers(names);
+  std::vector<double> xs;  // each seed's number, or its place in the folder order when a name has none
+  for (size_t i = 0; i < names.size(); ++i) xs.push_back(numbers.empty() ? double(i) : double(numbers[i]));
   render::Panel xy;
   xy.title = "Pull tasks' Cs(0) per seed";
-  xy.xlabel = "seed (folder order)";
+  xy.xlabel = numbers.empty() ? "seed (folder order)" : "seed";
   xy.ylabel = "score";
   xy.y = {0, 1.05};
   const std::vector<std::pair<const char*, render::Rgb>> lines = {{"pull_purity", {0, 158, 115}},
@@ -277,10 +294,12 @@ void summary_figure(const nlohmann::json& s, const std::string& png) {
     sr.marker = std::string(key) == "pull_purity" ? "■" : "●";
     sr.marker_scale = std::string(key) == "pull_purity" ? 1.4 : 1.0;
     const auto& v = s["latent_per_seed"][key];
-    for (size_t i = 0; i < v.size(); ++i) sr.x.push_back(double(i)), sr.y.push_back(v[i].get<double>());
+    for (size_t i = 0; i < v.size() && i < xs.size(); ++i) sr.x.push_back(xs[i]), sr.y.push_back(v[i].get<double>());
     xy.series.push_back(sr);
   }
-  xy.x = {-0.5, std::max(0.5, double(s["seeds"].size()) - 0.5)};
+  const double first = xs.empty() ? 0 : *std::min_element(xs.begin(), xs.end());
+  const double last = xs.empty() ? 0 : *std::max_element(xs.begin(), xs.end());
+  xy.x = {first - 0.5, last + 0.5};
   fig.panels.push_back(xy);
   draw(fig, png);
 }
