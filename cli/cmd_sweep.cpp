@@ -162,7 +162,7 @@ void write_summary(const SweepOptions& o, const std::vector<long>& seeds, std::m
       failed.push_back("seed-" + std::to_string(seed));
       continue;
     }
-    results.push_back({dir.filename().string(), v, read_json((dir / "report.json").string())});
+    results.push_back({dir.filename().string(), seed, v, read_json((dir / "report.json").string())});
   }
   if (results.empty()) throw std::runtime_error("no seed finished; see the logs in " + o.out);
   nlohmann::json summary = verdict::summarise(results);

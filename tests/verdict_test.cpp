@@ -164,14 +164,16 @@ TEST(VerdictSweep, WilsonIntervalMatchesTheClosedForm) {
   EXPECT_NEAR(verdict::wilson(5, 5).hi, 1.0, 1e-12);
 }
 
-TEST(VerdictSweep, FigurePlacesEachSeedAtItsNumber) {
-  // A --seed-list 3,4,5 sweep is drawn at 3, 4, 5, not at its folders' places 0, 1, 2.
-  EXPECT_EQ(verdict::seed_numbers({"seed-3", "seed-4", "seed-5"}), (std::vector<long>{3, 4, 5}));
-  EXPECT_EQ(verdict::seed_numbers({"seed-0", "seed-10", "seed-2"}), (std::vector<long>{0, 10, 2}));
-  // Any folder without a number: the figure falls back to the folder order.
-  EXPECT_TRUE(verdict::seed_numbers({"seed-1", "extra"}).empty());
-  EXPECT_TRUE(verdict::seed_numbers({"seed-", "seed-2"}).empty());
-  EXPECT_TRUE(verdict::seed_numbers({"seed-1x"}).empty());
+TEST(VerdictSweep, SummaryKeepsEachSeedsNumberForTheFigure) {
+  // A --seed-list 3,4,5 sweep: sweep.png places its seeds at 3, 4, 5 (/seed_numbers), not at 0, 1, 2.
+  const nlohmann::json v = {{"sequences", nlohmann::json::array()},
+                            {"latent", {{"pull_purity", 0.5}, {"pull_height_loo", 0.75}, {"separation", nlohmann::json::object()}}}};
+  std::vector<verdict::SeedResult> seeds;
+  for (long n : {3, 4, 5}) seeds.push_back({"seed-" + std::to_string(n), n, v, nullptr});
+  const nlohmann::json s = verdict::summarise(seeds);
+  EXPECT_EQ(s["seed_numbers"], nlohmann::json({3, 4, 5}));
+  EXPECT_EQ(s["seeds"], nlohmann::json({"seed-3", "seed-4", "seed-5"}));
+  EXPECT_EQ(s["latent_per_seed"]["pull_purity"].size(), 3u);
 }
 
 TEST(VerdictValidation, LeftOutCandidateDoesNotDrawThePrior) {

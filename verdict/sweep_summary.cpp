@@ -154,10 +154,12 @@ void SweepTally::write(nlohmann::json& out) {
 }  // namespace
 
 nlohmann::json summarise(const std::vector<SeedResult>& seeds) {
-  nlohmann::json out = {{"format", "cslens-sweep"}, {"format_version", 1}, {"seeds", nlohmann::json::array()}};
+  nlohmann::json out = {{"format", "cslens-sweep"}, {"format_version", 1}, {"seeds", nlohmann::json::array()},
+                        {"seed_numbers", nlohmann::json::array()}};
   SweepTally tally;
   for (const auto& s : seeds) {
     out["seeds"].push_back(s.seed);
+    out["seed_numbers"].push_back(s.number);
     tally.add_seed(s);
   }
   tally.write(out);
@@ -235,17 +237,6 @@ std::string summary_markdown(const nlohmann::json& s) {
   return o.str();
 }
 
-std::vector<long> seed_numbers(const std::vector<std::string>& folder_names) {
-  std::vector<long> numbers;
-  for (const std::string& name : folder_names) {
-    const size_t dash = name.rfind('-');
-    const std::string digits = dash == std::string::npos ? "" : name.substr(dash + 1);
-    if (digits.empty() || digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) return {};
-    numbers.push_back(std::stol(digits));
-  }
-  return numbers;
-}
-
 void summary_figure(const nlohmann::json& s, const std::string& png) {
   render::Figure fig;
   fig.width = 2000;
@@ -274,14 +265,11 @@ void summary_figure(const nlohmann::json& s, const std::string& png) {
   }
   bars.bars.segments = {sat, lo};
   fig.panels.push_back(bars);
-  std::vector<std::string> names;
-  for (const auto& n : s["seeds"]) names.push_back(n.get<std::string>());
-  const std::vector<long> numbers = seed_numbers(names);
-  std::vector<double> xs;  // each seed's number, or its place in the folder order when a name has none
-  for (size_t i = 0; i < names.size(); ++i) xs.push_back(numbers.empty() ? double(i) : double(numbers[i]));
+  std::vector<double> xs;  // each seed at its number: a --seed-list 3,4,5 sweep at 3, 4 and 5
+  for (const auto& n : s["seed_numbers"]) xs.push_back(n.get<double>());
   render::Panel xy;
   xy.title = "Pull tasks' Cs(0) per seed";
-  xy.xlabel = numbers.empty() ? "seed (folder order)" : "seed";
+  xy.xlabel = "seed";
   xy.ylabel = "score";
   xy.y = {0, 1.05};
   const std::vector<std::pair<const char*, render::Rgb>> lines = {{"pull_purity", {0, 158, 115}},
@@ -294,7 +282,7 @@ void summary_figure(const nlohmann::json& s, const std::string& png) {
     sr.marker = std::string(key) == "pull_purity" ? "■" : "●";
     sr.marker_scale = std::string(key) == "pull_purity" ? 1.4 : 1.0;
     const auto& v = s["latent_per_seed"][key];
-    for (size_t i = 0; i < v.size() && i < xs.size(); ++i) sr.x.push_back(xs[i]), sr.y.push_back(v[i].get<double>());
+    for (size_t i = 0; i < v.size(); ++i) sr.x.push_back(xs.at(i)), sr.y.push_back(v[i].get<double>());
     xy.series.push_back(sr);
   }
   const double first = xs.empty() ? 0 : *std::min_element(xs.begin(), xs.end());

@@ -15,6 +15,7 @@ Interval wilson(int k, int n, double z = 1.959963984540054);
 
 struct SeedResult {
   std::string seed;       // its folder's name, e.g. "seed-3"
+  long number = 0;        // its seed, e.g. 3 (sweep.json /seed_numbers; where sweep.png places it)
   nlohmann::json verdict; // verdict.json
   nlohmann::json report;  // report.json (may be null)
 };
@@ -23,8 +24,5 @@ nlohmann::json summarise(const std::vector<SeedResult>& seeds);
 std::string summary_markdown(const nlohmann::json& summary);
 // sweep.png: share of seeds satisfying the condition per sequence, and the pull-task structure per seed.
 void summary_figure(const nlohmann::json& summary, const std::string& png);
-// The seeds' numbers from their folders' names ("seed-3" -> 3), as sweep.png places them (a
-// --seed-list 3,4,5 sweep at 3, 4 and 5); empty when a name has no number after its last '-'.
-std::vector<long> seed_numbers(const std::vector<std::string>& folder_names);
 
 }  // namespace cslens::verdict
